@@ -1,0 +1,19 @@
+add_library(clearance_core
+  src/geometry/shapes.cpp
+  src/kernels/sphere_sphere.cpp
+  src/kernels/sphere_capsule.cpp
+  src/kernels/sphere_box.cpp
+  src/kernels/sphere_halfspace.cpp
+  src/kernels/capsule_capsule.cpp
+  src/kernels/capsule_box.cpp
+  src/kernels/capsule_halfspace.cpp
+  src/kernels/box_box.cpp
+  src/kernels/box_halfspace.cpp
+  src/kernels/signed_distance.cpp
+)
+add_library(clearance::core ALIAS clearance_core)
+target_include_directories(clearance_core
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(clearance_core PUBLIC Eigen3::Eigen)
+set_target_properties(clearance_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,67 @@
+#pragma once
+// Capsule–box signed distance, exact (a finite enumeration, no iteration).
+//
+// Parametrisation: the capsule is its core segment s(t) = P + t (Q − P),
+// t in [0, 1], grown by the radius r; the box is {x_B : |x_B[i]| <= h[i]} in
+// its frame B. The work is done in B (the segment moved by X_WB⁻¹) and the
+// answer moved back to W.
+//
+// Algorithm (separating axes, then closest features; Ericson, Real-Time
+// Collision Detection, 5.1.3, 5.1.9 and 5.2.1):
+// 1. Core vs box by separating axes: the 3 box axes e_i and the 3 axes
+//    e_i × d (d = Q − P). B ⊕ (−core) is a zonotope whose facet normals are
+//    all among these axes, so if none separates the core meets the box and
+//    the capsule's depth is r + min over the axes of the projection overlap
+//    (how far B must move along ±u to clear the core). The normal is that
+//    axis, pointing the way B moves (from A to B).
+// 2. Core separated: the segment–box distance is the least of the two
+//    endpoints clamped to the box and the segment against the box edges
+//    (edges whose two face planes the segment does not reach are skipped:
+//    the normal cone at an edge point forbids them). distance = that − r; if
+//    negative the capsule still penetrates, by r minus the core distance,
+//    along the closest-point direction (exact: origin outside B ⊕ (−core)).
+// 3. Witnesses: separated (core): p_WB = closest box point, p_WA = closest
+//    core point + r·n. Core meeting the box: p_WB on the box's support set
+//    along −n, p_WA = p_WB + depth·n, which is the core's support point along
+//    n plus r·n. The invariant p_WB − p_WA = distance · n_AB_W holds.
+//
+// Touching means distance 0: a capsule resting on a face, or a zero-radius
+// capsule whose core meets the box surface only.
+//
+// Degenerate configurations and the answer given:
+// - Zero-length segment (P = Q): a sphere; the answer is the sphere–box
+//   closed form (clamp outside; inside, depth r + min_k (h_k − |c_k|)).
+// - Segment parallel to a face (|d_k| <= 1e-13 |d|) with the core meeting
+//   the box through that face: p_WB is the midpoint of the part of the
+//   segment that lies over the face, pushed onto the face.
+// - Segment parallel to a face or an edge, core separated: the closest points
+//   are not unique; the witness is the first minimal candidate in the order
+//   P clamped, Q clamped, edges (parallel to x, y, z; −side before +side).
+// - Segment nearly parallel to a box axis (|e_i × d|² <= 1e-30 |d|²): that
+//   cross axis is skipped; depth too large by at most angle · |d|.
+// - Equal overlaps (a segment through the centre of a cube, along an axis;
+//   a core touching the surface at an edge or corner, where the depth is
+//   exactly r): the lowest axis wins, in the order face x, y, z, e_x × d,
+//   e_y × d, e_z × d; on one axis the box moving along −u wins over +u. A
+//   zero-length segment at the centre of a cube gets n_AB_W = −X_WB x̂
+//   (the box's +x face is the nearest), like an endpoint on the edge
+//   x = h_x, y = h_y gets −X_WB x̂ (not the mean of the face normals).
+// - Segment axis through the box along a box axis, e.g. P, Q = ∓L x̂ with
+//   L > h_x: depth = r + min(h_y, h_z), the shortest sideways move.
+// - Core within 1e-14 · scale of the box (scale = largest coordinate of P, Q,
+//   h and the box origin): treated as touching; the reported distance is off
+//   by at most that gap.
+// - Zero half extents (rectangle, segment or point box) and zero radius: no
+//   special case; the same rules hold (depth is 0 when the core only touches).
+
+#include "clearance/geometry/shapes.h"
+#include "clearance/kernels/signed_distance_result.h"
+
+namespace clearance {
+
+/// Signed distance from the Capsule (shape A) to the Box (shape B); see
+/// SignedDistanceResult for the sign convention and the invariant. Inputs
+/// are assumed valid (clearance::validate); allocation-free, thread-safe.
+SignedDistanceResult signed_distance(const Capsule& a, const Box& b) noexcept;
+
+}  // namespace clearance

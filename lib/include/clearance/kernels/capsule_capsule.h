@@ -1,0 +1,28 @@
+#pragma once
+// Capsule–capsule signed distance: the distance between the core segments
+// (Ericson 5.1.9, robust for parallel segments) minus the sum of the radii.
+// When the cores cross, the Minkowski difference of the cores is a flat
+// parallelogram containing the origin, so the depth is exactly r_A + r_B
+// along the normal of its plane.
+//
+// Degenerate configurations:
+// - zero-length cores: treated as spheres.
+// - parallel cores: the closest pair is the one Ericson's clamp picks (the
+//   middle of the overlap is not sought); the distance is exact either way.
+// - crossing cores (distance between cores 0): normal = cross(core A, core B)
+//   normalised, signed so that it points from A's centre to B's centre (+ if
+//   tied); witnesses at the crossing point displaced by the radii.
+// - collinear overlapping cores, or a zero-length core on the other core:
+//   normal = any_perpendicular of the non-degenerate core (+z if both are
+//   points).
+
+#include "clearance/geometry/shapes.h"
+#include "clearance/kernels/signed_distance_result.h"
+
+namespace clearance {
+
+/// Signed distance from the Capsule (shape A) to the Capsule (shape B); see
+/// SignedDistanceResult for the sign convention and the invariant.
+SignedDistanceResult signed_distance(const Capsule& a, const Capsule& b) noexcept;
+
+}  // namespace clearance

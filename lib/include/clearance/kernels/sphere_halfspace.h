@@ -1,0 +1,17 @@
+#pragma once
+// Sphere–half-space signed distance: the signed distance of the centre to the
+// boundary plane minus the radius. The normal from the sphere to the
+// half-space is always minus the half-space normal.
+//
+// Degenerate configurations: none (every pose has a unique answer).
+
+#include "clearance/geometry/shapes.h"
+#include "clearance/kernels/signed_distance_result.h"
+
+namespace clearance {
+
+/// Signed distance from the Sphere (shape A) to the Halfspace (shape B); see
+/// SignedDistanceResult for the sign convention and the invariant.
+SignedDistanceResult signed_distance(const Sphere& a, const Halfspace& b) noexcept;
+
+}  // namespace clearance

@@ -1,0 +1,44 @@
+#include "clearance/kernels/capsule_capsule.h"
+
+#include "kernels/geometry_primitives.h"
+
+namespace clearance {
+namespace {
+
+// Direction along which crossing or collinear cores separate fastest: the
+// normal of the plane holding both cores, else any perpendicular.
+Eigen::Vector3d crossing_normal(const Capsule& a, const Capsule& b) noexcept {
+  const Eigen::Vector3d d_a = a.p_WQ - a.p_WP;
+  const Eigen::Vector3d d_b = b.p_WQ - b.p_WP;
+  const Eigen::Vector3d plane_normal = d_a.cross(d_b);
+  // Relative test: sin²θ below rounding means the cores are parallel.
+  if (plane_normal.squaredNorm() > detail::kSquaredEpsilon * d_a.squaredNorm() * d_b.squaredNorm() &&
+      plane_normal.squaredNorm() > detail::kNormalisableSquaredNorm) {
+    const Eigen::Vector3d n = plane_normal.normalized();
+    const Eigen::Vector3d centres = 0.5 * (b.p_WP + b.p_WQ - a.p_WP - a.p_WQ);
+    return n.dot(centres) < 0.0 ? Eigen::Vector3d(-n) : n;
+  }
+  if (d_a.squaredNorm() > 0.0) return detail::any_perpendicular(d_a);
+  if (d_b.squaredNorm() > 0.0) return detail::any_perpendicular(d_b);
+  return Eigen::Vector3d::UnitZ();
+}
+
+}  // namespace
+
+SignedDistanceResult signed_distance(const Capsule& a, const Capsule& b) noexcept {
+  const detail::SegmentSegmentClosest closest =
+      detail::closest_points_segment_segment(a.p_WP, a.p_WQ, b.p_WP, b.p_WQ);
+  const Eigen::Vector3d d = closest.c2 - closest.c1;
+  SignedDistanceResult r;
+  if (closest.squared_distance > detail::kNormalisableSquaredNorm) {
+    r.n_AB_W = d / std::sqrt(closest.squared_distance);
+  } else {
+    r.n_AB_W = crossing_normal(a, b);
+  }
+  r.distance = std::sqrt(closest.squared_distance) - a.radius - b.radius;
+  r.p_WA = closest.c1 + a.radius * r.n_AB_W;
+  r.p_WB = closest.c2 - b.radius * r.n_AB_W;
+  return r;
+}
+
+}  // namespace clearance

@@ -1,0 +1,114 @@
+#pragma once
+// Small closest-point primitives shared by the kernels (internal header).
+// All inline, allocation-free, noexcept.
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+
+namespace clearance::detail {
+
+/// A squared length below this (relative to the squared scale involved) is
+/// treated as zero: it is at the level of double rounding of the inputs.
+constexpr double kSquaredEpsilon = 1e-30;
+
+/// Squared norms below this are too small to normalise accurately (their
+/// squares approach the subnormal range); such vectors count as zero.
+constexpr double kNormalisableSquaredNorm = 1e-200;
+
+/// v / |v| if v is long enough to normalise accurately, else `fallback`.
+inline Eigen::Vector3d normalized_or(const Eigen::Vector3d& v, const Eigen::Vector3d& fallback) noexcept {
+  const double squared_norm = v.squaredNorm();
+  return squared_norm > kNormalisableSquaredNorm ? Eigen::Vector3d(v / std::sqrt(squared_norm)) : fallback;
+}
+
+inline double clamp01(double t) noexcept { return std::min(1.0, std::max(0.0, t)); }
+
+/// A fixed unit vector perpendicular to `v` (any non-zero v): the cross
+/// product with the world axis least aligned with v. Deterministic, so
+/// degenerate answers are reproducible.
+inline Eigen::Vector3d any_perpendicular(const Eigen::Vector3d& v) noexcept {
+  const Eigen::Vector3d a = v.cwiseAbs();
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+  if (a.x() <= a.y() && a.x() <= a.z()) {
+    axis.x() = 1.0;
+  } else if (a.y() <= a.z()) {
+    axis.y() = 1.0;
+  } else {
+    axis.z() = 1.0;
+  }
+  const Eigen::Vector3d n = v.cross(axis);
+  const double norm = n.norm();
+  return norm > 0.0 ? Eigen::Vector3d(n / norm) : Eigen::Vector3d::UnitZ();
+}
+
+/// Parameter t in [0, 1] of the point of segment p + t (q − p) closest to x
+/// (Ericson 5.1.2). A zero-length segment gives t = 0.
+inline double closest_parameter_on_segment(const Eigen::Vector3d& x, const Eigen::Vector3d& p,
+                                           const Eigen::Vector3d& q) noexcept {
+  const Eigen::Vector3d d = q - p;
+  const double dd = d.squaredNorm();
+  if (dd <= 0.0) return 0.0;
+  return clamp01((x - p).dot(d) / dd);
+}
+
+/// Closest points c1 = p1 + s d1 and c2 = p2 + t d2 of segments p1–q1 and
+/// p2–q2 (Ericson 5.1.9), robust for zero-length and parallel segments.
+/// Returns |c1 − c2|².
+struct SegmentSegmentClosest {
+  double s;
+  double t;
+  Eigen::Vector3d c1;
+  Eigen::Vector3d c2;
+  double squared_distance;
+};
+
+inline SegmentSegmentClosest closest_points_segment_segment(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1,
+                                                            const Eigen::Vector3d& p2,
+                                                            const Eigen::Vector3d& q2) noexcept {
+  const Eigen::Vector3d d1 = q1 - p1;
+  const Eigen::Vector3d d2 = q2 - p2;
+  const Eigen::Vector3d r = p1 - p2;
+  const double a = d1.squaredNorm();
+  const double e = d2.squaredNorm();
+  const double f = d2.dot(r);
+  double s = 0.0;
+  double t = 0.0;
+  if (a <= 0.0 && e <= 0.0) {
+    // Both points.
+  } else if (a <= 0.0) {
+    t = clamp01(f / e);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= 0.0) {
+      s = clamp01(-c / a);
+    } else {
+      const double b = d1.dot(d2);
+      // denom = |d1|²|d2|² sin²θ >= 0; zero for parallel segments, where any
+      // s works and s = 0 is taken before t is solved for.
+      const double denom = a * e - b * b;
+      if (denom > kSquaredEpsilon * a * e) s = clamp01((b * f - c * e) / denom);
+      // t from s; if it leaves [0, 1], clamp it and recompute s.
+      const double t_nom = b * s + f;
+      if (t_nom < 0.0) {
+        t = 0.0;
+        s = clamp01(-c / a);
+      } else if (t_nom > e) {
+        t = 1.0;
+        s = clamp01((b - c) / a);
+      } else {
+        t = t_nom / e;
+      }
+    }
+  }
+  SegmentSegmentClosest out{s, t, p1 + s * d1, p2 + t * d2, 0.0};
+  out.squared_distance = (out.c1 - out.c2).squaredNorm();
+  return out;
+}
+
+/// Closest point of the box {|x_i| <= h_i} (box frame) to x_B: a clamp.
+inline Eigen::Vector3d clamp_to_box(const Eigen::Vector3d& x_B, const Eigen::Vector3d& h) noexcept {
+  return x_B.cwiseMax(-h).cwiseMin(h);
+}
+
+}  // namespace clearance::detail

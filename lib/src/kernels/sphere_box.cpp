@@ -1,0 +1,54 @@
+#include "clearance/kernels/sphere_box.h"
+
+#include "kernels/geometry_primitives.h"
+
+namespace clearance {
+
+SignedDistanceResult signed_distance(const Sphere& a, const Box& b) noexcept {
+  const Eigen::Matrix3d& R_WB = b.X_WB.linear();
+  const Eigen::Vector3d& h = b.half_extents;
+  const Eigen::Vector3d p_BC = R_WB.transpose() * (a.p_WC - b.X_WB.translation());
+  const Eigen::Vector3d p_BClosest = detail::clamp_to_box(p_BC, h);
+  const Eigen::Vector3d d_B = p_BClosest - p_BC;
+  SignedDistanceResult r;
+  if (d_B.squaredNorm() > detail::kNormalisableSquaredNorm) {
+    // Centre outside: the clamp is the closest point (Ericson 5.1.3).
+    const double centre_distance = d_B.norm();
+    r.n_AB_W = R_WB * (d_B / centre_distance);
+    r.distance = centre_distance - a.radius;
+    r.p_WB = b.X_WB * p_BClosest;
+    r.p_WA = a.p_WC + a.radius * r.n_AB_W;
+    return r;
+  }
+  // Centre inside or on the surface. Distance to the face on the centre's
+  // side of each axis (the + side when the centre is on the mid-plane).
+  Eigen::Vector3d side;
+  Eigen::Vector3d face_distance;
+  for (int i = 0; i < 3; ++i) {
+    side[i] = p_BC[i] < 0.0 ? -1.0 : 1.0;
+    face_distance[i] = std::max(0.0, h[i] - std::abs(p_BC[i]));
+  }
+  int nearest = 0;
+  for (int i = 1; i < 3; ++i) {
+    if (face_distance[i] < face_distance[nearest]) nearest = i;
+  }
+  const double depth_of_centre = face_distance[nearest];
+  Eigen::Vector3d outward_B = Eigen::Vector3d::Zero();
+  if (depth_of_centre > 0.0) {
+    outward_B[nearest] = side[nearest];
+  } else {
+    // On the surface: mean of the outward normals of the faces through the centre.
+    for (int i = 0; i < 3; ++i) {
+      if (face_distance[i] == 0.0) outward_B[i] = side[i];
+    }
+    outward_B.normalize();
+  }
+  const Eigen::Vector3d outward_W = R_WB * outward_B;
+  r.n_AB_W = -outward_W;
+  r.distance = -(depth_of_centre + a.radius);
+  r.p_WB = a.p_WC + depth_of_centre * outward_W;
+  r.p_WA = a.p_WC - a.radius * outward_W;
+  return r;
+}
+
+}  // namespace clearance

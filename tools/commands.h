@@ -1,0 +1,16 @@
+#pragma once
+// Sub-commands of the `clearance` program; each registers its options and
+// sets a callback on the CLI11 app.
+
+namespace CLI {
+class App;
+}
+
+namespace clearance::tools {
+
+/// `clearance validate`: kernels vs the exact reference, FCL and libccd.
+void add_validate_command(CLI::App& app, int& exit_code);
+/// `clearance bench`: runs kernel_bench and writes the timing report and chart.
+void add_bench_command(CLI::App& app, int& exit_code);
+
+}  // namespace clearance::tools
