@@ -107,7 +107,9 @@ GeneratedPair finish(Shape a, Shape b, const char* family) {
   const double gap = std::holds_alternative<Halfspace>(pair.b)
                          ? std::abs(std::get<Halfspace>(pair.b).n_W.dot(centre(pair.a)) - std::get<Halfspace>(pair.b).offset)
                          : (centre(pair.a) - centre(pair.b)).norm();
-  pair.scale = std::max({extent(pair.a), extent(pair.b), gap, kMinSize});
+  // Rounding grows with the coordinates too, so they count towards the scale.
+  const double coordinates = std::max(centre(pair.a).cwiseAbs().maxCoeff(), centre(pair.b).cwiseAbs().maxCoeff());
+  pair.scale = std::max({extent(pair.a), extent(pair.b), gap, coordinates, kMinSize});
   return pair;
 }
 

@@ -7,13 +7,11 @@ namespace {
 
 // Direction along which crossing or collinear cores separate fastest: the
 // normal of the plane holding both cores, else any perpendicular.
-Eigen::Vector3d crossing_normal(const Capsule& a, const Capsule& b) noexcept {
+Eigen::Vector3d crossing_normal(const Capsule& a, const Capsule& b, const Eigen::Vector3d& plane_normal,
+                                bool cores_parallel) noexcept {
   const Eigen::Vector3d d_a = a.p_WQ - a.p_WP;
   const Eigen::Vector3d d_b = b.p_WQ - b.p_WP;
-  const Eigen::Vector3d plane_normal = d_a.cross(d_b);
-  // Relative test: sin²θ below rounding means the cores are parallel.
-  if (plane_normal.squaredNorm() > detail::kSquaredEpsilon * d_a.squaredNorm() * d_b.squaredNorm() &&
-      plane_normal.squaredNorm() > detail::kNormalisableSquaredNorm) {
+  if (!cores_parallel) {
     const Eigen::Vector3d n = plane_normal.normalized();
     const Eigen::Vector3d centres = 0.5 * (b.p_WP + b.p_WQ - a.p_WP - a.p_WQ);
     return n.dot(centres) < 0.0 ? Eigen::Vector3d(-n) : n;
@@ -28,12 +26,33 @@ Eigen::Vector3d crossing_normal(const Capsule& a, const Capsule& b) noexcept {
 SignedDistanceResult signed_distance(const Capsule& a, const Capsule& b) noexcept {
   const detail::SegmentSegmentClosest closest =
       detail::closest_points_segment_segment(a.p_WP, a.p_WQ, b.p_WP, b.p_WQ);
+  const Eigen::Vector3d d_a = a.p_WQ - a.p_WP;
+  const Eigen::Vector3d d_b = b.p_WQ - b.p_WP;
+  const Eigen::Vector3d plane_normal = d_a.cross(d_b);
+  const bool cores_parallel =
+      !(plane_normal.squaredNorm() > detail::kParallelSinSquared * d_a.squaredNorm() * d_b.squaredNorm() &&
+        plane_normal.squaredNorm() > detail::kNormalisableSquaredNorm);
+  const bool interior_a = closest.s > 0.0 && closest.s < 1.0;
+  const bool interior_b = closest.t > 0.0 && closest.t < 1.0;
+  // The offset between closest points is perpendicular to each core at an
+  // interior point; impose that exactly so the witnesses stay on the surfaces.
   const Eigen::Vector3d d = closest.c2 - closest.c1;
+  Eigen::Vector3d offset = d;
+  if (interior_a && interior_b && !cores_parallel) {
+    offset = d.dot(plane_normal) * plane_normal / plane_normal.squaredNorm();
+  } else if (interior_a) {
+    offset = detail::perpendicular_part(d, d_a);
+  } else if (interior_b) {
+    offset = detail::perpendicular_part(d, d_b);
+  }
+  const double coordinates = std::max({a.p_WP.cwiseAbs().maxCoeff(), a.p_WQ.cwiseAbs().maxCoeff(),
+                                       b.p_WP.cwiseAbs().maxCoeff(), b.p_WQ.cwiseAbs().maxCoeff()});
   SignedDistanceResult r;
-  if (closest.squared_distance > detail::kNormalisableSquaredNorm) {
-    r.n_AB_W = d / std::sqrt(closest.squared_distance);
+  if (offset.norm() > detail::kCoincidentRelative * coordinates &&
+      offset.squaredNorm() > detail::kNormalisableSquaredNorm) {
+    r.n_AB_W = offset.normalized();
   } else {
-    r.n_AB_W = crossing_normal(a, b);
+    r.n_AB_W = crossing_normal(a, b, plane_normal, cores_parallel);
   }
   r.distance = std::sqrt(closest.squared_distance) - a.radius - b.radius;
   r.p_WA = closest.c1 + a.radius * r.n_AB_W;

@@ -16,6 +16,23 @@ constexpr double kSquaredEpsilon = 1e-30;
 /// squares approach the subnormal range); such vectors count as zero.
 constexpr double kNormalisableSquaredNorm = 1e-200;
 
+/// Directions closer than sin²θ = this are treated as parallel where their
+/// cross product would give a normal: its direction is then known only to
+/// about 1e-16 / sinθ radians, and below sinθ = 1e-8 the perpendicular of
+/// either direction is the better answer.
+constexpr double kParallelSinSquared = 1e-16;
+
+/// A length below this fraction of the magnitude of the coordinates that
+/// produced it is rounding noise: points that close count as coincident.
+constexpr double kCoincidentRelative = 1e-14;
+
+/// v with its component along `axis` removed (axis non-zero): exactly the
+/// direction a closest-point offset must have at a segment's interior point,
+/// free of the rounding left along the axis.
+inline Eigen::Vector3d perpendicular_part(const Eigen::Vector3d& v, const Eigen::Vector3d& axis) noexcept {
+  return v - (v.dot(axis) / axis.squaredNorm()) * axis;
+}
+
 /// v / |v| if v is long enough to normalise accurately, else `fallback`.
 inline Eigen::Vector3d normalized_or(const Eigen::Vector3d& v, const Eigen::Vector3d& fallback) noexcept {
   const double squared_norm = v.squaredNorm();
