@@ -1,5 +1,7 @@
 #include "clearance/validation/fcl_pool.h"
 
+#include "clearance/adapters/ccd_adapter.h"
+
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -88,6 +90,31 @@ void reap(pid_t pid) noexcept {
   }
 }
 
+// libccd: distance = minus the penetration depth when the shapes intersect;
+// separated pairs have no libccd distance (kSkipped, collide still set).
+Record evaluate_one_ccd(const Shape& a, const Shape& b, Record r, const FclPoolOptions& options) noexcept {
+  try {
+    if (!ccd_adapter::is_supported(a) || !ccd_adapter::is_supported(b)) {
+      r.status = RecordStatus::kSkipped;
+      return r;
+    }
+    const ccd_adapter::CcdPair pair(a, b);
+    const auto p = options.engine == PoolEngine::kCcdGjk ? pair.gjk_penetration() : pair.mpr_penetration();
+    r.collide = p.intersect ? 1 : 0;
+    r.collide_evaluated = 1;
+    if (p.intersect) {
+      r.status = RecordStatus::kOk;
+      r.distance = -p.depth;
+      for (int i = 0; i < 3; ++i) r.n_AB_W[i] = p.direction[i];
+    } else {
+      r.status = RecordStatus::kSkipped;
+    }
+  } catch (...) {
+    r.status = RecordStatus::kThrew;
+  }
+  return r;
+}
+
 Record evaluate_one(const std::vector<std::pair<Shape, Shape>>& pairs, std::uint32_t index,
                     const FclPoolOptions& options) noexcept {
   Record r{};
@@ -96,6 +123,7 @@ Record evaluate_one(const std::vector<std::pair<Shape, Shape>>& pairs, std::uint
   r.distance = unset.distance;
   for (int i = 0; i < 3; ++i) r.p_WA[i] = r.p_WB[i] = r.n_AB_W[i] = unset.distance;
   const auto& [a, b] = pairs[index];
+  if (options.engine != PoolEngine::kFcl) return evaluate_one_ccd(a, b, r, options);
   try {
     fcl_adapter::FclPair pair(a, b);
     if (fcl_adapter::is_distance_supported(a, b, options.solver, options.signed_distance)) {

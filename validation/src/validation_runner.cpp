@@ -8,7 +8,6 @@
 #include <sstream>
 #include <thread>
 
-#include "clearance/adapters/ccd_adapter.h"
 #include "clearance/kernels/signed_distance.h"
 #include "clearance/validation/fcl_pool.h"
 #include "clearance/validation/reference.h"
@@ -197,16 +196,15 @@ ValidationReport run_validation(const ValidationOptions& options, const Validati
           s_libccd.record(std::abs(e.result.distance - ref), pair.scale, i, pair.family, e.result.distance, ref);
           s_libccd.max_witness_error = std::max(s_libccd.max_witness_error, witness_error(pair.a, pair.b, e.result));
         }
-        if (e.collide_evaluated) {
-          record_overlap(s_libccd, e.collide, ref, pair.scale);
-          record_overlap(state.engine("fcl_indep"), e.collide, ref, pair.scale);
-        }
+        if (e.collide_evaluated) record_overlap(s_libccd, e.collide, ref, pair.scale);
         EngineStats& s_indep = state.engine("fcl_indep");
         const FclEvaluation& u = indep[i];
         if (u.outcome == FclOutcome::kCrash) ++s_indep.crashes;
         if (u.outcome == FclOutcome::kStall) ++s_indep.stalls;
-        // Unsigned distance has no depth to compare on penetrating pairs.
-        if (u.outcome == FclOutcome::kOk && ref >= 0.0 && !has_halfspace(type)) {
+        // Unsigned FCL answers -1 for shapes it finds in contact: that is an
+        // overlap verdict, not a distance; it has no depth on penetrating pairs.
+        if (u.outcome == FclOutcome::kOk) record_overlap(s_indep, u.result.distance < 0.0, ref, pair.scale);
+        if (u.outcome == FclOutcome::kOk && u.result.distance >= 0.0 && ref >= 0.0 && !has_halfspace(type)) {
           s_indep.record(std::abs(u.result.distance - ref), pair.scale, i, pair.family, u.result.distance, ref);
           s_indep.max_witness_error = std::max(s_indep.max_witness_error, witness_error(pair.a, pair.b, u.result));
         }
@@ -214,23 +212,26 @@ ValidationReport run_validation(const ValidationOptions& options, const Validati
     }
 
     if (options.run_ccd && !pairs.empty() && !has_halfspace(type)) {
-      if (progress) progress(type, "libccd", 0.0);
-      for (std::uint64_t i = 0; i < engine_n; ++i) {
-        const GeneratedPair& pair = generated[i];
-        const double ref = reference_distance[i];
-        StateSummary& state = state_of(i);
-        const ccd_adapter::CcdPair ccd(pair.a, pair.b);
-        const bool intersect = ccd.gjk_intersect();
-        record_overlap(state.engine("ccd"), intersect, ref, pair.scale);
-        if (ref < 0.0) {
-          // libccd reports depth only; compare minus it with the signed distance.
-          const auto gjk = ccd.gjk_penetration();
-          const double gjk_distance = gjk.intersect ? -gjk.depth : std::numeric_limits<double>::quiet_NaN();
-          state.engine("ccd").record(std::abs(gjk_distance - ref), pair.scale, i, pair.family, gjk_distance, ref);
-          const auto mpr = ccd.mpr_penetration();
-          const double mpr_distance = mpr.intersect ? -mpr.depth : std::numeric_limits<double>::quiet_NaN();
-          state.engine("ccd_mpr").record(std::abs(mpr_distance - ref), pair.scale, i, pair.family, mpr_distance, ref);
-          record_overlap(state.engine("ccd_mpr"), mpr.intersect, ref, pair.scale);
+      for (const auto& [engine, name] : {std::pair{PoolEngine::kCcdGjk, "ccd"}, std::pair{PoolEngine::kCcdMpr, "ccd_mpr"}}) {
+        if (progress) progress(type, engine == PoolEngine::kCcdGjk ? "libccd GJK/EPA" : "libccd MPR", 0.0);
+        FclPoolOptions ccd_options;
+        ccd_options.engine = engine;
+        ccd_options.timeout_s = options.fcl_timeout_s;
+        ccd_options.workers = workers;
+        const auto ccd = evaluate_with_fcl(pairs, ccd_options);
+        for (std::uint64_t i = 0; i < engine_n; ++i) {
+          const GeneratedPair& pair = generated[i];
+          const double ref = reference_distance[i];
+          EngineStats& stats = state_of(i).engine(name);
+          const FclEvaluation& e = ccd[i];
+          if (e.outcome == FclOutcome::kCrash) ++stats.crashes;
+          if (e.outcome == FclOutcome::kStall) ++stats.stalls;
+          if (e.collide_evaluated) record_overlap(stats, e.collide, ref, pair.scale);
+          // libccd reports a depth only for pairs it finds intersecting; a
+          // penetrating pair it misses counts as an overlap disagreement.
+          if (e.outcome == FclOutcome::kOk && ref < 0.0) {
+            stats.record(std::abs(e.result.distance - ref), pair.scale, i, pair.family, e.result.distance, ref);
+          }
         }
       }
     }
@@ -392,11 +393,18 @@ std::string replay_pair(PairType type, std::uint64_t seed, std::uint64_t index) 
     out << "\n";
   }
   if (!has_halfspace(type)) {
-    const ccd_adapter::CcdPair ccd(pair.a, pair.b);
-    const auto gjk = ccd.gjk_penetration();
-    const auto mpr = ccd.mpr_penetration();
-    out << "ccd        intersect " << (ccd.gjk_intersect() ? "true" : "false") << ", GJK/EPA depth " << gjk.depth
-        << ", MPR depth " << mpr.depth << "\n";
+    for (const auto& [engine, name] : {std::pair{PoolEngine::kCcdGjk, "ccd GJK/EPA"}, std::pair{PoolEngine::kCcdMpr, "ccd MPR    "}}) {
+      FclPoolOptions o;
+      o.engine = engine;
+      o.workers = 1;
+      const FclEvaluation e = evaluate_with_fcl(one, o).front();
+      out << name << " ";
+      if (e.outcome == FclOutcome::kCrash) out << "crashed";
+      if (e.outcome == FclOutcome::kStall) out << "stalled";
+      if (e.collide_evaluated) out << "intersect " << (e.collide ? "true" : "false");
+      if (e.outcome == FclOutcome::kOk) out << ", distance " << e.result.distance;
+      out << "\n";
+    }
   }
   return out.str();
 }

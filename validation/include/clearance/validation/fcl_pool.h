@@ -53,7 +53,16 @@ struct FclEvaluation {
   bool collide_evaluated = false;
 };
 
+/// Which engine the workers run. libccd's EPA also stalls on some pairs
+/// (coincident centres among them), so it runs in the pool too.
+enum class PoolEngine {
+  kFcl,     ///< FclPair::distance with `solver`, `signed_distance`
+  kCcdGjk,  ///< CcdPair::gjk_penetration; collide = gjk_intersect
+  kCcdMpr,  ///< CcdPair::mpr_penetration; collide = its intersect flag
+};
+
 struct FclPoolOptions {
+  PoolEngine engine = PoolEngine::kFcl;
   fcl_adapter::Solver solver = fcl_adapter::Solver::kLibccd;
   bool signed_distance = true;
   /// Also run FclPair::collide on every pair (half-space pairs included).

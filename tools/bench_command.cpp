@@ -1,0 +1,551 @@
+// `clearance bench`: runs kernel_bench, summarises it against the issue's
+// speed goals and writes JSON, Markdown and a bar chart.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+#include <string>
+#include <vector>
+
+#include "clearance/validation/generators.h"
+#include "commands.h"
+
+extern char** environ;
+
+namespace clearance::tools {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+#ifndef CLEARANCE_SOURCE_DIR
+#define CLEARANCE_SOURCE_DIR ""
+#endif
+
+struct BenchArgs {
+  std::string json_path;
+  std::string markdown_path;
+  std::string plots_dir;
+  double min_time_s = 0.0;  // 0: kernel_bench's default
+  std::string filter;
+  int repetitions = 3;
+  std::string kernel_bench;  // empty: next to this executable
+  std::string python = "/usr/bin/python3";
+  bool check_goals = false;
+};
+
+/// Engines in table order; engine names are kernel_bench's.
+const std::array<const char*, 7> kEngineOrder = {"clearance", "clearance_variant", "fcl_libccd", "fcl_indep",
+                                                 "fcl_collide", "ccd",       "ccd_mpr"};
+const char* const kStates[] = {"separated", "penetrating"};
+
+/// A speed goal of the issue: clearance at least `ratio` times faster than
+/// `versus` on the same pairs, in one run.
+struct Goal {
+  std::string versus;
+  double ratio;
+  std::string why;
+};
+
+bool is_halfspace_pair(const std::string& pair) { return pair.find("halfspace") != std::string::npos; }
+
+std::vector<Goal> goals_for(const std::string& pair, const std::string& state) {
+  std::vector<Goal> goals;
+  const bool hard_pair = pair == "capsule-box" || pair == "box-box";
+  if (is_halfspace_pair(pair)) {
+    // FCL's distance is unusable on half-spaces (see fcl_adapter.h): its
+    // collide() is the stand-in for the "5x FCL unsigned distance" goal.
+    goals.push_back({"fcl_collide", 5.0, "every pair >= 5x FCL (collide stands in: FCL distance unusable on half-spaces)"});
+  } else {
+    goals.push_back({"fcl_indep", hard_pair ? 30.0 : 5.0,
+                     hard_pair ? "capsule-box and box-box >= 30x FCL unsigned distance"
+                               : "every pair >= 5x FCL unsigned distance"});
+    if (state == "penetrating")
+      goals.push_back({"fcl_libccd", 100.0, "penetrating signed distance >= 100x FCL signed path"});
+  }
+  return goals;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double to_ns(double t, const std::string& unit) {
+  if (unit == "ns") return t;
+  if (unit == "us") return t * 1e3;
+  if (unit == "ms") return t * 1e6;
+  if (unit == "s") return t * 1e9;
+  throw std::runtime_error("kernel_bench reported an unknown time unit '" + unit + "'");
+}
+
+void write_file(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  out << text;
+  if (!out) throw std::runtime_error("failed writing " + path);
+}
+
+fs::path default_kernel_bench() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot locate the running executable (/proc/self/exe): " + ec.message());
+  return self.parent_path() / "kernel_bench";
+}
+
+/// Runs `argv` (argv[0] is the program path) and waits; returns a message
+/// describing a failure, or nothing when it exited with status 0.
+std::optional<std::string> run_program(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ);
+  if (rc != 0) return "cannot start " + args[0] + ": " + std::strerror(rc);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return "waitpid on " + args[0] + " failed: " + std::strerror(errno);
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return std::nullopt;
+  if (WIFEXITED(status)) return args[0] + " exited with status " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return args[0] + " was killed by signal " + std::to_string(WTERMSIG(status)) + " (" +
+                                  strsignal(WTERMSIG(status)) + ")";
+  return args[0] + " ended abnormally";
+}
+
+/// Temporary file path, created empty; removed by the destructor.
+class TempFile {
+ public:
+  TempFile() {
+    std::string templ = (fs::temp_directory_path() / "clearance-bench-XXXXXX.json").string();
+    const int fd = mkstemps(templ.data(), 5);
+    if (fd < 0) throw std::runtime_error(std::string("cannot create a temporary file: ") + std::strerror(errno));
+    close(fd);
+    path_ = templ;
+  }
+  ~TempFile() {
+    std::error_code ec;
+    fs::remove(path_, ec);
+  }
+  TempFile(const TempFile&) = delete;
+  TempFile& operator=(const TempFile&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+/// Medians over the repetitions of one case.
+struct EngineResult {
+  double cpu_ns = NAN;
+  double real_ns = NAN;
+  double ns_per_query = NAN;  // kernel_bench's own loop timing
+  int repetitions = 0;
+  double pool = NAN;
+  double screened = NAN;
+  double fcl_dropped = NAN;
+  double nan_results = NAN;
+};
+
+struct CaseKey {
+  std::string pair, state;
+  bool operator<(const CaseKey& o) const { return std::tie(pair, state) < std::tie(o.pair, o.state); }
+};
+
+struct Parsed {
+  std::map<CaseKey, std::map<std::string, EngineResult>> cases;
+  std::vector<std::string> errors;  // "name: message"
+};
+
+double counter(const json& j, const char* key) { return j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN; }
+
+Parsed parse_benchmarks(const json& raw) {
+  struct Samples {
+    std::vector<double> cpu, real, per_query;
+    json last;
+  };
+  std::map<std::string, Samples> by_name;
+  Parsed parsed;
+  for (const auto& b : raw.at("benchmarks")) {
+    const std::string name = b.value("run_name", b.value("name", ""));
+    if (b.value("error_occurred", false)) {
+      parsed.errors.push_back(name + ": " + b.value("error_message", "(no message)"));
+      continue;
+    }
+    if (b.value("run_type", "iteration") != "iteration") continue;  // we take our own medians
+    const std::string unit = b.value("time_unit", "ns");
+    // kernel_bench runs the whole pool in each iteration.
+    const double pool = counter(b, "pool");
+    const double per_iteration = std::isfinite(pool) && pool > 0 ? pool : 1.0;
+    auto& s = by_name[name];
+    s.cpu.push_back(to_ns(b.at("cpu_time").get<double>(), unit) / per_iteration);
+    s.real.push_back(to_ns(b.at("real_time").get<double>(), unit) / per_iteration);
+    const double q = counter(b, "ns_per_query");
+    if (std::isfinite(q)) s.per_query.push_back(q);
+    s.last = b;
+  }
+  for (auto& [name, s] : by_name) {
+    // Kernel/<pair>/<state>/<engine>
+    std::vector<std::string> parts;
+    std::stringstream ss(name);
+    for (std::string p; std::getline(ss, p, '/');) parts.push_back(p);
+    if (parts.size() != 4 || parts[0] != "Kernel") continue;
+    EngineResult r;
+    r.cpu_ns = median(s.cpu);
+    r.real_ns = median(s.real);
+    if (!s.per_query.empty()) r.ns_per_query = median(s.per_query);
+    r.repetitions = static_cast<int>(s.cpu.size());
+    r.pool = counter(s.last, "pool");
+    r.screened = counter(s.last, "screened");
+    r.fcl_dropped = counter(s.last, "fcl_dropped");
+    r.nan_results = counter(s.last, "nan_results");
+    parsed.cases[{parts[1], parts[2]}][parts[3]] = r;
+  }
+  return parsed;
+}
+
+/// Cases in the project's pair order, then any unknown pair names.
+std::vector<CaseKey> ordered_cases(const Parsed& parsed) {
+  std::vector<CaseKey> order;
+  for (const auto type : validation::kAllPairTypes)
+    for (const char* state : kStates) {
+      const CaseKey k{validation::pair_type_name(type), state};
+      if (parsed.cases.count(k)) order.push_back(k);
+    }
+  for (const auto& [k, _] : parsed.cases)
+    if (std::find_if(order.begin(), order.end(), [&](const CaseKey& o) { return !(o < k) && !(k < o); }) ==
+        order.end())
+      order.push_back(k);
+  return order;
+}
+
+std::vector<std::string> engines_present(const Parsed& parsed) {
+  std::vector<std::string> engines;
+  for (const char* e : kEngineOrder)
+    for (const auto& [_, m] : parsed.cases)
+      if (m.count(e)) {
+        engines.push_back(e);
+        break;
+      }
+  for (const auto& [_, m] : parsed.cases)
+    for (const auto& [e, r] : m)
+      if (std::find(engines.begin(), engines.end(), e) == engines.end()) engines.push_back(e);
+  return engines;
+}
+
+json number_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+struct GoalResult {
+  CaseKey key;
+  Goal goal;
+  std::optional<double> measured;  // nothing: an engine was not timed
+  bool met() const { return measured && *measured >= goal.ratio; }
+};
+
+json summary_json(const Parsed& parsed, const std::vector<GoalResult>& goals, const json& raw, const BenchArgs& args,
+                  const std::string& kernel_bench) {
+  json out;
+  out["generator"] = "clearance bench";
+  out["kernel_bench"] = kernel_bench;
+  out["settings"] = {{"repetitions", args.repetitions},
+                     {"statistic", "median over repetitions of CPU time per query"},
+                     {"min_time_s", args.min_time_s > 0 ? json(args.min_time_s) : json(nullptr)},
+                     {"filter", args.filter}};
+  out["context"] = raw.value("context", json::object());
+  json cases = json::array();
+  for (const auto& key : ordered_cases(parsed)) {
+    const auto& engines = parsed.cases.at(key);
+    json c = {{"pair", key.pair}, {"state", key.state}};
+    json e = json::object();
+    for (const auto& [name, r] : engines) {
+      e[name] = {{"ns_per_query", number_or_null(r.cpu_ns)},
+                 {"real_ns_per_query", number_or_null(r.real_ns)},
+                 {"loop_ns_per_query", number_or_null(r.ns_per_query)},
+                 {"repetitions", r.repetitions},
+                 {"pool", number_or_null(r.pool)},
+                 {"screened", number_or_null(r.screened)},
+                 {"fcl_dropped", number_or_null(r.fcl_dropped)},
+                 {"nan_results", number_or_null(r.nan_results)}};
+    }
+    c["engines"] = e;
+    json speedup = json::object();
+    if (engines.count("clearance")) {
+      const double ours = engines.at("clearance").cpu_ns;
+      for (const auto& [name, r] : engines)
+        if (name != "clearance") speedup[name] = number_or_null(r.cpu_ns / ours);
+    }
+    c["speedup_over"] = speedup;
+    if (const auto it = engines.find("clearance"); it != engines.end()) {
+      c["pool"] = number_or_null(it->second.pool);
+      c["screened"] = number_or_null(it->second.screened);
+      c["fcl_dropped"] = number_or_null(it->second.fcl_dropped);
+    }
+    cases.push_back(c);
+  }
+  out["cases"] = cases;
+  json g = json::array();
+  std::size_t met = 0, measured = 0;
+  for (const auto& r : goals) {
+    g.push_back({{"pair", r.key.pair},
+                 {"state", r.key.state},
+                 {"versus", r.goal.versus},
+                 {"goal_ratio", r.goal.ratio},
+                 {"goal", r.goal.why},
+                 {"measured_ratio", r.measured ? json(*r.measured) : json(nullptr)},
+                 {"met", r.measured ? json(r.met()) : json(nullptr)}});
+    measured += r.measured ? 1 : 0;
+    met += r.met() ? 1 : 0;
+  }
+  out["goals"] = g;
+  out["goals_measured"] = measured;
+  out["goals_met"] = met;
+  out["all_goals_met"] = measured == goals.size() && met == goals.size();
+  out["errors"] = parsed.errors;
+  return out;
+}
+
+std::string fmt(double x, int precision) {
+  if (!std::isfinite(x)) return "—";
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(precision) << x;
+  return s.str();
+}
+std::string fmt_ns(double ns) { return fmt(ns, ns < 100 ? 1 : 0); }
+std::string fmt_count(double x) { return std::isfinite(x) ? std::to_string(static_cast<long long>(x)) : "—"; }
+
+std::string markdown(const Parsed& parsed, const std::vector<GoalResult>& goals, const json& raw,
+                     const BenchArgs& args) {
+  const auto order = ordered_cases(parsed);
+  const auto engines = engines_present(parsed);
+  const json ctx = raw.value("context", json::object());
+  std::ostringstream md;
+  md << "# clearance kernel benchmark\n\n";
+  md << "- host: " << ctx.value("host_name", "?") << ", " << ctx.value("num_cpus", 0) << " CPUs at "
+     << ctx.value("mhz_per_cpu", 0) << " MHz, CPU scaling "
+     << (ctx.value("cpu_scaling_enabled", false) ? "enabled" : "disabled") << ", load average";
+  for (const auto& l : ctx.value("load_avg", json::array())) md << " " << fmt(l.get<double>(), 2);
+  md << "\n- date: " << ctx.value("date", "?") << "; clearance build: " << ctx.value("clearance_build_type", "?")
+     << " (asserts " << ctx.value("clearance_asserts", "?") << "); Debian's libbenchmark build: "
+     << ctx.value("library_build_type", "?") << "\n";
+  md << "- pose pools: generate_pair seed " << ctx.value("pool_seed", "?") << ", up to " << ctx.value("pool_size", "?")
+     << " non-degenerate pairs per row, FCL screen limit " << ctx.value("fcl_screen_timeout_s", "?")
+     << " s per pair\n";
+  md << "- statistic: median over " << args.repetitions
+     << " repetitions of CPU time per query (ns); every engine of a row is timed on the same pose pool, "
+        "pairs on which FCL crashed or stalled dropped for all engines\n";
+  if (!args.filter.empty()) md << "- filter: `" << args.filter << "`\n";
+  md << "\n## Time per query (ns)\n\n| pair | state | pool | FCL-dropped |";
+  for (const auto& e : engines) md << " " << e << " |";
+  md << "\n|---|---|--:|--:|";
+  for (std::size_t i = 0; i < engines.size(); ++i) md << "--:|";
+  md << "\n";
+  for (const auto& k : order) {
+    const auto& m = parsed.cases.at(k);
+    const EngineResult& any = m.count("clearance") ? m.at("clearance") : m.begin()->second;
+    md << "| " << k.pair << " | " << k.state << " | " << fmt_count(any.pool) << " | " << fmt_count(any.fcl_dropped)
+       << " of " << fmt_count(any.screened) << " |";
+    for (const auto& e : engines) md << " " << (m.count(e) ? fmt_ns(m.at(e).cpu_ns) : "—") << " |";
+    md << "\n";
+  }
+
+  md << "\n## Speed-up of clearance (engine time / clearance time)\n\n| pair | state |";
+  std::vector<std::string> others;
+  for (const auto& e : engines)
+    if (e != "clearance") others.push_back(e);
+  for (const auto& e : others) md << " × " << e << " |";
+  md << "\n|---|---|";
+  for (std::size_t i = 0; i < others.size(); ++i) md << "--:|";
+  md << "\n";
+  for (const auto& k : order) {
+    const auto& m = parsed.cases.at(k);
+    md << "| " << k.pair << " | " << k.state << " |";
+    for (const auto& e : others) {
+      const bool ok = m.count(e) && m.count("clearance");
+      md << " " << (ok ? fmt(m.at(e).cpu_ns / m.at("clearance").cpu_ns, 1) : "—") << " |";
+    }
+    md << "\n";
+  }
+
+  std::size_t met = 0, measured = 0;
+  md << "\n## Goals (ratios within this run)\n\n| pair | state | versus | goal | measured | met |\n"
+        "|---|---|---|--:|--:|:-:|\n";
+  for (const auto& g : goals) {
+    measured += g.measured ? 1 : 0;
+    met += g.met() ? 1 : 0;
+    md << "| " << g.key.pair << " | " << g.key.state << " | " << g.goal.versus << " | ≥ " << fmt(g.goal.ratio, 0)
+       << "× | " << (g.measured ? fmt(*g.measured, 1) + "×" : "not timed") << " | "
+       << (g.measured ? (g.met() ? "yes" : "**no**") : "—") << " |\n";
+  }
+  md << "\n" << met << " of " << goals.size() << " goals met";
+  if (measured < goals.size()) md << " (" << goals.size() - measured << " not timed in this run)";
+  md << ". Goals: every pair ≥ 5× FCL unsigned distance (fcl_indep; fcl_collide for half-space pairs, where FCL "
+        "distance is unusable); capsule-box and box-box ≥ 30×; penetrating ≥ 100× FCL's signed path "
+        "(fcl_libccd).\n";
+  bool any_nan = false;
+  for (const auto& k : order)
+    for (const auto& [e, r] : parsed.cases.at(k))
+      if (std::isfinite(r.nan_results) && r.nan_results > 0) {
+        if (!any_nan) md << "\n## NaN answers on the pool\n\n";
+        any_nan = true;
+        md << "- " << k.pair << "/" << k.state << "/" << e << ": " << fmt_count(r.nan_results) << " of "
+           << fmt_count(r.pool) << "\n";
+      }
+  if (!parsed.errors.empty()) {
+    md << "\n## Cases that failed\n\n";
+    for (const auto& e : parsed.errors) md << "- " << e << "\n";
+  }
+  return md.str();
+}
+
+int run(const BenchArgs& args) {
+  const fs::path kernel_bench = args.kernel_bench.empty() ? default_kernel_bench() : fs::path(args.kernel_bench);
+  if (!fs::is_regular_file(kernel_bench) || access(kernel_bench.c_str(), X_OK) != 0) {
+    std::cerr << "clearance bench: kernel_bench not found (or not executable) at " << kernel_bench.string()
+              << "\n  build it: configure with -DCLEARANCE_BUILD_BENCHMARKS=ON and build the target kernel_bench,"
+                 " or pass --kernel-bench PATH\n";
+    return 2;
+  }
+  if (args.repetitions < 1) throw std::invalid_argument("--repetitions must be >= 1");
+
+  TempFile out;
+  std::vector<std::string> cmd = {kernel_bench.string(), "--benchmark_out=" + out.path(),
+                                  "--benchmark_out_format=json",
+                                  "--benchmark_repetitions=" + std::to_string(args.repetitions),
+                                  "--benchmark_display_aggregates_only=true"};
+  if (args.min_time_s > 0) {
+    std::ostringstream s;
+    s << std::setprecision(17) << args.min_time_s;
+    cmd.push_back("--benchmark_min_time=" + s.str());
+  }
+  if (!args.filter.empty()) cmd.push_back("--benchmark_filter=" + args.filter);
+  std::cerr << "clearance bench: running";
+  for (const auto& c : cmd) std::cerr << " " << c;
+  std::cerr << "\n";
+  std::cout.flush();
+  if (const auto failure = run_program(cmd)) {
+    std::cerr << "clearance bench: " << *failure << "; no report written";
+    if (!args.filter.empty()) std::cerr << " (does --filter '" << args.filter << "' match any case?)";
+    std::cerr << "\n";
+    return 1;
+  }
+
+  json raw;
+  {
+    std::ifstream in(out.path());
+    if (!in) throw std::runtime_error("kernel_bench wrote no output file " + out.path());
+    std::stringstream text;
+    text << in.rdbuf();
+    if (text.str().find_first_not_of(" \t\r\n") == std::string::npos) {
+      std::cerr << "clearance bench: kernel_bench ran no case; no report written\n";
+      return 1;
+    }
+    // Google Benchmark prints a NaN or infinite statistic (the cv of a
+    // counter that is 0 in every repetition) as a bare nan/inf, which is not
+    // JSON; those statistics are unused, so they become null.
+    static const std::regex kNonFinite(R"((:\s*)-?(nan|inf)\b)", std::regex::icase);
+    try {
+      raw = json::parse(std::regex_replace(text.str(), kNonFinite, "$1null"));
+    } catch (const json::exception& e) {
+      throw std::runtime_error("cannot parse kernel_bench output " + out.path() + ": " + e.what());
+    }
+  }
+  const Parsed parsed = parse_benchmarks(raw);
+  if (parsed.cases.empty() && parsed.errors.empty()) {
+    std::cerr << "clearance bench: no Kernel/<pair>/<state>/<engine> case ran"
+              << (args.filter.empty() ? "" : " (check --filter '" + args.filter + "')") << "\n";
+    return 1;
+  }
+
+  std::vector<GoalResult> goals;
+  for (const auto& key : ordered_cases(parsed)) {
+    const auto& m = parsed.cases.at(key);
+    for (const auto& g : goals_for(key.pair, key.state)) {
+      GoalResult r{key, g, std::nullopt};
+      if (m.count("clearance") && m.count(g.versus)) r.measured = m.at(g.versus).cpu_ns / m.at("clearance").cpu_ns;
+      goals.push_back(r);
+    }
+  }
+
+  const json summary = summary_json(parsed, goals, raw, args, kernel_bench.string());
+  const std::string md = markdown(parsed, goals, raw, args);
+  write_file(args.json_path, summary.dump(2) + "\n");
+  write_file(args.markdown_path, md);
+  std::cout << "\n" << md << "\n";
+
+  int status = 0;
+  std::error_code ec;
+  fs::create_directories(args.plots_dir, ec);
+  if (ec) throw std::runtime_error("cannot create " + args.plots_dir + ": " + ec.message());
+  const fs::path script = fs::path(CLEARANCE_SOURCE_DIR) / "tools" / "plot_bench.py";
+  const fs::path png = fs::path(args.plots_dir) / "kernel_bench.png";
+  const fs::path speedup_png = fs::path(args.plots_dir) / "kernel_bench_speedup.png";
+  bool plotted = false;
+  if (!fs::is_regular_file(script)) {
+    std::cerr << "clearance bench: plotting script not found at " << script.string() << "\n";
+    status = 1;
+  } else if (const auto failure =
+                 run_program({args.python, script.string(), args.json_path, png.string(), speedup_png.string()})) {
+    std::cerr << "clearance bench: plotting failed: " << *failure << " (needs matplotlib for " << args.python << ")\n";
+    status = 1;
+  } else {
+    plotted = true;
+  }
+
+  std::cout << "clearance bench: wrote " << args.json_path << ", " << args.markdown_path;
+  if (plotted) std::cout << ", " << png.string() << ", " << speedup_png.string();
+  std::cout << "\n";
+  if (!parsed.errors.empty()) {
+    std::cerr << "clearance bench: " << parsed.errors.size() << " case(s) failed:\n";
+    for (const auto& e : parsed.errors) std::cerr << "  " << e << "\n";
+    status = 1;
+  }
+  if (args.check_goals && status == 0 && !summary.at("all_goals_met").get<bool>()) {
+    std::cerr << "clearance bench: not every goal is met\n";
+    status = 3;
+  }
+  return status;
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* cmd = app.add_subcommand("bench", "Time the kernels against FCL and libccd (runs kernel_bench)");
+  cmd->add_option("--json", args->json_path, "Summary JSON to write")->required();
+  cmd->add_option("--markdown", args->markdown_path, "Markdown report to write")->required();
+  cmd->add_option("--plots", args->plots_dir, "Folder for the PNG bar charts (created)")->required();
+  cmd->add_option("--min-time", args->min_time_s, "Minimum seconds per case and repetition (kernel_bench default 0.5)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--filter", args->filter, "Regex on case names Kernel/<pair>/<state>/<engine>");
+  cmd->add_option("--repetitions", args->repetitions, "Repetitions per case; medians are reported")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--kernel-bench", args->kernel_bench, "kernel_bench executable (default: next to clearance)");
+  cmd->add_option("--python", args->python, "Python with matplotlib for the charts");
+  cmd->add_flag("--check-goals", args->check_goals, "Exit with status 3 when a speed goal is not met");
+  cmd->callback([args, &exit_code] { exit_code = run(*args); });
+}
+
+}  // namespace clearance::tools

@@ -1,0 +1,108 @@
+#!/usr/bin/python3
+"""Bar charts of `clearance bench`'s summary JSON.
+
+usage: plot_bench.py SUMMARY.json TIMES.png [SPEEDUP.png]
+
+TIMES.png: ns per query (log scale), grouped by pair/state, one bar per
+engine. SPEEDUP.png: clearance's speed-up over each FCL/libccd engine, with
+the issue's goal ratios marked. Run with a Python that has matplotlib
+(/usr/bin/python3 on Debian).
+"""
+import json
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")  # no display needed
+import matplotlib.pyplot as plt  # noqa: E402
+
+ENGINE_ORDER = ["clearance", "clearance_variant", "fcl_libccd", "fcl_indep", "fcl_collide", "ccd", "ccd_mpr"]
+
+
+def colour(engine):
+    """The same colour for an engine in every chart."""
+    k = ENGINE_ORDER.index(engine) if engine in ENGINE_ORDER else len(ENGINE_ORDER) + hash(engine) % 3
+    return plt.get_cmap("tab10")(k % 10)
+
+
+def ordered_engines(cases):
+    present = {e for c in cases for e in c["engines"]}
+    return [e for e in ENGINE_ORDER if e in present] + sorted(present - set(ENGINE_ORDER))
+
+
+def grouped_bars(ax, cases, engines, value):
+    """One group per case, one bar per engine; returns nothing, draws on ax."""
+    width = 0.8 / max(len(engines), 1)
+    for k, engine in enumerate(engines):
+        xs, ys = [], []
+        for i, c in enumerate(cases):
+            v = value(c, engine)
+            if v is not None and v > 0:
+                xs.append(i - 0.4 + (k + 0.5) * width)
+                ys.append(v)
+        ax.bar(xs, ys, width, label=engine, color=colour(engine))
+    ax.set_xticks(range(len(cases)))
+    ax.set_xticklabels([f"{c['pair']}\n{c['state']}" for c in cases], rotation=60, ha="right", fontsize=8)
+    ax.set_yscale("log")
+    ax.grid(axis="y", which="both", alpha=0.3)
+    ax.legend(fontsize=8, ncol=2)
+
+
+def plot_times(summary, path):
+    cases = summary["cases"]
+    engines = ordered_engines(cases)
+
+    def ns(c, e):
+        r = c["engines"].get(e)
+        return r["ns_per_query"] if r else None
+
+    fig, ax = plt.subplots(figsize=(max(8, 0.9 * len(cases) + 2), 6))
+    grouped_bars(ax, cases, engines, ns)
+    ax.set_ylabel("time per query (ns, log scale)")
+    ax.set_title("clearance kernels vs FCL 0.7 and libccd (median CPU time, same pose pool per group)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def plot_speedups(summary, path):
+    cases = summary["cases"]
+    engines = [e for e in ordered_engines(cases) if e not in ("clearance", "clearance_variant")]
+
+    def ratio(c, e):
+        return c.get("speedup_over", {}).get(e)
+
+    fig, ax = plt.subplots(figsize=(max(8, 0.9 * len(cases) + 2), 6))
+    grouped_bars(ax, cases, engines, ratio)
+    index = {(c["pair"], c["state"]): i for i, c in enumerate(cases)}
+    for g in summary.get("goals", []):
+        i = index.get((g["pair"], g["state"]))
+        if i is None:
+            continue
+        colour = "green" if g.get("met") else "red"
+        ax.hlines(g["goal_ratio"], i - 0.45, i + 0.45, colors=colour, linestyles="--", linewidth=1)
+    ax.axhline(1.0, color="black", linewidth=0.8)
+    ax.set_ylabel("speed-up of clearance (x, log scale); dashes: goals (green met, red not)")
+    ax.set_title("clearance speed-up over each engine")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def main(argv):
+    if len(argv) not in (3, 4):
+        sys.stderr.write(__doc__)
+        return 2
+    with open(argv[1]) as f:
+        summary = json.load(f)
+    if not summary.get("cases"):
+        sys.stderr.write("plot_bench.py: no cases in %s\n" % argv[1])
+        return 1
+    plot_times(summary, argv[2])
+    if len(argv) == 4:
+        plot_speedups(summary, argv[3])
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
