@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "clearance/validation/generators.h"
 #include "clearance/validation/reference.h"
 #include "support/random_motion.h"
