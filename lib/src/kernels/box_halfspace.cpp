@@ -10,7 +10,9 @@ SignedDistanceResult signed_distance(const Box& a, const Halfspace& b) noexcept 
   const Eigen::Vector3d n_B = R_WB.transpose() * b.n_W;
   Eigen::Vector3d p_B;
   for (int i = 0; i < 3; ++i) {
-    p_B[i] = n_B[i] > 0.0 ? -a.half_extents[i] : (n_B[i] < 0.0 ? a.half_extents[i] : 0.0);
+    // Branch-free: the signs of random normals are unpredictable.
+    const double sign = static_cast<double>(n_B[i] > 0.0) - static_cast<double>(n_B[i] < 0.0);
+    p_B[i] = -sign * a.half_extents[i];
   }
   const Eigen::Vector3d p_WDeepest = a.X_WB * p_B;
   const double height = b.n_W.dot(p_WDeepest) - b.offset;

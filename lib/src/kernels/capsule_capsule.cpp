@@ -29,9 +29,9 @@ SignedDistanceResult signed_distance(const Capsule& a, const Capsule& b) noexcep
   const Eigen::Vector3d d_a = a.p_WQ - a.p_WP;
   const Eigen::Vector3d d_b = b.p_WQ - b.p_WP;
   const Eigen::Vector3d plane_normal = d_a.cross(d_b);
-  const bool cores_parallel =
-      !(plane_normal.squaredNorm() > detail::kParallelSinSquared * d_a.squaredNorm() * d_b.squaredNorm() &&
-        plane_normal.squaredNorm() > detail::kNormalisableSquaredNorm);
+  const double sin2_scaled = plane_normal.squaredNorm();
+  const bool cores_parallel = !(sin2_scaled > detail::kParallelSinSquared * d_a.squaredNorm() * d_b.squaredNorm() &&
+                                sin2_scaled > detail::kNormalisableSquaredNorm);
   const bool interior_a = closest.s > 0.0 && closest.s < 1.0;
   const bool interior_b = closest.t > 0.0 && closest.t < 1.0;
   // The offset between closest points is perpendicular to each core at an
@@ -39,18 +39,19 @@ SignedDistanceResult signed_distance(const Capsule& a, const Capsule& b) noexcep
   const Eigen::Vector3d d = closest.c2 - closest.c1;
   Eigen::Vector3d offset = d;
   if (interior_a && interior_b && !cores_parallel) {
-    offset = d.dot(plane_normal) * plane_normal / plane_normal.squaredNorm();
+    offset = (d.dot(plane_normal) / sin2_scaled) * plane_normal;
   } else if (interior_a) {
     offset = detail::perpendicular_part(d, d_a);
   } else if (interior_b) {
     offset = detail::perpendicular_part(d, d_b);
   }
+  const double offset_squared = offset.squaredNorm();
   const double coordinates = std::max({a.p_WP.cwiseAbs().maxCoeff(), a.p_WQ.cwiseAbs().maxCoeff(),
                                        b.p_WP.cwiseAbs().maxCoeff(), b.p_WQ.cwiseAbs().maxCoeff()});
+  const double coincident = detail::kCoincidentRelative * coordinates;
   SignedDistanceResult r;
-  if (offset.norm() > detail::kCoincidentRelative * coordinates &&
-      offset.squaredNorm() > detail::kNormalisableSquaredNorm) {
-    r.n_AB_W = offset.normalized();
+  if (offset_squared > coincident * coincident && offset_squared > detail::kNormalisableSquaredNorm) {
+    r.n_AB_W = offset / std::sqrt(offset_squared);
   } else {
     r.n_AB_W = crossing_normal(a, b, plane_normal, cores_parallel);
   }
