@@ -71,6 +71,20 @@ TEST(CapsuleCapsule, ZeroLengthCoresAreSpheres) {
   EXPECT_NEAR(r.n_AB_W.dot(Vector3d::UnitX()), 0.0, 1e-15);
 }
 
+TEST(CapsuleCapsule, NearlyParallelCrossingAbove) {
+  // B lies in the plane z = 0.3 at angle θ to A's core in z = 0: the cores'
+  // distance is 0.3 whatever θ, with the closest points ill-located along x.
+  for (double angle : {1e-4, 1e-6, 1e-7, 1e-9}) {
+    const Vector3d dir(std::cos(angle), std::sin(angle), 0.0);
+    const Vector3d mid(0.1, 0.0, 0.3);
+    expect_case({"nearly-parallel-" + std::to_string(angle), kRod, Capsule(mid - dir, mid + dir, 0.05), 0.0,
+                 Vector3d::UnitZ(), {}, {}},
+                // Moved, rounding of the inputs turns the true normal by up
+                // to ε / θ: checked in the written pose only.
+                20, /*ties_checked_unmoved_only=*/true);
+  }
+}
+
 TEST(CapsuleCapsule, IdenticalCapsules) {
   const SignedDistanceResult r = signed_distance(kRod, kRod);
   EXPECT_NEAR(r.distance, -0.5, 1e-15);

@@ -194,7 +194,16 @@ GeneratedPair degenerate_pair(PairType type, int family, Degenerate& d) {
         case 3: return finish(d.capsule(V(-1, 0, 0), V(1, 0, 0), 0.2), d.capsule(V(0.2, -1, 0), V(0.2, 1, 0), 0.1), "crossing");
         case 4: return finish(d.capsule(V(0.1, 0, 0), V(0.1, 0, 0), 0.2), d.capsule(V(0.4, 0, 0), V(0.4, 0, 0), 0.2), "zero-length-both");
         case 5: return finish(d.capsule(V(-1, 0, 0), V(1, 0, 0), 0.2), d.capsule(V(-1, 0, 0), V(1, 0, 0), 0.2), "identical");
-        default: return finish(d.capsule(V(-1, 0, 0), V(1, 0, 0), 0.2), d.capsule(V(-1, 0.6, 0), V(1, 0.6, 0), 0.2), "parallel-separated");
+        case 6: return finish(d.capsule(V(-1, 0, 0), V(1, 0, 0), 0.2), d.capsule(V(-1, 0.6, 0), V(1, 0.6, 0), 0.2), "parallel-separated");
+        default: {
+          // Nearly parallel, crossing above each other: the closest points are
+          // interior and ill-located, the distance is not.
+          const double angle = std::pow(10.0, -d.rng.uniform(4.0, 10.0));
+          const V dir(std::cos(angle), std::sin(angle), 0.0);
+          return finish(d.capsule(V(-1, 0, 0), V(1, 0, 0), 0.2),
+                        d.capsule(V(0.1, 0, 0.3) - dir, V(0.1, 0, 0.3) + dir, 0.05 + 0.2 * d.rng.uniform(0, 1)),
+                        "nearly-parallel");
+        }
       }
     case PairType::kCapsuleBox:
       switch (family) {
@@ -264,7 +273,7 @@ int degenerate_family_count(PairType type) noexcept {
     case PairType::kSphereCapsule: return 4;
     case PairType::kSphereBox: return 6;
     case PairType::kSphereHalfspace: return 2;
-    case PairType::kCapsuleCapsule: return 7;
+    case PairType::kCapsuleCapsule: return 8;
     case PairType::kCapsuleBox: return 8;
     case PairType::kCapsuleHalfspace: return 3;
     case PairType::kBoxBox: return 8;

@@ -34,20 +34,25 @@ SignedDistanceResult signed_distance(const Capsule& a, const Capsule& b) noexcep
                                 sin2_scaled > detail::kNormalisableSquaredNorm);
   const bool interior_a = closest.s > 0.0 && closest.s < 1.0;
   const bool interior_b = closest.t > 0.0 && closest.t < 1.0;
+  const double coordinates = std::max({a.p_WP.cwiseAbs().maxCoeff(), a.p_WQ.cwiseAbs().maxCoeff(),
+                                       b.p_WP.cwiseAbs().maxCoeff(), b.p_WQ.cwiseAbs().maxCoeff()});
   // The offset between closest points is perpendicular to each core at an
-  // interior point; impose that exactly so the witnesses stay on the surfaces.
+  // interior point; impose that so the witnesses stay on the surfaces. With
+  // both points interior the cores' common normal is known to ε / sinθ and
+  // the offset's own direction to ε · coordinates / |offset|: take the
+  // better of the two.
   const Eigen::Vector3d d = closest.c2 - closest.c1;
   Eigen::Vector3d offset = d;
   if (interior_a && interior_b && !cores_parallel) {
-    offset = (d.dot(plane_normal) / sin2_scaled) * plane_normal;
+    if (d.squaredNorm() * d_a.squaredNorm() * d_b.squaredNorm() < sin2_scaled * coordinates * coordinates) {
+      offset = (d.dot(plane_normal) / sin2_scaled) * plane_normal;
+    }
   } else if (interior_a) {
     offset = detail::perpendicular_part(d, d_a);
   } else if (interior_b) {
     offset = detail::perpendicular_part(d, d_b);
   }
   const double offset_squared = offset.squaredNorm();
-  const double coordinates = std::max({a.p_WP.cwiseAbs().maxCoeff(), a.p_WQ.cwiseAbs().maxCoeff(),
-                                       b.p_WP.cwiseAbs().maxCoeff(), b.p_WQ.cwiseAbs().maxCoeff()});
   const double coincident = detail::kCoincidentRelative * coordinates;
   SignedDistanceResult r;
   if (offset_squared > coincident * coincident && offset_squared > detail::kNormalisableSquaredNorm) {
