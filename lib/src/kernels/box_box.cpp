@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "kernels/geometry_primitives.h"
 
@@ -36,6 +37,12 @@ constexpr double kAxisTieTolerance = 1e-13;
 // the support set extend along it (edge or face, not a vertex). Rotations
 // composed in double are off by ~1e-16, so aligned boxes stay aligned.
 constexpr double kSupportTie = 1e-13;
+
+// A face counts as reached by the other box when the other's support along
+// its normal is at least the face offset minus this fraction of the scale:
+// flush faces (support = offset) must survive rounding, and keeping an extra
+// feature only costs a candidate.
+constexpr double kPruneSlack = 1e-12;
 
 // A clipped contact polygon with twice-area below this fraction of its
 // squared bounding size is a segment or a point: its bounding-box centre is
@@ -177,6 +184,164 @@ Vector3d face_contact(const Vector3d& h_ref, int axis, double sign, const Matrix
   return out;
 }
 
+// Edge cross axis u = e_i × c_j (c_j = column j of R, B's axis in A's
+// frame): its components are 0, −R(i2, j), R(i1, j), entries of R, so there
+// is no cancellation. u · c_j = 0 exactly and u · c_k for the other two k is
+// computed directly, so h_A, h_B and t · u all belong to the same (computed)
+// direction. Unnormalised here (the caller divides by |u| only when the axis
+// can matter); i and j are template arguments so the 9 axes unroll.
+struct EdgeAxis {
+  double raw_overlap;  // |u| · (h_A(û) + h_B(û) − |t · û|)
+  double norm_sq;      // |u|²
+  double u1;           // u[i1]
+  double u2;           // u[i2]
+  double t_u;          // t · u
+};
+
+template <int i, int j>
+[[gnu::always_inline]] inline EdgeAxis edge_axis(const Matrix3d& R, const Vector3d& t,
+                                                 const Vector3d& a, const Vector3d& b) noexcept {
+  constexpr int i1 = (i + 1) % 3;
+  constexpr int i2 = (i + 2) % 3;
+  constexpr int j1 = (j + 1) % 3;
+  constexpr int j2 = (j + 2) % 3;
+  EdgeAxis axis;
+  axis.u1 = -R(i2, j);
+  axis.u2 = R(i1, j);
+  axis.norm_sq = axis.u1 * axis.u1 + axis.u2 * axis.u2;
+  const double h_a = a[i1] * std::abs(axis.u1) + a[i2] * std::abs(axis.u2);
+  const double h_b = b[j1] * std::abs(axis.u1 * R(i1, j1) + axis.u2 * R(i2, j1)) +
+                     b[j2] * std::abs(axis.u1 * R(i1, j2) + axis.u2 * R(i2, j2));
+  axis.t_u = axis.u1 * t[i1] + axis.u2 * t[i2];
+  axis.raw_overlap = h_a + h_b - std::abs(axis.t_u);
+  return axis;
+}
+
+// The unit axis, oriented from A to B, in A's frame.
+inline Vector3d edge_normal(const EdgeAxis& axis, int i, double inv_norm) noexcept {
+  Vector3d n = Vector3d::Zero();
+  const double scale = inv_norm * sign_of(axis.t_u);
+  n[next(i)] = axis.u1 * scale;
+  n[prev(i)] = axis.u2 * scale;
+  return n;
+}
+
+// Calls f(integral_constant<i>, integral_constant<j>) for the 9 edge axes.
+template <typename F>
+[[gnu::always_inline]] inline void for_each_edge_axis(F&& f) {
+  using I0 = std::integral_constant<int, 0>;
+  using I1 = std::integral_constant<int, 1>;
+  using I2 = std::integral_constant<int, 2>;
+  f(I0{}, I0{});
+  f(I0{}, I1{});
+  f(I0{}, I2{});
+  f(I1{}, I0{});
+  f(I1{}, I1{});
+  f(I1{}, I2{});
+  f(I2{}, I0{});
+  f(I2{}, I1{});
+  f(I2{}, I2{});
+}
+
+// Closest points between A's edges along e_i in A's support set along n and
+// B's edges along c_j in B's support set along −n (all in A's frame). A
+// coordinate whose normal component is within kSupportTie of zero is a tie
+// (the support set is a face): both edges are tried. Updates *best_sq, *q_A,
+// *q_B when a pair is closer.
+void support_edges_closest(const Matrix3d& R, const Vector3d& t, const Vector3d& a,
+                           const Vector3d& b, int i, int j, const Vector3d& n_A, double* best_sq,
+                           Vector3d* q_A, Vector3d* q_B) noexcept {
+  const int i1 = next(i);
+  const int i2 = prev(i);
+  const int j1 = next(j);
+  const int j2 = prev(j);
+  const double g1 = -R.col(j1).dot(n_A);  // B's axes along −n
+  const double g2 = -R.col(j2).dot(n_A);
+  for (int sa = 0; sa < 4; ++sa) {
+    const double s1 = (sa & 1) ? -1.0 : 1.0;
+    const double s2 = (sa & 2) ? -1.0 : 1.0;
+    if (s1 < 0.0 && std::abs(n_A[i1]) > kSupportTie) continue;
+    if (s2 < 0.0 && std::abs(n_A[i2]) > kSupportTie) continue;
+    Vector3d p;
+    p[i1] = s1 * sign_of(n_A[i1]) * a[i1];
+    p[i2] = s2 * sign_of(n_A[i2]) * a[i2];
+    p[i] = -a[i];
+    const Vector3d p_lo = p;
+    p[i] = a[i];
+    for (int sb = 0; sb < 4; ++sb) {
+      const double r1 = (sb & 1) ? -1.0 : 1.0;
+      const double r2 = (sb & 2) ? -1.0 : 1.0;
+      if (r1 < 0.0 && std::abs(g1) > kSupportTie) continue;
+      if (r2 < 0.0 && std::abs(g2) > kSupportTie) continue;
+      const Vector3d mid =
+          t + R.col(j1) * (r1 * sign_of(g1) * b[j1]) + R.col(j2) * (r2 * sign_of(g2) * b[j2]);
+      const Vector3d half = R.col(j) * b[j];
+      const detail::SegmentSegmentClosest closest =
+          detail::closest_points_segment_segment(p_lo, p, mid - half, mid + half);
+      if (closest.squared_distance < *best_sq) {
+        *best_sq = closest.squared_distance;
+        *q_A = closest.c1;
+        *q_B = closest.c2;
+      }
+    }
+  }
+}
+
+// The support edges of an edge axis (A's along e_i in its support set
+// along n, B's along c_j in its support set along −n) and the closest points
+// of their lines, clamped to the edges; `interior` when no clamp was needed.
+// Lines e_i and c_j (cos θ = R(i, j), sin² θ = |u|²): with w = p0 − m,
+//   s = (cos θ (w · c_j) − w_i) / sin² θ,  τ = ((w · c_j) − cos θ w_i) / sin² θ.
+// `usable` is false on a support tie (the support set is a face: two edges)
+// or nearly parallel edges (ill-conditioned); callers then use
+// support_edges_closest.
+struct EdgeCrossing {
+  bool usable = false;
+  bool interior = false;
+  Vector3d p_A;
+  Vector3d p_B;
+};
+
+// Below this sin² θ the crossing formula loses more than ~1e-8 relative
+// accuracy, and the robust segment–segment routine is used instead.
+constexpr double kMinCrossingSinSquared = 1e-8;
+
+inline EdgeCrossing support_edge_crossing(const Matrix3d& R, const Vector3d& t, const Vector3d& a,
+                                          const Vector3d& b, int i, int j, const Vector3d& n_A,
+                                          double sin_sq) noexcept {
+  EdgeCrossing out;
+  const int i1 = next(i);
+  const int i2 = prev(i);
+  const int j1 = next(j);
+  const int j2 = prev(j);
+  const double g1 = R.col(j1).dot(n_A);
+  const double g2 = R.col(j2).dot(n_A);
+  if (sin_sq < kMinCrossingSinSquared || std::abs(n_A[i1]) <= kSupportTie ||
+      std::abs(n_A[i2]) <= kSupportTie || std::abs(g1) <= kSupportTie ||
+      std::abs(g2) <= kSupportTie) {
+    return out;
+  }
+  out.usable = true;
+  Vector3d p0;
+  p0[i] = 0.0;
+  p0[i1] = n_A[i1] > 0.0 ? a[i1] : -a[i1];
+  p0[i2] = n_A[i2] > 0.0 ? a[i2] : -a[i2];
+  const Vector3d m =
+      t - R.col(j1) * (g1 > 0.0 ? b[j1] : -b[j1]) - R.col(j2) * (g2 > 0.0 ? b[j2] : -b[j2]);
+  const Vector3d w = p0 - m;
+  const double w_c = w.dot(R.col(j));
+  const double cos_t = R(i, j);
+  double s = (cos_t * w_c - w[i]) / sin_sq;
+  double tau = (w_c - cos_t * w[i]) / sin_sq;
+  out.interior = std::abs(s) <= a[i] && std::abs(tau) <= b[j];
+  s = std::min(a[i], std::max(-a[i], s));
+  tau = std::min(b[j], std::max(-b[j], tau));
+  out.p_A = p0;
+  out.p_A[i] = s;
+  out.p_B = m + tau * R.col(j);
+  return out;
+}
+
 }  // namespace
 
 SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcept {
@@ -191,6 +356,7 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
   const Matrix3d abs_R = R.cwiseAbs();
   const double scale = a.sum() + b.sum() + t.cwiseAbs().sum();
   const double contact_gap = kContactTolerance * scale;
+  const double prune_slack = kPruneSlack * scale;
 
   // --- 1. Separating axes. overlap(u) = h_A(u) + h_B(u) − |t · u| is how far
   // B must move along ±u to clear A; it is negative when u separates.
@@ -202,8 +368,8 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
   for (int i = 0; i < 3; ++i) {
     const double r_b = b.dot(abs_R.row(i));
     const double overlap = a[i] + r_b - std::abs(t[i]);
-    front_a[i][1] = t[i] + r_b >= a[i];
-    front_a[i][0] = -t[i] + r_b >= a[i];
+    front_a[i][1] = t[i] + r_b >= a[i] - prune_slack;
+    front_a[i][0] = -t[i] + r_b >= a[i] - prune_slack;
     if (overlap < best.overlap) {
       best.overlap = overlap;
       best.kind = AxisKind::kFaceA;
@@ -215,8 +381,8 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
   for (int j = 0; j < 3; ++j) {
     const double r_a = a.dot(abs_R.col(j));
     const double overlap = b[j] + r_a - std::abs(t_B[j]);
-    front_b[j][1] = -t_B[j] + r_a >= b[j];
-    front_b[j][0] = t_B[j] + r_a >= b[j];
+    front_b[j][1] = -t_B[j] + r_a >= b[j] - prune_slack;
+    front_b[j][0] = t_B[j] + r_a >= b[j] - prune_slack;
     if (overlap < best.overlap) {
       best.overlap = overlap;
       best.kind = AxisKind::kFaceB;
@@ -225,127 +391,115 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
     }
   }
   if (-best.overlap <= contact_gap) {
-    // u = e_i × c_j has components 0, −R(i2, j), R(i1, j): no cancellation.
-    // u · c_j = 0 exactly; u · c_k for the other two k is computed directly,
-    // so h_A, h_B and t · u all belong to the same (computed) direction.
-    const double face_best = best.overlap;
-    for (int i = 0; i < 3; ++i) {
-      const int i1 = next(i);
-      const int i2 = prev(i);
-      for (int j = 0; j < 3; ++j) {
-        const double u1 = -R(i2, j);
-        const double u2 = R(i1, j);
-        const double norm_sq = u1 * u1 + u2 * u2;
-        if (norm_sq <= kMinEdgeAxisSquaredNorm) continue;
-        const int j1 = next(j);
-        const int j2 = prev(j);
-        const double h_a = a[i1] * std::abs(u1) + a[i2] * std::abs(u2);
-        const double h_b = b[j1] * std::abs(u1 * R(i1, j1) + u2 * R(i2, j1)) +
-                           b[j2] * std::abs(u1 * R(i1, j2) + u2 * R(i2, j2));
-        const double t_u = u1 * t[i1] + u2 * t[i2];
-        const double inv_norm = 1.0 / std::sqrt(norm_sq);
-        const double overlap = (h_a + h_b - std::abs(t_u)) * inv_norm;
-        if (overlap < best.overlap && overlap < face_best - kAxisTieTolerance * scale) {
-          best.overlap = overlap;
-          best.kind = AxisKind::kEdge;
-          best.i = i;
-          best.j = j;
-          best.n_A = Vector3d::Zero();
-          best.n_A[i1] = u1 * inv_norm * sign_of(t_u);
-          best.n_A[i2] = u2 * inv_norm * sign_of(t_u);
-        }
+    // An edge axis must get below `threshold` to win. overlap = raw / |u|,
+    // so when both are non-negative raw² >= threshold² |u|² rejects it
+    // without a square root (the common case: edge axes rarely win).
+    double threshold = best.overlap - kAxisTieTolerance * scale;
+    for_each_edge_axis([&](auto I, auto J) {
+      constexpr int i = decltype(I)::value;
+      constexpr int j = decltype(J)::value;
+      const EdgeAxis axis = edge_axis<i, j>(R, t, a, b);
+      if (axis.norm_sq <= kMinEdgeAxisSquaredNorm) return;
+      const double raw = axis.raw_overlap;
+      if (raw >= 0.0 && (threshold < 0.0 || raw * raw >= threshold * threshold * axis.norm_sq)) {
+        return;
       }
-    }
+      const double inv_norm = 1.0 / std::sqrt(axis.norm_sq);
+      const double overlap = raw * inv_norm;
+      if (overlap < threshold) {
+        threshold = overlap;
+        best.overlap = overlap;
+        best.kind = AxisKind::kEdge;
+        best.i = i;
+        best.j = j;
+        best.n_A = edge_normal(axis, i, inv_norm);
+      }
+    });
   }
 
   SignedDistanceResult result;
-  Vector3d q_A;  // witness on A, A's frame
-  Vector3d q_B;  // witness on B, A's frame
+  Vector3d q_A = Vector3d::Zero();  // witness on A, A's frame
+  Vector3d q_B = Vector3d::Zero();  // witness on B, A's frame
   Vector3d n_A = best.n_A;
 
   if (-best.overlap > contact_gap) {
-    // --- 2. Separated: least distance over A's vertices vs B, B's vertices
-    // vs A, and edge pairs, keeping only features whose faces B (resp. A)
-    // reaches. Why this keeps the optimum: let p_A, p_B be a closest pair and
-    // d = p_B − p_A. d lies in A's normal cone at p_A, which is spanned by
-    // the normals n_f of the faces f through p_A; these are orthogonal, so
+    // --- 2. Separated. A closest pair is realised by a vertex of one box
+    // against the other box, or by two edges whose closest points are inside
+    // both; in the latter case d = p_B − p_A is along their cross axis
+    // e_i × c_j and |d| is the separation along it.
+    //
+    // Vertices: only those whose three faces B reaches (resp. A) are tried.
+    // This keeps the optimum: d lies in A's normal cone at p_A, spanned by the
+    // normals n_f of the faces f through p_A; these are orthogonal, so
     // d = Σ λ_f n_f with λ_f = n_f · d >= 0, hence n_f · p_B >= n_f · p_A =
-    // offset_f: B reaches every face through p_A, and so the vertex or edge
-    // of A carrying p_A is kept (for a zero half extent the two coincident
-    // faces ±e_i include one with n_f · d >= 0, so one copy is kept). Same for
-    // B. The least distance is realised by a vertex against the other box or
-    // by two edges, so the pruned minimum is exact.
+    // offset_f: B reaches every face through p_A. (For a zero half extent the
+    // two coincident faces ±e_i include one with n_f · d >= 0, so one copy of
+    // the vertex is kept.) Same for B.
+    //
+    // Edge pairs: for each cross axis that separates by less than the best
+    // distance so far, only the edges in the support sets along ±u can be the
+    // pair, and only they are tried (both, on a tie). An edge pair whose
+    // closest point is an endpoint is a vertex case, already covered.
     double best_sq = std::numeric_limits<double>::infinity();
-    for (int v = 0; v < 8; ++v) {
-      const int s0 = v & 1;
-      const int s1 = (v >> 1) & 1;
-      const int s2 = (v >> 2) & 1;
-      if (front_a[0][s0] && front_a[1][s1] && front_a[2][s2]) {
-        const Vector3d p(s0 ? a[0] : -a[0], s1 ? a[1] : -a[1], s2 ? a[2] : -a[2]);
-        const Vector3d p_B = R.transpose() * (p - t);
-        const Vector3d c = detail::clamp_to_box(p_B, b);
-        const double d_sq = (p_B - c).squaredNorm();
+    auto try_vertices = [&](bool all) {
+      for (int v = 0; v < 8; ++v) {
+        const int s0 = v & 1;
+        const int s1 = (v >> 1) & 1;
+        const int s2 = (v >> 2) & 1;
+        if (all || (front_a[0][s0] && front_a[1][s1] && front_a[2][s2])) {
+          const Vector3d p(s0 ? a[0] : -a[0], s1 ? a[1] : -a[1], s2 ? a[2] : -a[2]);
+          const Vector3d p_B = R.transpose() * (p - t);
+          const Vector3d c = detail::clamp_to_box(p_B, b);
+          const double d_sq = (p_B - c).squaredNorm();
+          if (d_sq < best_sq) {
+            best_sq = d_sq;
+            q_A = p;
+            q_B = t + R * c;
+          }
+        }
+        if (all || (front_b[0][s0] && front_b[1][s1] && front_b[2][s2])) {
+          const Vector3d w_B(s0 ? b[0] : -b[0], s1 ? b[1] : -b[1], s2 ? b[2] : -b[2]);
+          const Vector3d w = t + R * w_B;
+          const Vector3d c = detail::clamp_to_box(w, a);
+          const double d_sq = (w - c).squaredNorm();
+          if (d_sq < best_sq) {
+            best_sq = d_sq;
+            q_A = c;
+            q_B = w;
+          }
+        }
+      }
+    };
+    try_vertices(false);
+    // Cross axes separating by less than the best distance so far (the
+    // separation is a lower bound on the distance): sep² < best² ⇔ raw² <
+    // best² |u|² (raw = −|u| sep < 0), no square root.
+    for_each_edge_axis([&](auto I, auto J) {
+      constexpr int i = decltype(I)::value;
+      constexpr int j = decltype(J)::value;
+      if (a[i] == 0.0 || b[j] == 0.0) return;  // a zero-length edge is a vertex
+      const EdgeAxis axis = edge_axis<i, j>(R, t, a, b);
+      const double raw = axis.raw_overlap;
+      if (axis.norm_sq <= kMinEdgeAxisSquaredNorm || raw >= 0.0 ||
+          raw * raw >= best_sq * axis.norm_sq) {
+        return;
+      }
+      const Vector3d n = edge_normal(axis, i, 1.0 / std::sqrt(axis.norm_sq));
+      const EdgeCrossing crossing = support_edge_crossing(R, t, a, b, i, j, n, axis.norm_sq);
+      if (!crossing.usable) {
+        support_edges_closest(R, t, a, b, i, j, n, &best_sq, &q_A, &q_B);
+      } else if (crossing.interior) {
+        const double d_sq = (crossing.p_B - crossing.p_A).squaredNorm();
         if (d_sq < best_sq) {
           best_sq = d_sq;
-          q_A = p;
-          q_B = t + R * c;
+          q_A = crossing.p_A;
+          q_B = crossing.p_B;
         }
       }
-      if (front_b[0][s0] && front_b[1][s1] && front_b[2][s2]) {
-        const Vector3d w_B(s0 ? b[0] : -b[0], s1 ? b[1] : -b[1], s2 ? b[2] : -b[2]);
-        const Vector3d w = t + R * w_B;
-        const Vector3d c = detail::clamp_to_box(w, a);
-        const double d_sq = (w - c).squaredNorm();
-        if (d_sq < best_sq) {
-          best_sq = d_sq;
-          q_A = c;
-          q_B = w;
-        }
-      }
-    }
-    // Kept edges as endpoint pairs in A's frame. A zero-length edge is a
-    // vertex, already covered.
-    Vector3d edges_a[12][2];
-    Vector3d edges_b[12][2];
-    int count_a = 0;
-    int count_b = 0;
-    for (int k = 0; k < 3; ++k) {
-      const int k1 = next(k);
-      const int k2 = prev(k);
-      for (int s = 0; s < 4; ++s) {
-        const int s1 = s & 1;
-        const int s2 = (s >> 1) & 1;
-        if (a[k] > 0.0 && front_a[k1][s1] && front_a[k2][s2]) {
-          Vector3d p;
-          p[k1] = s1 ? a[k1] : -a[k1];
-          p[k2] = s2 ? a[k2] : -a[k2];
-          p[k] = -a[k];
-          edges_a[count_a][0] = p;
-          p[k] = a[k];
-          edges_a[count_a][1] = p;
-          ++count_a;
-        }
-        if (b[k] > 0.0 && front_b[k1][s1] && front_b[k2][s2]) {
-          const Vector3d mid =
-              t + R.col(k1) * (s1 ? b[k1] : -b[k1]) + R.col(k2) * (s2 ? b[k2] : -b[k2]);
-          const Vector3d half = R.col(k) * b[k];
-          edges_b[count_b][0] = mid - half;
-          edges_b[count_b][1] = mid + half;
-          ++count_b;
-        }
-      }
-    }
-    for (int ea = 0; ea < count_a; ++ea) {
-      for (int eb = 0; eb < count_b; ++eb) {
-        const detail::SegmentSegmentClosest closest = detail::closest_points_segment_segment(
-            edges_a[ea][0], edges_a[ea][1], edges_b[eb][0], edges_b[eb][1]);
-        if (closest.squared_distance < best_sq) {
-          best_sq = closest.squared_distance;
-          q_A = closest.c1;
-          q_B = closest.c2;
-        }
-      }
-    }
+    });
+    // Guard only: the optimum is always among the candidates above, so
+    // nothing found would mean a rounding accident; all vertices then.
+    if (!(best_sq < std::numeric_limits<double>::infinity())) try_vertices(true);
     const Vector3d diff = q_B - q_A;
     const double distance = diff.norm();
     result.distance = distance;
@@ -376,25 +530,19 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
         break;
       }
       case AxisKind::kEdge: {
-        const int i = best.i;
-        const int j = best.j;
-        Vector3d p = Vector3d::Zero();
-        p[next(i)] = n_A[next(i)] >= 0.0 ? a[next(i)] : -a[next(i)];
-        p[prev(i)] = n_A[prev(i)] >= 0.0 ? a[prev(i)] : -a[prev(i)];
-        Vector3d p_lo = p;
-        Vector3d p_hi = p;
-        p_lo[i] = -a[i];
-        p_hi[i] = a[i];
-        Vector3d mid = t;
-        for (const int k : {next(j), prev(j)}) {
-          mid += R.col(k) * (R.col(k).dot(n_A) <= 0.0 ? b[k] : -b[k]);
+        const double sin_sq = R(next(best.i), best.j) * R(next(best.i), best.j) +
+                              R(prev(best.i), best.j) * R(prev(best.i), best.j);
+        const EdgeCrossing crossing =
+            support_edge_crossing(R, t, a, b, best.i, best.j, n_A, sin_sq);
+        if (crossing.usable) {
+          q_A = crossing.p_A;
+        } else {
+          double best_sq = std::numeric_limits<double>::infinity();
+          Vector3d c_B;
+          support_edges_closest(R, t, a, b, best.i, best.j, n_A, &best_sq, &q_A, &c_B);
         }
-        const Vector3d half = R.col(j) * b[j];
-        const detail::SegmentSegmentClosest closest =
-            detail::closest_points_segment_segment(p_lo, p_hi, mid - half, mid + half);
         // The crossing is ill-conditioned along nearly parallel edges, but
         // only along them: q_B stays on B's edge line to rounding.
-        q_A = closest.c1;
         q_B = q_A - depth * n_A;
         break;
       }

@@ -14,9 +14,18 @@ namespace {
 using Eigen::Vector3d;
 
 // A separating-axis gap at or below this fraction of the coordinate scale is
-// rounding (the frame change alone costs a few ulps of the scale), so the core
-// is treated as touching: the error this makes is at most the gap itself.
-constexpr double kTouchTolerance = 1e-14;
+// treated as touching (the frame change alone costs a few ulps of the scale,
+// and below ~500 ulps the closest-point direction is noise): the distance
+// error this makes is at most the gap itself, within the 1e-12 target.
+constexpr double kTouchTolerance = 1e-13;
+
+// The normal's correction at an interior closest core point is accepted up
+// to this times the scale: a few tens of ulps, what rounding of t* produces.
+constexpr double kRoundingChange = 1e-13;
+
+// ... and to this fraction of the gap: the legitimate tilt is ulp/gap, small
+// unless the gap itself is within a few ulps.
+constexpr double kMaxRelativeChange = 1e-2;
 
 // |d_k| <= this · |d|: the segment is parallel to face k and its whole
 // clipped length touches; the witness chosen then is off the true support
@@ -53,64 +62,104 @@ struct BoxFrameResult {
   Vector3d n_AB_B;
 };
 
-// The core P–Q (box frame) is separated from the box {|x| <= h}: the exact
-// segment–box distance is the least of the two endpoint clamps (Ericson 5.1.3)
-// and the segment against the box edges (Ericson 5.1.9). If the closest box
-// point b lies on an edge between faces with outward normals n_i, n_j, the
-// closest core point s has s − b in the normal cone at b, whose members have
-// non-negative components along n_i and n_j; so some core point lies on or in
-// front of both face planes, and an edge failing that test can be skipped.
-// If it lies inside a face, f(t) = dist(seg(t), box) (convex) is constant
-// near its minimiser, so the minimum is also reached at an endpoint or where
-// the closest point meets an edge: endpoint clamps and edges cover all cases.
+// The core P–Q (box frame) is separated from the box {|x| <= h}. Along the
+// segment x(t) = p + t·d, g(t) = |x(t) − clamp(x(t))|² (Ericson 5.1.3) is
+// convex and C¹, and g'(t)/2 = Σ_k d_k·(x_k − clamp_k(x_k)) is continuous,
+// non-decreasing and linear between the at most 6 parameters where a
+// coordinate crosses ±h_k. Its root in [0, 1] (or the end where it keeps
+// one sign) is found exactly: locate the piece by the sign of g' at the
+// sorted crossings, then solve the linear equation on it. The closest points
+// are s = x(t*) and b = clamp(s), so b − s lies in the box's normal cone at
+// b by construction. Unlike segment–edge closest points this stays accurate
+// for a core nearly parallel to an edge (flat g, but g(t*) well computed).
 BoxFrameResult separated_core(const Vector3d& p, const Vector3d& q, const Vector3d& h, double radius,
-                              const Vector3d& fallback_n_AB_B) noexcept {
-  Vector3d s = p;
-  Vector3d b = detail::clamp_to_box(p, h);
-  double best = (p - b).squaredNorm();
-  {
-    const Vector3d b_q = detail::clamp_to_box(q, h);
-    const double sq = (q - b_q).squaredNorm();
-    if (sq < best) {
-      best = sq;
-      s = q;
-      b = b_q;
+                              double max_change, const Vector3d& fallback_n_AB_B) noexcept {
+  const Vector3d d = q - p;
+  auto half_slope = [&](double t) noexcept {
+    const Vector3d x = p + t * d;
+    return (x - detail::clamp_to_box(x, h)).dot(d);
+  };
+  double t_star = 0.0;
+  if (half_slope(0.0) < 0.0) {
+    if (half_slope(1.0) <= 0.0) {
+      t_star = 1.0;
+    } else {
+      // Sorted crossings strictly inside (0, 1), bracketed by 0 and 1.
+      double cut[8];
+      int count = 0;
+      cut[count++] = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        if (d[k] == 0.0) continue;
+        for (const double bound : {-h[k], h[k]}) {
+          const double t = (bound - p[k]) / d[k];
+          if (!(t > 0.0 && t < 1.0)) continue;
+          int m = count++;
+          for (; m > 1 && cut[m - 1] > t; --m) cut[m] = cut[m - 1];
+          cut[m] = t;
+        }
+      }
+      cut[count++] = 1.0;
+      // First piece [cut[m], cut[m + 1]] whose right end has g' >= 0; g'(0) < 0.
+      int m = 0;
+      while (m + 2 < count && half_slope(cut[m + 1]) < 0.0) ++m;
+      const double t_lo = cut[m];
+      const double t_hi = cut[m + 1];
+      // On the piece each coordinate is clamped to a fixed bound c_k or free:
+      // g'/2 = Σ_clamped d_k (p_k + t d_k − c_k), zero at t below.
+      const Vector3d x_mid = p + (0.5 * (t_lo + t_hi)) * d;
+      double numerator = 0.0;
+      double denominator = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        if (x_mid[k] > h[k]) {
+          numerator += d[k] * (h[k] - p[k]);
+          denominator += d[k] * d[k];
+        } else if (x_mid[k] < -h[k]) {
+          numerator += d[k] * (-h[k] - p[k]);
+          denominator += d[k] * d[k];
+        }
+      }
+      t_star = denominator > 0.0 ? std::clamp(numerator / denominator, t_lo, t_hi) : 0.5 * (t_lo + t_hi);
     }
   }
-  if (p != q) {
-    // front[k][0]: some core point has x_k <= -h_k; front[k][1]: x_k >= h_k.
-    bool front[3][2];
+  const Vector3d s = t_star == 1.0 ? q : Vector3d(p + t_star * d);
+  const Vector3d b = detail::clamp_to_box(s, h);
+  // e = b − s is exactly zero in the unclamped coordinates, so its direction
+  // already lies in the box's normal cone at b. At an interior core point
+  // the normal must also be perpendicular to d; rounding of t* (~ulp) tilts
+  // e by ~ulp/|e|, a large angle when the core nearly touches, so d's part in
+  // the clamped coordinates is projected out: the normal then meets both
+  // optimality conditions and p_WA = s + r·n stays on the capsule. Skipped
+  // when a coordinate sits exactly on its bound with d_k != 0 (that face's
+  // multiplier balances e·d; e is right as is) or when the change exceeds
+  // rounding (no interior optimum at this point).
+  const Vector3d e = b - s;
+  Vector3d direction = e;
+  if (t_star > 0.0 && t_star < 1.0) {
+    Vector3d w = d;
+    bool on_bound = false;
     for (int k = 0; k < 3; ++k) {
-      front[k][0] = std::min(p[k], q[k]) <= -h[k];
-      front[k][1] = std::max(p[k], q[k]) >= h[k];
+      if (e[k] != 0.0) continue;
+      w[k] = 0.0;
+      on_bound = on_bound || (d[k] != 0.0 && std::abs(s[k]) == h[k]);
     }
-    for (int i = 0; i < 3; ++i) {  // edges parallel to axis i
-      const int j = (i + 1) % 3;
-      const int l = (i + 2) % 3;
-      for (int sj = 0; sj < 2; ++sj) {
-        if (!front[j][sj]) continue;
-        for (int sl = 0; sl < 2; ++sl) {
-          if (!front[l][sl]) continue;
-          Vector3d e0;
-          e0[i] = -h[i];
-          e0[j] = sj ? h[j] : -h[j];
-          e0[l] = sl ? h[l] : -h[l];
-          Vector3d e1 = e0;
-          e1[i] = h[i];
-          const detail::SegmentSegmentClosest c = detail::closest_points_segment_segment(p, q, e0, e1);
-          if (c.squared_distance < best) {
-            best = c.squared_distance;
-            s = c.c1;
-            b = c.c2;
-          }
-        }
+    const double ww = w.squaredNorm();
+    if (!on_bound && ww > 0.0) {
+      // Kept only while it is a rounding-sized tilt that leaves every
+      // component's sign (so the normal cone at b): a core nearly parallel
+      // to the feature makes w tiny and the correction meaningless.
+      const Vector3d change = (e.dot(w) / ww) * w;
+      const Vector3d projected = e - change;
+      const double limit = std::min(max_change, kMaxRelativeChange * e.norm());
+      if (change.squaredNorm() <= limit * limit && (projected.array() * e.array() >= 0.0).all()) {
+        direction = projected;
       }
     }
   }
-  const double core_distance = std::sqrt(best);
+  const double length = direction.norm();
   // Only an underflowing gap reaches zero here (the axis test left a gap
   // above the touch tolerance); its separating axis then gives the normal.
-  const Vector3d n = core_distance > 0.0 ? Vector3d((b - s) / core_distance) : fallback_n_AB_B;
+  const Vector3d n = length > 0.0 ? Vector3d(direction / length) : fallback_n_AB_B;
+  const double core_distance = length > 0.0 ? e.dot(n) : 0.0;
   return {core_distance - radius, s + radius * n, b, n};
 }
 
@@ -129,7 +178,7 @@ SignedDistanceResult signed_distance(const Capsule& a, const Box& b) noexcept {
       std::max({p.cwiseAbs().maxCoeff(), q.cwiseAbs().maxCoeff(), h.maxCoeff(), p_WBo.cwiseAbs().maxCoeff()});
   const double touch = kTouchTolerance * scale;
 
-  // Separating axes of segment and box (Ericson 5.2.1 / 4.4.2 style). For an
+  // Separating axes of segment and box (Ericson 4.4.2, 5.2.1). For an
   // axis u, lo = h_B(u) − min_core(u·x) is how far B must move along −u, and
   // hi = h_B(u) + max_core(u·x) how far along +u, to clear the core. The
   // Minkowski difference box ⊕ (−core) is a zonotope whose facet normals all
@@ -184,10 +233,12 @@ SignedDistanceResult signed_distance(const Capsule& a, const Box& b) noexcept {
     // Moving B along −u clears it when `lo` is the smaller side: then the box
     // lies on the −u side of the core and n_AB = −u.
     const Vector3d u = axis[separating] / std::sqrt(norm_sq[separating]);
-    out = separated_core(p, q, h, r, separating_lo ? Vector3d(-u) : u);
+    out = separated_core(p, q, h, r, kRoundingChange * scale, separating_lo ? Vector3d(-u) : u);
   } else {
     // Core touches or crosses the box. Ties: lowest axis index first (faces
-    // x, y, z, then e_x × d, e_y × d, e_z × d), lo before hi.
+    // x, y, z, then e_x × d, e_y × d, e_z × d), lo before hi. A cross axis
+    // must beat the best face by the touch tolerance: one that is a face
+    // axis up to rounding (d in a coordinate plane) has no edge contact.
     int best = 0;
     double best_overlap = lo[0];
     bool best_lo = true;
@@ -196,12 +247,13 @@ SignedDistanceResult signed_distance(const Capsule& a, const Box& b) noexcept {
       const double inv = k < 3 ? 1.0 : 1.0 / std::sqrt(norm_sq[k]);
       const double o_lo = lo[k] * inv;
       const double o_hi = hi[k] * inv;
-      if (o_lo < best_overlap) {
+      const double margin = k >= 3 && best < 3 ? touch : 0.0;
+      if (o_lo + margin < best_overlap) {
         best = k;
         best_overlap = o_lo;
         best_lo = true;
       }
-      if (o_hi < best_overlap) {
+      if (o_hi + (best == k ? 0.0 : margin) < best_overlap) {
         best = k;
         best_overlap = o_hi;
         best_lo = false;
@@ -219,15 +271,23 @@ SignedDistanceResult signed_distance(const Capsule& a, const Box& b) noexcept {
       const int k = best;
       const int j = (k + 1) % 3;
       const int l = (k + 2) % 3;
+      // Core points over the face (its bounds widened by the touch tolerance,
+      // so a core lying in a bounding plane up to rounding counts as over
+      // it): t in [t0, t1]. Not parallel to the face: the support point along
+      // n is the core's endpoint on n's side, moved into [t0, t1] when
+      // rounding or a near-tie with an edge axis left it just off the face.
+      // Parallel: the whole core is support; the middle of [t0, t1] is taken.
+      // Touching at a corner or edge makes the range a point, and rounding
+      // can leave t0 just above t1: the middle of the two, kept in [0, 1].
+      double t0 = 0.0;
+      double t1 = 1.0;
+      clip_to_slab(p[j], d[j], h[j] + touch, t0, t1);
+      clip_to_slab(p[l], d[l], h[l] + touch, t0, t1);
       double t = sign * d[k] > 0.0 ? 1.0 : 0.0;
       if (std::abs(d[k]) <= kParallelTolerance * std::sqrt(d.squaredNorm())) {
-        // Core parallel to the face: all of it is support; take the middle of
-        // the part over the face.
-        double t0 = 0.0;
-        double t1 = 1.0;
-        clip_to_slab(p[j], d[j], h[j], t0, t1);
-        clip_to_slab(p[l], d[l], h[l], t0, t1);
-        if (t0 <= t1) t = 0.5 * (t0 + t1);
+        t = 0.5 * (std::min(t0, 1.0) + std::max(t1, 0.0));
+      } else if (t0 <= t1) {
+        t = std::clamp(t, t0, t1);
       }
       box_point = t == 1.0 ? q : Vector3d(p + t * d);
       box_point[k] = -sign * h[k];
@@ -235,18 +295,23 @@ SignedDistanceResult signed_distance(const Capsule& a, const Box& b) noexcept {
       box_point[l] = std::clamp(box_point[l], -h[l], h[l]);
     } else {
       // Core perpendicular to n, all of it support; box support set along
-      // −n: the edge parallel to e_i with x_j = −sgn(n_j)·h_j. The shifted
-      // core crosses that edge at one point, the pair's closest points.
+      // −n: the edge parallel to e_i at x_j = −sgn(n_j)·h_j, x_l likewise.
+      // The core shifted by −overlap·n crosses that edge: t solves
+      // (p + t·d − overlap·n)_jl = edge_jl, by least squares in (j, l)
+      // (better conditioned than general segment–segment closest points
+      // when the core is nearly parallel to the edge).
       const int i = best - 3;
       const int j = (i + 1) % 3;
       const int l = (i + 2) % 3;
-      Vector3d e0;
-      e0[i] = -h[i];
-      e0[j] = n[j] > 0.0 ? -h[j] : h[j];
-      e0[l] = n[l] > 0.0 ? -h[l] : h[l];
-      Vector3d e1 = e0;
-      e1[i] = h[i];
-      box_point = detail::closest_points_segment_segment(p, q, e0, e1).c2;
+      const double c_j = n[j] > 0.0 ? -h[j] : h[j];
+      const double c_l = n[l] > 0.0 ? -h[l] : h[l];
+      const double a_j = p[j] - best_overlap * n[j] - c_j;
+      const double a_l = p[l] - best_overlap * n[l] - c_l;
+      const double ww = d[j] * d[j] + d[l] * d[l];  // > 0: d is not along e_i
+      const double t = detail::clamp01(-(a_j * d[j] + a_l * d[l]) / ww);
+      box_point[i] = std::clamp(p[i] + t * d[i], -h[i], h[i]);
+      box_point[j] = c_j;
+      box_point[l] = c_l;
     }
     out = {-depth, box_point + depth * n, box_point, n};
   }

@@ -101,13 +101,15 @@ inline SegmentSegmentClosest closest_points_segment_segment(const Eigen::Vector3
       s = clamp01(-c / a);
     } else {
       const double b = d1.dot(d2);
-      // denom = |d1|²|d2|² sin²θ = |d1 × d2|², zero for parallel segments,
-      // where any s works and s = 0 is taken before t is solved for. Ericson
-      // writes it a e − b², which cancels to a relative error of ε / sin²θ for
-      // nearly parallel segments; the cross product keeps it to ε / sinθ, the
-      // conditioning of the problem itself.
-      const double denom = d1.cross(d2).squaredNorm();
-      if (denom > kSquaredEpsilon * a * e) s = clamp01((b * f - c * e) / denom);
+      // s of the lines' closest points: ((p2 − p1) × d2) · n / |n|² with
+      // n = d1 × d2. Ericson writes it (b f − c e) / (a e − b²), the same
+      // by Lagrange's identity, but those products cancel to an error of
+      // ε / sin²θ for nearly parallel segments; the cross products keep it to
+      // ε / sinθ, the conditioning of the problem itself. A zero |n| (parallel
+      // segments) leaves s = 0, and t is solved for from it.
+      const Eigen::Vector3d n = d1.cross(d2);
+      const double denom = n.squaredNorm();
+      if (denom > kSquaredEpsilon * a * e) s = clamp01((p2 - p1).cross(d2).dot(n) / denom);
       // t from s; if it leaves [0, 1], clamp it and recompute s.
       const double t_nom = b * s + f;
       if (t_nom < 0.0) {

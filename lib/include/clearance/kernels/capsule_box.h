@@ -6,24 +6,30 @@
 // its frame B. The work is done in B (the segment moved by X_WB⁻¹) and the
 // answer moved back to W.
 //
-// Algorithm (separating axes, then closest features; Ericson, Real-Time
-// Collision Detection, 5.1.3, 5.1.9 and 5.2.1):
+// Algorithm (separating axes, then a 1-D exact minimisation; Ericson,
+// Real-Time Collision Detection, 4.4.2, 5.1.3 and 5.2.1):
 // 1. Core vs box by separating axes: the 3 box axes e_i and the 3 axes
 //    e_i × d (d = Q − P). B ⊕ (−core) is a zonotope whose facet normals are
 //    all among these axes, so if none separates the core meets the box and
 //    the capsule's depth is r + min over the axes of the projection overlap
 //    (how far B must move along ±u to clear the core). The normal is that
 //    axis, pointing the way B moves (from A to B).
-// 2. Core separated: the segment–box distance is the least of the two
-//    endpoints clamped to the box and the segment against the box edges
-//    (edges whose two face planes the segment does not reach are skipped:
-//    the normal cone at an edge point forbids them). distance = that − r; if
-//    negative the capsule still penetrates, by r minus the core distance,
-//    along the closest-point direction (exact: origin outside B ⊕ (−core)).
-// 3. Witnesses: separated (core): p_WB = closest box point, p_WA = closest
-//    core point + r·n. Core meeting the box: p_WB on the box's support set
-//    along −n, p_WA = p_WB + depth·n, which is the core's support point along
-//    n plus r·n. The invariant p_WB − p_WA = distance · n_AB_W holds.
+// 2. Core separated: g(t) = dist²(P + t·d, box) is convex and C¹ and its
+//    derivative is non-decreasing and piecewise linear, with at most 6 kinks
+//    (where a coordinate crosses ±h); its minimiser is found exactly (locate
+//    the piece by the derivative's sign at the sorted kinks, solve a linear
+//    equation). This covers the endpoint clamps and all 12 edges at once,
+//    and stays accurate for a core nearly parallel to an edge, where general
+//    segment–segment closest points lose digits. distance = core distance
+//    − r; if negative the capsule still penetrates, by r minus the core
+//    distance, along the closest-point direction (exact: the origin is
+//    outside B ⊕ (−core)).
+// 3. Witnesses: core separated: p_WB = clamp(s), the box point closest to
+//    the closest core point s, and p_WA = s + r·n. Core meeting the box:
+//    p_WB on the box's support set along −n (a face point over the core, or
+//    the point where the shifted core crosses the edge), p_WA = p_WB +
+//    depth·n, the core's support point along n plus r·n. The invariant
+//    p_WB − p_WA = distance · n_AB_W holds to rounding.
 //
 // Touching means distance 0: a capsule resting on a face, or a zero-radius
 // capsule whose core meets the box surface only.
@@ -35,22 +41,27 @@
 //   the box through that face: p_WB is the midpoint of the part of the
 //   segment that lies over the face, pushed onto the face.
 // - Segment parallel to a face or an edge, core separated: the closest points
-//   are not unique; the witness is the first minimal candidate in the order
-//   P clamped, Q clamped, edges (parallel to x, y, z; −side before +side).
+//   are not unique; the witness is the minimiser nearest P (smallest t).
 // - Segment nearly parallel to a box axis (|e_i × d|² <= 1e-30 |d|²): that
 //   cross axis is skipped; depth too large by at most angle · |d|.
 // - Equal overlaps (a segment through the centre of a cube, along an axis;
 //   a core touching the surface at an edge or corner, where the depth is
 //   exactly r): the lowest axis wins, in the order face x, y, z, e_x × d,
-//   e_y × d, e_z × d; on one axis the box moving along −u wins over +u. A
+//   e_y × d, e_z × d, where a cross axis must beat the best face axis by
+//   the touch tolerance below (one equal to a face axis up to rounding, d in
+//   a coordinate plane, has no edge contact); on one axis the box moving
+//   along −u wins over +u. A
 //   zero-length segment at the centre of a cube gets n_AB_W = −X_WB x̂
 //   (the box's +x face is the nearest), like an endpoint on the edge
 //   x = h_x, y = h_y gets −X_WB x̂ (not the mean of the face normals).
 // - Segment axis through the box along a box axis, e.g. P, Q = ∓L x̂ with
 //   L > h_x: depth = r + min(h_y, h_z), the shortest sideways move.
-// - Core within 1e-14 · scale of the box (scale = largest coordinate of P, Q,
-//   h and the box origin): treated as touching; the reported distance is off
-//   by at most that gap.
+// - Core within 1e-13 · scale of the box (scale = largest coordinate of P, Q,
+//   h and the box origin; the frame change alone costs a few ulps of it):
+//   treated as touching, answered by the axes of step 1; the distance is
+//   off by at most that gap. Just above it the closest-point direction is
+//   ill-conditioned (~ulp/gap); at an interior core point the normal is then
+//   made exactly perpendicular to the core so p_WA stays on the capsule.
 // - Zero half extents (rectangle, segment or point box) and zero radius: no
 //   special case; the same rules hold (depth is 0 when the core only touches).
 
