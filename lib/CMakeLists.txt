@@ -17,3 +17,4 @@ target_include_directories(clearance_core
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(clearance_core PUBLIC Eigen3::Eigen)
 set_target_properties(clearance_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+include(${CMAKE_CURRENT_SOURCE_DIR}/robot.cmake)

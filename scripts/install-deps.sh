@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libfcl-dev libccd-dev
   libgtest-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
+  liburdfdom-dev libassimp-dev libtinyxml2-dev liborocos-kdl-dev
   python3 python3-matplotlib
 )
 

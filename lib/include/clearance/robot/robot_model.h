@@ -1,0 +1,129 @@
+#pragma once
+// What a robot is: an immutable kinematic tree of links joined by joints, each
+// link carrying its collision shapes in its own frame (Pinocchio's Model; the
+// per-query link poses live in RobotState).
+//
+// Frames: W world, L a link, P a joint's parent link, J a joint frame. A
+// joint's child link frame C coincides with its joint frame J at q = 0 and
+// moves by the joint motion: X_PC(q) = X_PJ * motion(axis_J, q), as in URDF.
+
+#include <Eigen/Geometry>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "clearance/geometry/shapes.h"
+
+namespace clearance {
+
+enum class JointType { kRevolute, kContinuous, kPrismatic, kFixed };
+
+/// "revolute", "continuous", "prismatic", "fixed".
+const char* joint_type_name(JointType type) noexcept;
+
+/// Position limits (rad or m) and velocity limit (rad/s or m/s). A continuous
+/// joint has lower = -inf, upper = +inf; a joint without a velocity limit has
+/// velocity = +inf. Unused for fixed joints.
+struct JointLimits {
+  double lower = 0.0;
+  double upper = 0.0;
+  double velocity = 0.0;
+};
+
+struct Joint {
+  std::string name;
+  JointType type = JointType::kFixed;
+  int parent_link = -1;  ///< index into RobotModel::links()
+  int child_link = -1;   ///< index into RobotModel::links()
+  /// Pose of the joint frame J in the parent link frame P (the URDF <origin>).
+  Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();
+  /// Unit axis in J (rotation axis through J's origin, or translation
+  /// direction). Unused for fixed joints.
+  Eigen::Vector3d axis_J = Eigen::Vector3d::UnitX();
+  JointLimits limits;
+  /// Index of this joint's value in q; -1 for a fixed joint.
+  int q_index = -1;
+};
+
+/// Where a collision shape came from, and how tight its fit is.
+enum class GeometrySource { kSphere, kBox, kCylinder, kMesh, kDirect };
+
+/// One collision element of a link: a primitive expressed in the link frame L
+/// (read the shape's "W" as L: Box::X_WB is X_LB, Capsule::p_WP is p_LP).
+struct CollisionElement {
+  std::string name;  ///< the URDF <collision name>, or "<link>/collision_<i>"
+  Shape shape_L;
+  GeometrySource source = GeometrySource::kDirect;
+  std::string mesh_file;  ///< resolved path, for kMesh
+  int mesh_vertices = 0;  ///< for kMesh
+  /// Volume of shape_L (m^3).
+  double primitive_volume = 0.0;
+  /// Volume of what it stands for (m^3): the sphere, box or cylinder itself, or
+  /// for a mesh the volume the mesh encloses (divergence theorem). The mesh's
+  /// convex hull is not computed: its volume is at least this, so
+  /// primitive_volume / source_volume bounds primitive / hull from above.
+  double source_volume = 0.0;
+  /// Volume of the mesh's axis-aligned bounding box in L (m^3), for kMesh.
+  double mesh_aabb_volume = 0.0;
+};
+
+struct Link {
+  std::string name;
+  int parent_joint = -1;  ///< index into RobotModel::joints(); -1 for the root
+  std::vector<CollisionElement> collisions;
+};
+
+/// Immutable robot model. Links are in depth-first order from the root (link
+/// 0), and joint j moves link j + 1, so a parent always precedes its child and
+/// forward kinematics is one pass. q holds one value per movable joint, in
+/// joint order (q_index increases with the joint index).
+class RobotModel {
+ public:
+  RobotModel() = default;
+  /// Builds and validates a model. `links` and `joints` must satisfy the
+  /// ordering above (links[j + 1].parent_joint == j, joints[j].child_link ==
+  /// j + 1, joints[j].parent_link <= j); q_index is assigned here. The disabled
+  /// pairs are the adjacent links (parent and child of a joint) plus
+  /// `extra_disabled_pairs`.
+  /// @throws std::invalid_argument naming the robot, link or joint: empty or
+  ///         duplicate names, broken ordering, non-finite origin, zero axis,
+  ///         lower > upper, negative or NaN velocity limit, invalid shape.
+  RobotModel(std::string name, std::vector<Link> links, std::vector<Joint> joints,
+             std::vector<std::pair<int, int>> extra_disabled_pairs = {});
+
+  const std::string& name() const noexcept { return name_; }
+  const std::vector<Link>& links() const noexcept { return links_; }
+  const std::vector<Joint>& joints() const noexcept { return joints_; }
+  int num_links() const noexcept { return static_cast<int>(links_.size()); }
+  int num_joints() const noexcept { return static_cast<int>(joints_.size()); }
+  /// Number of movable joints, the size of q.
+  int num_positions() const noexcept { return static_cast<int>(q_joints_.size()); }
+  /// Joint index of q[i].
+  int joint_of_position(int i) const noexcept { return q_joints_[static_cast<std::size_t>(i)]; }
+
+  /// Index of the link named `name`, or -1.
+  int find_link(const std::string& name) const noexcept;
+  /// Index of the joint named `name`, or -1.
+  int find_joint(const std::string& name) const noexcept;
+  /// @throws std::invalid_argument naming the link if there is none.
+  int link_index(const std::string& name) const;
+
+  /// Link pairs (i < j) never checked for self-collision, sorted.
+  const std::vector<std::pair<int, int>>& disabled_pairs() const noexcept { return disabled_pairs_; }
+  bool is_disabled(int link_a, int link_b) const noexcept;
+  /// Parent-child link pairs (i < j), sorted.
+  const std::vector<std::pair<int, int>>& adjacent_pairs() const noexcept { return adjacent_pairs_; }
+
+ private:
+  std::string name_;
+  std::vector<Link> links_;
+  std::vector<Joint> joints_;
+  std::vector<int> q_joints_;
+  std::vector<std::pair<int, int>> adjacent_pairs_;
+  std::vector<std::pair<int, int>> disabled_pairs_;
+};
+
+/// Volume (m^3) of a shape; +inf for a half-space.
+double shape_volume(const Shape& shape) noexcept;
+
+}  // namespace clearance

@@ -1,0 +1,48 @@
+#pragma once
+// Builds a RobotModel from a URDF file (urdfdom). Every <collision> element of
+// every link becomes one primitive in the link frame; <visual> is ignored.
+//   sphere   -> Sphere (radius as given)
+//   box      -> Box (half the size, at the collision origin)
+//   cylinder -> the enclosing Capsule: same radius r, core segment from -L/2
+//               to +L/2 along the cylinder's z axis (the segment reaches the
+//               cap centres, so every rim point is within r of it)
+//   mesh     -> loaded with assimp, <mesh scale> applied, and fitted (see
+//               mesh_fit.h) with the smaller-volume of a capsule and an
+//               oriented box that contain every vertex.
+// Mesh filenames: "package://NAME/rest" resolves to ROOT/NAME/rest for each
+// ROOT in options.package_paths, then in $ROS_PACKAGE_PATH (':'-separated),
+// first existing file wins (a ROOT whose last component is NAME is tried as
+// the package itself); "file:///abs" and absolute paths as given; other paths
+// relative to the URDF file's folder.
+// Joints: revolute, continuous, prismatic, fixed; <mimic> is ignored (the
+// mimicking joint gets its own entry in q, as in Pinocchio's parser). Joint
+// order: depth first from the root, a link's children in urdfdom's order
+// (by joint name).
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "clearance/robot/robot_model.h"
+
+namespace clearance {
+
+/// Any failure to load a URDF; the message names the file and, where there is
+/// one, the link or joint and the field.
+class UrdfError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+struct UrdfOptions {
+  /// Folders holding ROS packages, searched before $ROS_PACKAGE_PATH.
+  std::vector<std::string> package_paths;
+};
+
+/// @throws UrdfError: file missing or malformed XML (with urdfdom's own
+///         messages), unsupported joint type (floating, planar), unknown
+///         package, mesh missing, unreadable or with no vertices, zero,
+///         negative or non-finite dimension or scale, invalid limits.
+RobotModel load_urdf(const std::string& path, const UrdfOptions& options = {});
+
+}  // namespace clearance

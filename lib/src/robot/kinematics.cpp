@@ -1,0 +1,161 @@
+#include "clearance/robot/kinematics.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace clearance {
+namespace {
+
+KinematicsStatus check_q(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
+  if (q.size() != model.num_positions()) return KinematicsStatus::kWrongJointCount;
+  if (!q.allFinite()) return KinematicsStatus::kNonFiniteJoint;
+  return KinematicsStatus::kOk;
+}
+
+}  // namespace
+
+const char* kinematics_status_name(KinematicsStatus status) noexcept {
+  switch (status) {
+    case KinematicsStatus::kOk:
+      return "ok";
+    case KinematicsStatus::kWrongJointCount:
+      return "wrong joint count";
+    case KinematicsStatus::kNonFiniteJoint:
+      return "non-finite joint value";
+    case KinematicsStatus::kBadLink:
+      return "bad link index";
+    case KinematicsStatus::kWrongOutputSize:
+      return "wrong output size";
+    case KinematicsStatus::kNonFinitePose:
+      return "non-finite pose or point";
+  }
+  return "unknown";
+}
+
+KinematicsStatus forward_kinematics(const RobotModel& model, RobotState& state,
+                                    const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
+  return forward_kinematics(model, state, Eigen::Isometry3d::Identity(), q);
+}
+
+KinematicsStatus forward_kinematics(const RobotModel& model, RobotState& state, const Eigen::Isometry3d& X_W0,
+                                    const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
+  if (state.X_WL.size() != static_cast<std::size_t>(model.num_links())) return KinematicsStatus::kWrongOutputSize;
+  if (!X_W0.matrix().allFinite()) return KinematicsStatus::kNonFinitePose;
+  const KinematicsStatus status = check_q(model, q);
+  if (status != KinematicsStatus::kOk) return status;
+
+  state.X_WL[0] = X_W0;
+  const auto& joints = model.joints();
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    const Joint& joint = joints[j];
+    // X_WC = X_WP * X_PJ * X_JC(q), with X_JC a rotation about or a
+    // translation along axis_J.
+    Eigen::Isometry3d X_WJ = state.X_WL[static_cast<std::size_t>(joint.parent_link)] * joint.X_PJ;
+    switch (joint.type) {
+      case JointType::kRevolute:
+      case JointType::kContinuous:
+        X_WJ.linear() = X_WJ.linear() * Eigen::AngleAxisd(q[joint.q_index], joint.axis_J).toRotationMatrix();
+        break;
+      case JointType::kPrismatic:
+        X_WJ.translation() += X_WJ.linear() * (q[joint.q_index] * joint.axis_J);
+        break;
+      case JointType::kFixed:
+        break;
+    }
+    state.X_WL[static_cast<std::size_t>(joint.child_link)] = X_WJ;
+  }
+  return KinematicsStatus::kOk;
+}
+
+KinematicsStatus point_jacobian(const RobotModel& model, const RobotState& state, int link, const Eigen::Vector3d& p_WQ,
+                                Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> J) noexcept {
+  if (link < 0 || link >= model.num_links()) return KinematicsStatus::kBadLink;
+  if (state.X_WL.size() != static_cast<std::size_t>(model.num_links()) || J.cols() != model.num_positions()) {
+    return KinematicsStatus::kWrongOutputSize;
+  }
+  if (!p_WQ.allFinite()) return KinematicsStatus::kNonFinitePose;
+  J.setZero();
+  const auto& links = model.links();
+  const auto& joints = model.joints();
+  // Walk from the link to the root. A joint's child frame C has its origin on
+  // the joint axis, and the axis a_W = R_WC a_J (a rotation about a_J leaves
+  // a_J fixed). Revolute: v_Q = a_W x (p_WQ - p_WC), w = a_W. Prismatic:
+  // v_Q = a_W, w = 0.
+  for (int j = links[static_cast<std::size_t>(link)].parent_joint; j >= 0;
+       j = links[static_cast<std::size_t>(joints[static_cast<std::size_t>(j)].parent_link)].parent_joint) {
+    const Joint& joint = joints[static_cast<std::size_t>(j)];
+    if (joint.type == JointType::kFixed) continue;
+    const Eigen::Isometry3d& X_WC = state.X_WL[static_cast<std::size_t>(joint.child_link)];
+    const Eigen::Vector3d a_W = X_WC.linear() * joint.axis_J;
+    if (joint.type == JointType::kPrismatic) {
+      J.col(joint.q_index).head<3>() = a_W;
+    } else {
+      J.col(joint.q_index).head<3>() = a_W.cross(p_WQ - X_WC.translation());
+      J.col(joint.q_index).tail<3>() = a_W;
+    }
+  }
+  return KinematicsStatus::kOk;
+}
+
+void forward_kinematics_checked(const RobotModel& model, RobotState& state,
+                                const Eigen::Ref<const Eigen::VectorXd>& q) {
+  const std::string where = "forward_kinematics (robot '" + model.name() + "'): ";
+  if (q.size() != model.num_positions()) {
+    throw std::invalid_argument(where + "q has " + std::to_string(q.size()) + " entries, the model has " +
+                                std::to_string(model.num_positions()) + " movable joints");
+  }
+  for (int i = 0; i < q.size(); ++i) {
+    if (!std::isfinite(q[i])) {
+      throw std::invalid_argument(where + "q[" + std::to_string(i) + "] (joint '" +
+                                  model.joints()[static_cast<std::size_t>(model.joint_of_position(i))].name +
+                                  "') is not finite");
+    }
+  }
+  if (state.X_WL.size() != static_cast<std::size_t>(model.num_links())) {
+    throw std::invalid_argument(where + "state has " + std::to_string(state.X_WL.size()) +
+                                " link poses, the model has " + std::to_string(model.num_links()) + " links");
+  }
+  forward_kinematics(model, state, q);
+}
+
+Eigen::Matrix<double, 6, Eigen::Dynamic> point_jacobian_checked(const RobotModel& model, const RobotState& state,
+                                                                int link, const Eigen::Vector3d& p_WQ) {
+  const std::string where = "point_jacobian (robot '" + model.name() + "'): ";
+  if (link < 0 || link >= model.num_links()) {
+    throw std::invalid_argument(where + "link index " + std::to_string(link) + " is out of range [0, " +
+                                std::to_string(model.num_links()) + ")");
+  }
+  if (!p_WQ.allFinite()) throw std::invalid_argument(where + "p_WQ is not finite");
+  if (state.X_WL.size() != static_cast<std::size_t>(model.num_links())) {
+    throw std::invalid_argument(where + "state is not sized for this model");
+  }
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, model.num_positions());
+  point_jacobian(model, state, link, p_WQ, J);
+  return J;
+}
+
+bool within_limits(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
+  if (q.size() != model.num_positions()) return false;
+  for (int i = 0; i < q.size(); ++i) {
+    const JointLimits& lim = model.joints()[static_cast<std::size_t>(model.joint_of_position(i))].limits;
+    if (!(q[i] >= lim.lower && q[i] <= lim.upper)) return false;
+  }
+  return true;
+}
+
+std::vector<int> joints_out_of_limits(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  if (q.size() != model.num_positions()) {
+    throw std::invalid_argument("joints_out_of_limits (robot '" + model.name() + "'): q has " +
+                                std::to_string(q.size()) + " entries, the model has " +
+                                std::to_string(model.num_positions()) + " movable joints");
+  }
+  std::vector<int> out;
+  for (int i = 0; i < q.size(); ++i) {
+    const JointLimits& lim = model.joints()[static_cast<std::size_t>(model.joint_of_position(i))].limits;
+    if (!(q[i] >= lim.lower && q[i] <= lim.upper)) out.push_back(i);
+  }
+  return out;
+}
+
+}  // namespace clearance

@@ -1,0 +1,311 @@
+#include "clearance/robot/urdf_loader.h"
+
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <assimp/Importer.hpp>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <mutex>
+#include <sstream>
+
+#include "clearance/robot/mesh_fit.h"
+
+namespace clearance {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kPi = 3.14159265358979323846;
+
+// Collects urdfdom's errors. It reports through console_bridge and may still
+// return a model (a collision element whose radius is "nan" is logged and
+// dropped), so any error fails the load, with urdfdom's words in our message.
+class CaptureHandler : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) {
+      if (!errors.empty()) errors += "; ";
+      errors += text;
+    }
+  }
+  std::string errors;
+};
+
+class Loader {
+ public:
+  Loader(std::string path, const UrdfOptions& options) : path_(std::move(path)), options_(options) {}
+
+  RobotModel load() {
+    std::ifstream in(path_, std::ios::binary);
+    if (!in) fail("cannot open the file");
+    std::stringstream buffer;
+    buffer << in.rdbuf();
+    urdf_ = parse(buffer.str());
+    visit(urdf_->getRoot(), -1);
+    return RobotModel(urdf_->getName(), std::move(links_), std::move(joints_));
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const { throw UrdfError("load_urdf: " + path_ + ": " + what); }
+
+  urdf::ModelInterfaceSharedPtr parse(const std::string& xml) {
+    static std::mutex mutex;  // console_bridge's handler is process-wide
+    std::lock_guard<std::mutex> lock(mutex);
+    CaptureHandler handler;
+    console_bridge::useOutputHandler(&handler);
+    urdf::ModelInterfaceSharedPtr model;
+    try {
+      model = urdf::parseURDF(xml);
+    } catch (const std::exception& e) {
+      handler.errors += std::string(handler.errors.empty() ? "" : "; ") + e.what();
+    }
+    console_bridge::restorePreviousOutputHandler();
+    if (!model || !model->getRoot() || !handler.errors.empty()) {
+      fail("malformed URDF (urdfdom: " + (handler.errors.empty() ? std::string("no message") : handler.errors) + ")");
+    }
+    return model;
+  }
+
+  static Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
+                     .normalized()
+                     .toRotationMatrix();
+    X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+    return X;
+  }
+
+  void visit(const urdf::LinkConstSharedPtr& urdf_link, int parent_joint) {
+    Link link;
+    link.name = urdf_link->name;
+    link.parent_joint = parent_joint;
+    const int index = static_cast<int>(links_.size());
+    for (std::size_t i = 0; i < urdf_link->collision_array.size(); ++i) {
+      const std::string fallback = link.name + "/collision_" + std::to_string(i);
+      link.collisions.push_back(collision(*urdf_link, *urdf_link->collision_array[i], fallback));
+    }
+    links_.push_back(std::move(link));
+    for (const urdf::JointSharedPtr& urdf_joint : urdf_link->child_joints) {
+      joints_.push_back(joint(*urdf_joint, index));
+      const int joint_index = static_cast<int>(joints_.size()) - 1;
+      visit(urdf_->getLink(urdf_joint->child_link_name), joint_index);
+    }
+  }
+
+  Joint joint(const urdf::Joint& j, int parent_link) const {
+    const std::string where = "joint '" + j.name + "'";
+    Joint out;
+    out.name = j.name;
+    out.parent_link = parent_link;
+    out.child_link = static_cast<int>(links_.size());  // visited next, depth first
+    switch (j.type) {
+      case urdf::Joint::REVOLUTE:
+        out.type = JointType::kRevolute;
+        break;
+      case urdf::Joint::CONTINUOUS:
+        out.type = JointType::kContinuous;
+        break;
+      case urdf::Joint::PRISMATIC:
+        out.type = JointType::kPrismatic;
+        break;
+      case urdf::Joint::FIXED:
+        out.type = JointType::kFixed;
+        break;
+      default:
+        fail(where + ": joint type is not supported (revolute, continuous, prismatic, fixed only)");
+    }
+    out.X_PJ = to_isometry(j.parent_to_joint_origin_transform);
+    if (!out.X_PJ.matrix().allFinite()) fail(where + ": origin is not finite");
+    out.axis_J = Eigen::Vector3d(j.axis.x, j.axis.y, j.axis.z);
+    if (out.type != JointType::kFixed && !(out.axis_J.allFinite() && out.axis_J.norm() > 0.0)) {
+      fail(where + ": axis is zero or not finite");
+    }
+    out.limits.velocity = std::numeric_limits<double>::infinity();
+    if (j.limits) {
+      out.limits.lower = j.limits->lower;
+      out.limits.upper = j.limits->upper;
+      // URDF's velocity attribute is required by the spec but urdfdom reads a
+      // missing one as 0; 0 is kept (no motion allowed) as the file says.
+      out.limits.velocity = j.limits->velocity;
+    }
+    if (out.type == JointType::kRevolute || out.type == JointType::kPrismatic) {
+      if (!j.limits) fail(where + ": <limit> is missing");
+      if (!std::isfinite(out.limits.lower)) fail(where + ": limit lower is not finite");
+      if (!std::isfinite(out.limits.upper)) fail(where + ": limit upper is not finite");
+      if (out.limits.lower > out.limits.upper) fail(where + ": limit lower > upper");
+    }
+    if (out.type != JointType::kFixed && (std::isnan(out.limits.velocity) || out.limits.velocity < 0.0)) {
+      fail(where + ": limit velocity is negative or not a number");
+    }
+    return out;
+  }
+
+  static void check_dimension(double value, const std::string& field, const std::string& where,
+                              const std::function<void(const std::string&)>& on_error) {
+    if (!std::isfinite(value)) on_error(where + ": " + field + " is not finite");
+    if (value <= 0.0) {
+      std::ostringstream text;
+      text << where << ": " << field << " is zero or negative (" << value << ")";
+      on_error(text.str());
+    }
+  }
+
+  CollisionElement collision(const urdf::Link& link, const urdf::Collision& c, const std::string& fallback) const {
+    CollisionElement out;
+    out.name = c.name.empty() ? fallback : c.name;
+    const std::string where = "link '" + link.name + "' collision '" + out.name + "'";
+    const auto on_error = [this](const std::string& what) { fail(what); };
+    if (!c.geometry) fail(where + ": no geometry");
+    const Eigen::Isometry3d X_LC = to_isometry(c.origin);
+    if (!X_LC.matrix().allFinite()) fail(where + ": origin is not finite");
+    switch (c.geometry->type) {
+      case urdf::Geometry::SPHERE: {
+        const auto& s = static_cast<const urdf::Sphere&>(*c.geometry);
+        check_dimension(s.radius, "sphere radius", where, on_error);
+        out.source = GeometrySource::kSphere;
+        out.shape_L = Sphere(X_LC.translation(), s.radius);
+        out.source_volume = shape_volume(out.shape_L);
+        break;
+      }
+      case urdf::Geometry::BOX: {
+        const auto& b = static_cast<const urdf::Box&>(*c.geometry);
+        check_dimension(b.dim.x, "box size x", where, on_error);
+        check_dimension(b.dim.y, "box size y", where, on_error);
+        check_dimension(b.dim.z, "box size z", where, on_error);
+        out.source = GeometrySource::kBox;
+        out.shape_L = Box(X_LC, 0.5 * Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z));
+        out.source_volume = shape_volume(out.shape_L);
+        break;
+      }
+      case urdf::Geometry::CYLINDER: {
+        const auto& cyl = static_cast<const urdf::Cylinder&>(*c.geometry);
+        check_dimension(cyl.radius, "cylinder radius", where, on_error);
+        check_dimension(cyl.length, "cylinder length", where, on_error);
+        out.source = GeometrySource::kCylinder;
+        const Eigen::Vector3d half(0.0, 0.0, 0.5 * cyl.length);
+        out.shape_L = Capsule(X_LC * (-half), X_LC * half, cyl.radius);
+        out.source_volume = kPi * cyl.radius * cyl.radius * cyl.length;
+        break;
+      }
+      case urdf::Geometry::MESH: {
+        const auto& m = static_cast<const urdf::Mesh&>(*c.geometry);
+        check_dimension(m.scale.x, "mesh scale x", where, on_error);
+        check_dimension(m.scale.y, "mesh scale y", where, on_error);
+        check_dimension(m.scale.z, "mesh scale z", where, on_error);
+        mesh(m, X_LC, where, out);
+        break;
+      }
+      default:
+        fail(where + ": unknown geometry type");
+    }
+    if (out.source != GeometrySource::kMesh) out.primitive_volume = shape_volume(out.shape_L);
+    return out;
+  }
+
+  std::string resolve(const std::string& filename, const std::string& where) const {
+    const std::string package_scheme = "package://", file_scheme = "file://";
+    if (filename.empty()) fail(where + ": mesh filename is empty");
+    if (filename.rfind(package_scheme, 0) == 0) {
+      const std::string rest = filename.substr(package_scheme.size());
+      const std::size_t slash = rest.find('/');
+      const std::string package = rest.substr(0, slash);
+      const std::string relative = slash == std::string::npos ? std::string() : rest.substr(slash + 1);
+      std::vector<std::string> roots = options_.package_paths;
+      if (const char* env = std::getenv("ROS_PACKAGE_PATH")) {
+        std::stringstream list(env);
+        for (std::string root; std::getline(list, root, ':');) {
+          if (!root.empty()) roots.push_back(root);
+        }
+      }
+      bool package_found = false;
+      std::string searched;
+      for (const std::string& root : roots) {
+        searched += (searched.empty() ? "" : ", ") + root;
+        std::error_code ec;
+        for (const fs::path& package_dir : {fs::path(root) / package, fs::path(root)}) {
+          if (package_dir == fs::path(root) && fs::path(root).filename() != package) continue;
+          if (!fs::is_directory(package_dir, ec)) continue;
+          package_found = true;
+          const fs::path candidate = package_dir / relative;
+          if (fs::is_regular_file(candidate, ec)) return candidate.string();
+        }
+      }
+      if (!package_found) {
+        fail(where + ": unknown package '" + package + "' in mesh filename '" + filename +
+             "' (package roots searched: " + (searched.empty() ? std::string("none") : searched) +
+             "; set UrdfOptions::package_paths or ROS_PACKAGE_PATH)");
+      }
+      fail(where + ": mesh file not found: '" + filename + "' (package '" + package + "' found, file missing)");
+    }
+    fs::path path =
+        filename.rfind(file_scheme, 0) == 0 ? fs::path(filename.substr(file_scheme.size())) : fs::path(filename);
+    if (path.is_relative()) path = fs::path(path_).parent_path() / path;
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) fail(where + ": mesh file not found: '" + path.string() + "'");
+    return path.string();
+  }
+
+  void mesh(const urdf::Mesh& m, const Eigen::Isometry3d& X_LC, const std::string& where, CollisionElement& out) const {
+    out.source = GeometrySource::kMesh;
+    out.mesh_file = resolve(m.filename, where);
+    Assimp::Importer importer;
+    const aiScene* scene = importer.ReadFile(
+        out.mesh_file, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices);
+    if (scene == nullptr) {
+      // assimp also refuses a file with no vertices ("No output meshes").
+      fail(where + ": cannot read mesh '" + out.mesh_file +
+           "', or it has no vertices (assimp: " + importer.GetErrorString() + ")");
+    }
+    const Eigen::Vector3d scale(m.scale.x, m.scale.y, m.scale.z);
+    std::vector<Eigen::Vector3d> p_L;
+    std::vector<int> triangles;
+    for (unsigned int i = 0; i < scene->mNumMeshes; ++i) {
+      const aiMesh& mesh = *scene->mMeshes[i];
+      const int offset = static_cast<int>(p_L.size());
+      for (unsigned int v = 0; v < mesh.mNumVertices; ++v) {
+        const aiVector3D& p = mesh.mVertices[v];
+        const Eigen::Vector3d p_C = scale.cwiseProduct(Eigen::Vector3d(p.x, p.y, p.z));
+        if (!p_C.allFinite()) fail(where + ": mesh '" + out.mesh_file + "' has a non-finite vertex");
+        p_L.push_back(X_LC * p_C);
+      }
+      for (unsigned int f = 0; f < mesh.mNumFaces; ++f) {
+        const aiFace& face = mesh.mFaces[f];
+        if (face.mNumIndices != 3) continue;
+        for (int k = 0; k < 3; ++k) triangles.push_back(offset + static_cast<int>(face.mIndices[k]));
+      }
+    }
+    if (p_L.empty()) fail(where + ": mesh '" + out.mesh_file + "' has no vertices");
+    const MeshFit fit = fit_enclosing_primitive(p_L);
+    out.shape_L = fit.shape;
+    out.mesh_vertices = static_cast<int>(p_L.size());
+    out.primitive_volume = fit.volume;
+    out.source_volume = enclosed_volume(p_L, triangles);
+    Eigen::Vector3d lo = p_L[0], hi = p_L[0];
+    for (const Eigen::Vector3d& p : p_L) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    out.mesh_aabb_volume = (hi - lo).prod();
+  }
+
+  std::string path_;
+  const UrdfOptions& options_;
+  urdf::ModelInterfaceSharedPtr urdf_;
+  std::vector<Link> links_;
+  std::vector<Joint> joints_;
+};
+
+}  // namespace
+
+RobotModel load_urdf(const std::string& path, const UrdfOptions& options) {
+  RobotModel model = Loader(path, options).load();
+  return model;
+}
+
+}  // namespace clearance
