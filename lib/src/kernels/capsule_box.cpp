@@ -11,7 +11,10 @@
 namespace clearance {
 namespace {
 
-using Eigen::Vector3d;
+// The frame changes stay Eigen expressions (written element by element they
+// measured ~50% slower, likely store-forwarding stalls); the rest works on the
+// coordinates as plain doubles, the separating axes without arrays indexed
+// by a run-time axis, and the choice of the deepest axis with selects.
 
 // A separating-axis gap at or below this fraction of the coordinate scale is
 // treated as touching (the frame change alone costs a few ulps of the scale,
@@ -37,9 +40,11 @@ constexpr double kParallelTolerance = 1e-13;
 // by at most angle · |d|.
 constexpr double kCrossAxisSquaredTolerance = detail::kSquaredEpsilon;
 
+inline double clamp_to(double x, double h) noexcept { return std::min(std::max(x, -h), h); }
+
 // Shrinks [t0, t1] to the parameters t of p + t·d with |p + t·d| <= h (one
 // slab of the Liang–Barsky clip). Leaves t0 > t1 when the range is empty.
-void clip_to_slab(double p, double d, double h, double& t0, double& t1) noexcept {
+inline void clip_to_slab(double p, double d, double h, double& t0, double& t1) noexcept {
   if (d == 0.0) {
     if (std::abs(p) > h) {
       t0 = 1.0;
@@ -54,128 +59,222 @@ void clip_to_slab(double p, double d, double h, double& t0, double& t1) noexcept
   t1 = std::min(t1, tb);
 }
 
-// The answer in the box frame, moved to the world frame at the end.
+// The answer in the box frame, moved to the world frame at the end; the
+// capsule witness is then p_WB − distance·n_AB_W (s + r·n when separated,
+// p_BB + depth·n when overlapping, up to rounding).
 struct BoxFrameResult {
   double distance;
-  Vector3d p_BA;
-  Vector3d p_BB;
-  Vector3d n_AB_B;
+  double p_BB[3];
+  double n_AB_B[3];
 };
+
+// The cyclic successors of axis i: (i, kNext[i], kNextNext[i]) is (x, y, z)
+// up to rotation.
+constexpr int kNext[3] = {1, 2, 0};
+constexpr int kNextNext[3] = {2, 0, 1};
+
+// g'(t)/2 = Σ_k d_k·(x_k − clamp_k(x_k)) at x = p + t·d.
+inline double half_slope(const double p[3], const double d[3], const double h[3], double t) noexcept {
+  double sum = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const double x = p[k] + t * d[k];
+    sum += (x - clamp_to(x, h[k])) * d[k];
+  }
+  return sum;
+}
+
+// The root in (0, 1) of g'(t)/2 = Σ_k d_k·(x_k − clamp_k(x_k)), given
+// g'(0) < 0 < g'(1). g' is linear between the at most 6 parameters where a
+// coordinate crosses ±h_k: locate the piece by the sign of g' at the sorted
+// crossings (g' is non-decreasing), then solve the linear equation on it.
+// (A branch-free sorting network and binary search were tried: fewer
+// mispredictions under callgrind's model, but slower on real hardware.)
+inline double interior_minimiser(const double p[3], const double d[3], const double h[3]) noexcept {
+  double cut[8];
+  int count = 0;
+  cut[count++] = 0.0;  // sorted crossings strictly inside (0, 1)
+  for (int k = 0; k < 3; ++k) {
+    if (d[k] == 0.0) continue;
+    const double inv = 1.0 / d[k];
+    for (const double bound : {-h[k], h[k]}) {
+      const double t = (bound - p[k]) * inv;
+      if (!(t > 0.0 && t < 1.0)) continue;
+      int m = count++;
+      for (; m > 1 && cut[m - 1] > t; --m) cut[m] = cut[m - 1];
+      cut[m] = t;
+    }
+  }
+  cut[count++] = 1.0;
+  // First piece [cut[m], cut[m + 1]] whose right end has g' >= 0.
+  int m = 0;
+  while (m + 2 < count && half_slope(p, d, h, cut[m + 1]) < 0.0) ++m;
+  const double t_lo = cut[m];
+  const double t_hi = cut[m + 1];
+  const double t_mid = 0.5 * (t_lo + t_hi);
+  // On the piece each coordinate is clamped to a fixed bound b_k or free:
+  // g'/2 = Σ_clamped d_k (p_k + t d_k − b_k), zero at t below.
+  double numerator = 0.0;
+  double denominator = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const double x_mid = p[k] + t_mid * d[k];
+    const double bound = clamp_to(x_mid, h[k]);
+    const double clamped = bound != x_mid ? 1.0 : 0.0;
+    numerator += clamped * (d[k] * (bound - p[k]));
+    denominator += clamped * (d[k] * d[k]);
+  }
+  return denominator > 0.0 ? std::clamp(numerator / denominator, t_lo, t_hi) : t_mid;
+}
 
 // The core P–Q (box frame) is separated from the box {|x| <= h}. Along the
 // segment x(t) = p + t·d, g(t) = |x(t) − clamp(x(t))|² (Ericson 5.1.3) is
-// convex and C¹, and g'(t)/2 = Σ_k d_k·(x_k − clamp_k(x_k)) is continuous,
-// non-decreasing and linear between the at most 6 parameters where a
-// coordinate crosses ±h_k. Its root in [0, 1] (or the end where it keeps
-// one sign) is found exactly: locate the piece by the sign of g' at the
-// sorted crossings, then solve the linear equation on it. The closest points
-// are s = x(t*) and b = clamp(s), so b − s lies in the box's normal cone at
-// b by construction. Unlike segment–edge closest points this stays accurate
-// for a core nearly parallel to an edge (flat g, but g(t*) well computed).
-BoxFrameResult separated_core(const Vector3d& p, const Vector3d& q, const Vector3d& h, double radius,
-                              double max_change, const Vector3d& fallback_n_AB_B) noexcept {
-  const Vector3d d = q - p;
-  auto half_slope = [&](double t) noexcept {
-    const Vector3d x = p + t * d;
-    return (x - detail::clamp_to_box(x, h)).dot(d);
-  };
-  double t_star = 0.0;
-  if (half_slope(0.0) < 0.0) {
-    if (half_slope(1.0) <= 0.0) {
-      t_star = 1.0;
-    } else {
-      // Sorted crossings strictly inside (0, 1), bracketed by 0 and 1.
-      double cut[8];
-      int count = 0;
-      cut[count++] = 0.0;
-      for (int k = 0; k < 3; ++k) {
-        if (d[k] == 0.0) continue;
-        for (const double bound : {-h[k], h[k]}) {
-          const double t = (bound - p[k]) / d[k];
-          if (!(t > 0.0 && t < 1.0)) continue;
-          int m = count++;
-          for (; m > 1 && cut[m - 1] > t; --m) cut[m] = cut[m - 1];
-          cut[m] = t;
-        }
-      }
-      cut[count++] = 1.0;
-      // First piece [cut[m], cut[m + 1]] whose right end has g' >= 0; g'(0) < 0.
-      int m = 0;
-      while (m + 2 < count && half_slope(cut[m + 1]) < 0.0) ++m;
-      const double t_lo = cut[m];
-      const double t_hi = cut[m + 1];
-      // On the piece each coordinate is clamped to a fixed bound c_k or free:
-      // g'/2 = Σ_clamped d_k (p_k + t d_k − c_k), zero at t below.
-      const Vector3d x_mid = p + (0.5 * (t_lo + t_hi)) * d;
-      double numerator = 0.0;
-      double denominator = 0.0;
-      for (int k = 0; k < 3; ++k) {
-        if (x_mid[k] > h[k]) {
-          numerator += d[k] * (h[k] - p[k]);
-          denominator += d[k] * d[k];
-        } else if (x_mid[k] < -h[k]) {
-          numerator += d[k] * (-h[k] - p[k]);
-          denominator += d[k] * d[k];
-        }
-      }
-      t_star = denominator > 0.0 ? std::clamp(numerator / denominator, t_lo, t_hi) : 0.5 * (t_lo + t_hi);
-    }
-  }
-  const Vector3d s = t_star == 1.0 ? q : Vector3d(p + t_star * d);
-  const Vector3d b = detail::clamp_to_box(s, h);
-  // e = b − s is exactly zero in the unclamped coordinates, so its direction
-  // already lies in the box's normal cone at b. At an interior core point
-  // the normal must also be perpendicular to d; rounding of t* (~ulp) tilts
-  // e by ~ulp/|e|, a large angle when the core nearly touches, so d's part in
-  // the clamped coordinates is projected out: the normal then meets both
-  // optimality conditions and p_WA = s + r·n stays on the capsule. Skipped
-  // when a coordinate sits exactly on its bound with d_k != 0 (that face's
-  // multiplier balances e·d; e is right as is) or when the change exceeds
-  // rounding (no interior optimum at this point).
-  const Vector3d e = b - s;
-  Vector3d direction = e;
-  if (t_star > 0.0 && t_star < 1.0) {
-    Vector3d w = d;
-    bool on_bound = false;
+// convex and C¹, and g'(t)/2 = Σ_k d_k·(x_k − clamp_k(x_k)) is continuous
+// and non-decreasing: its sign at the ends picks an end, else its root is
+// found exactly (interior_minimiser). The closest points are s = x(t*) and
+// b = clamp(s), so b − s lies in the box's normal cone at b by
+// construction. Unlike segment–edge closest points this stays accurate for
+// a core nearly parallel to an edge (flat g, but g(t*) well computed).
+// Returns false only when the gap underflows to zero: the caller then takes
+// the separating axis' normal (out.distance = −r and p_BB are set).
+inline bool separated_core(const double p[3], const double q[3], const double d[3], const double h[3],
+                           double radius, double max_change, BoxFrameResult& out) noexcept {
+  const double slope_0 = half_slope(p, d, h, 0.0);
+  double s[3];
+  double e[3];
+  double direction[3];
+  double length_sq = 0.0;
+  if (slope_0 < 0.0 && half_slope(p, d, h, 1.0) > 0.0) {
+    const double t_star = interior_minimiser(p, d, h);
     for (int k = 0; k < 3; ++k) {
-      if (e[k] != 0.0) continue;
-      w[k] = 0.0;
-      on_bound = on_bound || (d[k] != 0.0 && std::abs(s[k]) == h[k]);
+      s[k] = t_star == 1.0 ? q[k] : p[k] + t_star * d[k];
+      out.p_BB[k] = clamp_to(s[k], h[k]);
+      e[k] = out.p_BB[k] - s[k];
+      direction[k] = e[k];
     }
-    const double ww = w.squaredNorm();
-    if (!on_bound && ww > 0.0) {
-      // Kept only while it is a rounding-sized tilt that leaves every
-      // component's sign (so the normal cone at b): a core nearly parallel
-      // to the feature makes w tiny and the correction meaningless.
-      const Vector3d change = (e.dot(w) / ww) * w;
-      const Vector3d projected = e - change;
-      const double limit = std::min(max_change, kMaxRelativeChange * e.norm());
-      if (change.squaredNorm() <= limit * limit && (projected.array() * e.array() >= 0.0).all()) {
-        direction = projected;
+    const double ee = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+    length_sq = ee;
+    // e = b − s is exactly zero in the unclamped coordinates, so its
+    // direction already lies in the box's normal cone at b. At an interior
+    // core point the normal must also be perpendicular to d; rounding of t*
+    // (~ulp) tilts e by ~ulp/|e|, a large angle when the core nearly
+    // touches, so d's part in the clamped coordinates is projected out: the
+    // normal then meets both optimality conditions and p_WA stays on the
+    // capsule. Skipped when a coordinate sits exactly on its bound with
+    // d_k != 0 (that face's multiplier balances e·d; e is right as is) or
+    // when the change exceeds rounding (no interior optimum at this point).
+    if (t_star > 0.0 && t_star < 1.0) {
+      double w[3];
+      bool on_bound = false;
+      for (int k = 0; k < 3; ++k) {
+        w[k] = e[k] == 0.0 ? 0.0 : d[k];
+        on_bound = on_bound || (e[k] == 0.0 && d[k] != 0.0 && std::abs(s[k]) == h[k]);
+      }
+      const double ww = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+      if (!on_bound && ww > 0.0) {
+        // Kept only while it is a rounding-sized tilt that leaves every
+        // component's sign (so the normal cone at b): a core nearly parallel
+        // to the feature makes w tiny and the correction meaningless.
+        const double f = (e[0] * w[0] + e[1] * w[1] + e[2] * w[2]) / ww;
+        double change_sq = 0.0;
+        double projected[3];
+        bool same_signs = true;
+        for (int k = 0; k < 3; ++k) {
+          const double change = f * w[k];
+          change_sq += change * change;
+          projected[k] = e[k] - change;
+          same_signs = same_signs && projected[k] * e[k] >= 0.0;
+        }
+        const double limit = std::min(max_change, kMaxRelativeChange * std::sqrt(ee));
+        if (change_sq <= limit * limit && same_signs) {
+          length_sq = 0.0;
+          for (int k = 0; k < 3; ++k) {
+            direction[k] = projected[k];
+            length_sq += projected[k] * projected[k];
+          }
+        }
       }
     }
+  } else {
+    // g' >= 0 at P: t* = 0; g' <= 0 at Q: t* = 1.
+    const double* end = slope_0 < 0.0 ? q : p;
+    for (int k = 0; k < 3; ++k) {
+      s[k] = end[k];
+      out.p_BB[k] = clamp_to(s[k], h[k]);
+      e[k] = out.p_BB[k] - s[k];
+      direction[k] = e[k];
+      length_sq += e[k] * e[k];
+    }
   }
-  const double length = direction.norm();
+  const double length = std::sqrt(length_sq);
   // Only an underflowing gap reaches zero here (the axis test left a gap
   // above the touch tolerance); its separating axis then gives the normal.
-  const Vector3d n = length > 0.0 ? Vector3d(direction / length) : fallback_n_AB_B;
-  const double core_distance = length > 0.0 ? e.dot(n) : 0.0;
-  return {core_distance - radius, s + radius * n, b, n};
+  if (!(length > 0.0)) {
+    out.distance = -radius;
+    return false;
+  }
+  const double inv = 1.0 / length;
+  double core_distance = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    out.n_AB_B[k] = direction[k] * inv;
+    core_distance += e[k] * out.n_AB_B[k];
+  }
+  out.distance = core_distance - radius;
+  return true;
+}
+
+// Unit normal n_AB_B of the first separating axis (faces x, y, z, then
+// e_x × d, e_y × d, e_z × d), pointing −u when moving B along −u clears it
+// (`lo` the smaller side). Only for a gap that underflowed to zero.
+void separating_axis_normal(const double p[3], const double q[3], const double d[3], const double h[3],
+                            double touch, double n[3]) noexcept {
+  n[0] = n[1] = n[2] = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const double lo = h[k] - std::min(p[k], q[k]);
+    const double hi = h[k] + std::max(p[k], q[k]);
+    if (std::min(lo, hi) < -touch) {
+      n[k] = lo < hi ? -1.0 : 1.0;
+      return;
+    }
+  }
+  const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  for (int i = 0; i < 3; ++i) {
+    const int j = kNext[i];
+    const int l = kNextNext[i];
+    const double u_j = -d[l];
+    const double u_l = d[j];
+    const double uu = u_j * u_j + u_l * u_l;
+    if (uu <= kCrossAxisSquaredTolerance * dd) continue;
+    const double support = h[j] * std::abs(u_j) + h[l] * std::abs(u_l);
+    const double pu = p[j] * u_j + p[l] * u_l;
+    const double qu = q[j] * u_j + q[l] * u_l;
+    const double lo = support - std::min(pu, qu);
+    const double hi = support + std::max(pu, qu);
+    const double gap = std::min(lo, hi);
+    if (gap < 0.0 && gap * gap > touch * touch * uu) {
+      const double f = (lo < hi ? -1.0 : 1.0) / std::sqrt(uu);
+      n[j] = f * u_j;
+      n[l] = f * u_l;
+      return;
+    }
+  }
 }
 
 }  // namespace
 
 SignedDistanceResult signed_distance(const Capsule& a, const Box& b) noexcept {
   const Eigen::Matrix3d& R_WB = b.X_WB.linear();
-  const Vector3d& p_WBo = b.X_WB.translation();
-  const Vector3d p = R_WB.transpose() * (a.p_WP - p_WBo);
-  const Vector3d q = R_WB.transpose() * (a.p_WQ - p_WBo);
-  const Vector3d& h = b.half_extents;
+  const Eigen::Vector3d& p_WBo = b.X_WB.translation();
   const double r = a.radius;
-  const Vector3d d = q - p;
+  // The segment in B; p, q, d, h name the coordinates below.
+  const Eigen::Vector3d p_B = R_WB.transpose() * (a.p_WP - p_WBo);
+  const Eigen::Vector3d q_B = R_WB.transpose() * (a.p_WQ - p_WBo);
+  const Eigen::Vector3d d_B = q_B - p_B;
+  const double* p = p_B.data();
+  const double* q = q_B.data();
+  const double* d = d_B.data();
+  const double* h = b.half_extents.data();
 
-  const double scale =
-      std::max({p.cwiseAbs().maxCoeff(), q.cwiseAbs().maxCoeff(), h.maxCoeff(), p_WBo.cwiseAbs().maxCoeff()});
+  const double scale = std::max(std::max(p_B.cwiseAbs().maxCoeff(), q_B.cwiseAbs().maxCoeff()),
+                                std::max(b.half_extents.maxCoeff(), p_WBo.cwiseAbs().maxCoeff()));
   const double touch = kTouchTolerance * scale;
 
   // Separating axes of segment and box (Ericson 4.4.2, 5.2.1). For an
@@ -183,116 +282,126 @@ SignedDistanceResult signed_distance(const Capsule& a, const Box& b) noexcept {
   // hi = h_B(u) + max_core(u·x) how far along +u, to clear the core. The
   // Minkowski difference box ⊕ (−core) is a zonotope whose facet normals all
   // lie among the 3 face axes and the 3 axes e_i × d, so when no axis
-  // separates, min over these axes of min(lo, hi) is the core's depth.
-  double lo[6] = {};
-  double hi[6] = {};
-  double norm_sq[6] = {1.0, 1.0, 1.0, 0.0, 0.0, 0.0};
-  Vector3d axis[6] = {Vector3d::UnitX(), Vector3d::UnitY(), Vector3d::UnitZ(),
-                      Vector3d::Zero(),  Vector3d::Zero(),  Vector3d::Zero()};
-  int separating = -1;
-  bool separating_lo = false;
+  // separates, min over these axes of min(lo, hi) is the core's depth. All
+  // axes are tested without branching on which one separates (only the rare
+  // underflow fallback needs to know, and recomputes it).
+  double lo[6];
+  double hi[6];
+  double face_gap = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 3; ++k) {
     lo[k] = h[k] - std::min(p[k], q[k]);
     hi[k] = h[k] + std::max(p[k], q[k]);
-    if (separating < 0 && std::min(lo[k], hi[k]) < -touch) {
-      separating = k;
-      separating_lo = lo[k] < hi[k];
-    }
+    face_gap = std::min(face_gap, std::min(lo[k], hi[k]));
   }
-  if (separating < 0) {
-    // e_i × d from components (no cancellation): e_x × d = (0, −d_z, d_y),
-    // e_y × d = (d_z, 0, −d_x), e_z × d = (−d_y, d_x, 0). The gaps are not yet
-    // normalised: the test lo < −touch·|u| is done squared.
-    const double dd = d.squaredNorm();
-    axis[3] = Vector3d(0.0, -d.z(), d.y());
-    axis[4] = Vector3d(d.z(), 0.0, -d.x());
-    axis[5] = Vector3d(-d.y(), d.x(), 0.0);
-    for (int k = 3; k < 6; ++k) {
-      norm_sq[k] = axis[k].squaredNorm();
-      if (norm_sq[k] <= kCrossAxisSquaredTolerance * dd) {
-        norm_sq[k] = 0.0;  // skipped
-        continue;
-      }
-      const Vector3d& u = axis[k];
-      const double support = h.dot(u.cwiseAbs());
-      const double pu = p.dot(u);
-      const double qu = q.dot(u);
-      lo[k] = support - std::min(pu, qu);
-      hi[k] = support + std::max(pu, qu);
-      const double gap = std::min(lo[k], hi[k]);
-      if (gap < 0.0 && gap * gap > touch * touch * norm_sq[k]) {
-        separating = k;
-        separating_lo = lo[k] < hi[k];
-        break;
-      }
+  bool separated = face_gap < -touch;
+  // Cross axes e_i × d from components (no cancellation): e_x × d =
+  // (0, −d_z, d_y), e_y × d = (d_z, 0, −d_x), e_z × d = (−d_y, d_x, 0), i.e.
+  // u_j = −d_l, u_l = d_j for the cyclic (i, j, l). The gaps are not yet
+  // normalised: the test lo < −touch·|u| is done squared. norm_sq = 0 marks
+  // an axis skipped (d along e_i).
+  double norm_sq[3] = {0.0, 0.0, 0.0};
+  if (!separated) {
+    const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    for (int i = 0; i < 3; ++i) {
+      const int j = kNext[i];
+      const int l = kNextNext[i];
+      const double u_j = -d[l];
+      const double u_l = d[j];
+      const double uu = u_j * u_j + u_l * u_l;
+      const bool used = uu > kCrossAxisSquaredTolerance * dd;
+      norm_sq[i] = used ? uu : 0.0;
+      const double support = h[j] * std::abs(u_j) + h[l] * std::abs(u_l);
+      const double pu = p[j] * u_j + p[l] * u_l;
+      const double qu = q[j] * u_j + q[l] * u_l;
+      lo[3 + i] = support - std::min(pu, qu);
+      hi[3 + i] = support + std::max(pu, qu);
+      const double gap = std::min(lo[3 + i], hi[3 + i]);
+      separated = separated || (used && gap < 0.0 && gap * gap > touch * touch * uu);
     }
   }
 
   BoxFrameResult out;
-  if (separating >= 0) {
-    // Moving B along −u clears it when `lo` is the smaller side: then the box
-    // lies on the −u side of the core and n_AB = −u.
-    const Vector3d u = axis[separating] / std::sqrt(norm_sq[separating]);
-    out = separated_core(p, q, h, r, kRoundingChange * scale, separating_lo ? Vector3d(-u) : u);
+  if (separated) {
+    if (!separated_core(p, q, d, h, r, kRoundingChange * scale, out)) {
+      separating_axis_normal(p, q, d, h, touch, out.n_AB_B);
+    }
   } else {
     // Core touches or crosses the box. Ties: lowest axis index first (faces
     // x, y, z, then e_x × d, e_y × d, e_z × d), lo before hi. A cross axis
     // must beat the best face by the touch tolerance: one that is a face
     // axis up to rounding (d in a coordinate plane) has no edge contact.
-    int best = 0;
+    // code = 2·axis + (1 for the hi side); the selects compile to cmov/min.
+    int code = 0;
     double best_overlap = lo[0];
-    bool best_lo = true;
-    for (int k = 0; k < 6; ++k) {
-      if (norm_sq[k] == 0.0) continue;
-      const double inv = k < 3 ? 1.0 : 1.0 / std::sqrt(norm_sq[k]);
-      const double o_lo = lo[k] * inv;
-      const double o_hi = hi[k] * inv;
-      const double margin = k >= 3 && best < 3 ? touch : 0.0;
-      if (o_lo + margin < best_overlap) {
-        best = k;
-        best_overlap = o_lo;
-        best_lo = true;
-      }
-      if (o_hi + (best == k ? 0.0 : margin) < best_overlap) {
-        best = k;
-        best_overlap = o_hi;
-        best_lo = false;
-      }
+    for (int k = 0; k < 3; ++k) {
+      const bool take_lo = lo[k] < best_overlap;
+      code = take_lo ? 2 * k : code;
+      best_overlap = take_lo ? lo[k] : best_overlap;
+      const bool take_hi = hi[k] < best_overlap;
+      code = take_hi ? 2 * k + 1 : code;
+      best_overlap = take_hi ? hi[k] : best_overlap;
     }
+    constexpr double kInfinity = std::numeric_limits<double>::infinity();
+    double inv_norm[3];
+    for (int i = 0; i < 3; ++i) {
+      inv_norm[i] = 1.0 / std::sqrt(norm_sq[i] > 0.0 ? norm_sq[i] : 1.0);
+      const int k = 3 + i;
+      const double o_lo = norm_sq[i] > 0.0 ? lo[k] * inv_norm[i] : kInfinity;
+      const double o_hi = norm_sq[i] > 0.0 ? hi[k] * inv_norm[i] : kInfinity;
+      const double margin = code < 6 ? touch : 0.0;
+      const bool take_lo = o_lo + margin < best_overlap;
+      code = take_lo ? 2 * k : code;
+      best_overlap = take_lo ? o_lo : best_overlap;
+      const bool take_hi = o_hi + (code == 2 * k ? 0.0 : margin) < best_overlap;
+      code = take_hi ? 2 * k + 1 : code;
+      best_overlap = take_hi ? o_hi : best_overlap;
+    }
+    const int best = code >> 1;
     const double depth = r + best_overlap;
-    const double sign = best_lo ? -1.0 : 1.0;
-    const Vector3d n = sign * axis[best] / (best < 3 ? 1.0 : std::sqrt(norm_sq[best]));
+    const double sign = (code & 1) != 0 ? 1.0 : -1.0;
+    double* n = out.n_AB_B;
+    double* box_point = out.p_BB;
+    n[0] = n[1] = n[2] = 0.0;
     // Deepest points: a core point s of the core's support set along n with
     // s − overlap·n on the box's support set along −n (it exists: the
     // closest boundary point of the zonotope lies on the minimising facet).
-    Vector3d box_point;
     if (best < 3) {
       // Box support set along −n: the face x_k = −sign·h_k.
       const int k = best;
-      const int j = (k + 1) % 3;
-      const int l = (k + 2) % 3;
+      const int j = kNext[k];
+      const int l = kNextNext[k];
+      n[k] = sign;
       // Core points over the face (its bounds widened by the touch tolerance,
       // so a core lying in a bounding plane up to rounding counts as over
       // it): t in [t0, t1]. Not parallel to the face: the support point along
       // n is the core's endpoint on n's side, moved into [t0, t1] when
-      // rounding or a near-tie with an edge axis left it just off the face.
-      // Parallel: the whole core is support; the middle of [t0, t1] is taken.
-      // Touching at a corner or edge makes the range a point, and rounding
-      // can leave t0 just above t1: the middle of the two, kept in [0, 1].
-      double t0 = 0.0;
-      double t1 = 1.0;
-      clip_to_slab(p[j], d[j], h[j] + touch, t0, t1);
-      clip_to_slab(p[l], d[l], h[l] + touch, t0, t1);
+      // rounding or a near-tie with an edge axis left it just off the face
+      // (the clip is skipped when that endpoint is over the face: it cannot
+      // move it). Parallel: the whole core is support; the middle of
+      // [t0, t1] is taken. Touching at a corner or edge makes the range a
+      // point, and rounding can leave t0 just above t1: the middle of the
+      // two, kept in [0, 1].
       double t = sign * d[k] > 0.0 ? 1.0 : 0.0;
-      if (std::abs(d[k]) <= kParallelTolerance * std::sqrt(d.squaredNorm())) {
-        t = 0.5 * (std::min(t0, 1.0) + std::max(t1, 0.0));
-      } else if (t0 <= t1) {
-        t = std::clamp(t, t0, t1);
+      const double* end = t == 1.0 ? q : p;
+      const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+      const bool parallel = d[k] * d[k] <= kParallelTolerance * kParallelTolerance * dd;
+      const bool end_over_face = std::abs(end[j]) <= h[j] + touch && std::abs(end[l]) <= h[l] + touch;
+      for (int c = 0; c < 3; ++c) box_point[c] = end[c];
+      if (parallel || !end_over_face) {
+        double t0 = 0.0;
+        double t1 = 1.0;
+        clip_to_slab(p[j], d[j], h[j] + touch, t0, t1);
+        clip_to_slab(p[l], d[l], h[l] + touch, t0, t1);
+        if (parallel) {
+          t = 0.5 * (std::min(t0, 1.0) + std::max(t1, 0.0));
+        } else if (t0 <= t1) {
+          t = std::clamp(t, t0, t1);
+        }
+        for (int c = 0; c < 3; ++c) box_point[c] = t == 1.0 ? q[c] : p[c] + t * d[c];
       }
-      box_point = t == 1.0 ? q : Vector3d(p + t * d);
       box_point[k] = -sign * h[k];
-      box_point[j] = std::clamp(box_point[j], -h[j], h[j]);
-      box_point[l] = std::clamp(box_point[l], -h[l], h[l]);
+      box_point[j] = clamp_to(box_point[j], h[j]);
+      box_point[l] = clamp_to(box_point[l], h[l]);
     } else {
       // Core perpendicular to n, all of it support; box support set along
       // −n: the edge parallel to e_i at x_j = −sgn(n_j)·h_j, x_l likewise.
@@ -301,26 +410,30 @@ SignedDistanceResult signed_distance(const Capsule& a, const Box& b) noexcept {
       // (better conditioned than general segment–segment closest points
       // when the core is nearly parallel to the edge).
       const int i = best - 3;
-      const int j = (i + 1) % 3;
-      const int l = (i + 2) % 3;
+      const int j = kNext[i];
+      const int l = kNextNext[i];
+      n[j] = sign * -d[l] * inv_norm[i];
+      n[l] = sign * d[j] * inv_norm[i];
       const double c_j = n[j] > 0.0 ? -h[j] : h[j];
       const double c_l = n[l] > 0.0 ? -h[l] : h[l];
       const double a_j = p[j] - best_overlap * n[j] - c_j;
       const double a_l = p[l] - best_overlap * n[l] - c_l;
       const double ww = d[j] * d[j] + d[l] * d[l];  // > 0: d is not along e_i
       const double t = detail::clamp01(-(a_j * d[j] + a_l * d[l]) / ww);
-      box_point[i] = std::clamp(p[i] + t * d[i], -h[i], h[i]);
+      box_point[i] = clamp_to(p[i] + t * d[i], h[i]);
       box_point[j] = c_j;
       box_point[l] = c_l;
     }
-    out = {-depth, box_point + depth * n, box_point, n};
+    out.distance = -depth;
   }
 
+  // p_WB = R_WB p_BB + p_WBo, n_AB_W = R_WB n_AB_B, p_WA = p_WB − distance·n:
+  // one frame change fewer, and the invariant holds by construction.
   SignedDistanceResult result;
   result.distance = out.distance;
-  result.p_WA = R_WB * out.p_BA + p_WBo;
-  result.p_WB = R_WB * out.p_BB + p_WBo;
-  result.n_AB_W = R_WB * out.n_AB_B;
+  result.p_WB = R_WB * Eigen::Vector3d(out.p_BB[0], out.p_BB[1], out.p_BB[2]) + p_WBo;
+  result.n_AB_W = R_WB * Eigen::Vector3d(out.n_AB_B[0], out.n_AB_B[1], out.n_AB_B[2]);
+  result.p_WA = result.p_WB - out.distance * result.n_AB_W;
   return result;
 }
 

@@ -25,11 +25,13 @@
 //    distance, along the closest-point direction (exact: the origin is
 //    outside B ⊕ (−core)).
 // 3. Witnesses: core separated: p_WB = clamp(s), the box point closest to
-//    the closest core point s, and p_WA = s + r·n. Core meeting the box:
-//    p_WB on the box's support set along −n (a face point over the core, or
-//    the point where the shifted core crosses the edge), p_WA = p_WB +
-//    depth·n, the core's support point along n plus r·n. The invariant
-//    p_WB − p_WA = distance · n_AB_W holds to rounding.
+//    the closest core point s. Core meeting the box: p_WB on the box's
+//    support set along −n (a face point over the core, or the point where
+//    the shifted core crosses the edge). In both, p_WA = p_WB − distance·n
+//    (computed in W, so the invariant p_WB − p_WA = distance · n_AB_W holds
+//    to one rounding): s + r·n when separated, the core's support point
+//    along n plus r·n when overlapping, equal up to rounding (at most
+//    1e-13 · scale after the normal correction described below).
 //
 // Touching means distance 0: a capsule resting on a face, or a zero-radius
 // capsule whose core meets the box surface only.
