@@ -306,7 +306,7 @@ std::string to_markdown(const ValidationReport& report) {
      << "Run time " << std::fixed << std::setprecision(1) << report.seconds << " s.\n\n"
      << "**clearance within " << sci(o.tolerance_m) << " m of the reference everywhere: "
      << (report.clearance_within_tolerance() ? "yes" : "NO") << "**\n\n";
-  md << "| pair | state | samples | clearance max err | clearance witness err | FCL libccd max err | >1e-4 | crashes | stalls "
+  md << "| pair | state | samples | clearance max err (relative to scene scale) | clearance witness err | FCL libccd max err | >1e-4 | crashes | stalls "
         "| FCL indep max err | >1e-4 | libccd GJK/EPA max err | libccd MPR max err | overlap disagreements (ours / FCL / ccd) |\n"
      << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
   auto err = [](const EngineStats& s) { return s.samples > 0 ? sci(s.max_abs_error) : std::string("—"); };
@@ -317,7 +317,7 @@ std::string to_markdown(const ValidationReport& report) {
     const EngineStats& gjk = entry.engine("ccd");
     const EngineStats& mpr = entry.engine("ccd_mpr");
     md << "| " << pair_type_name(entry.type) << " | " << (entry.penetrating ? "penetrating" : "separated") << " | "
-       << entry.samples << " | " << err(ours) << " | " << sci(ours.max_witness_error) << " | " << err(lib) << " | "
+       << entry.samples << " | " << err(ours) << " (" << sci(ours.max_rel_error) << ") | " << sci(ours.max_witness_error) << " | " << err(lib) << " | "
        << lib.over_1e4 << " | " << lib.crashes << " | " << lib.stalls << " | " << err(ind) << " | " << ind.over_1e4
        << " | " << err(gjk) << " | " << err(mpr) << " | " << ours.overlap_disagreements << " / "
        << lib.overlap_disagreements << " of " << lib.overlap_samples << " / " << gjk.overlap_disagreements << " of "
