@@ -536,6 +536,43 @@ TEST(BoxBox, RandomSeparatedMatchesBruteForce) {
   }
 }
 
+// Separated pairs pushed together to small gaps: the certified guesses have
+// least room there, and the enumeration fallback runs more often; both must
+// match the brute force. At 1e-3 of the scene all contract checks hold;
+// below, the normal is only known to ~1e-16 · scene / gap (the witnesses'
+// rounding), so only the distance and the witnesses are checked.
+TEST(BoxBox, RandomSmallGapsMatchBruteForce) {
+  std::mt19937_64 rng(17);
+  const std::vector<Vector3d> dirs = SampledDirections(rng, 200);
+  const double gaps[] = {1e-2, 1e-4, 1e-6, 1e-9};
+  int count = 0;
+  while (count < 2000) {
+    const Box a = RandomBox(rng, 1.0);
+    const Box b = RandomBox(rng, 3.0);
+    if (!SatSeparated(a, b)) continue;
+    // Move B towards A along the closest direction (brute-force distance d)
+    // until the gap is the wanted one; the new distance is that gap.
+    const Vector3d n = signed_distance(a, b).n_AB_W;
+    const double d = BruteForceDistance(a, b);
+    const double gap = gaps[count % 4];
+    const Box moved = Translated(-(d - gap) * n, b);
+    SCOPED_TRACE("pair " + std::to_string(count) + ", gap " + std::to_string(gap));
+    const double truth = BruteForceDistance(a, moved);
+    ASSERT_NEAR(truth, gap, 1e-3 * gap);
+    if (gap >= 1e-2) {
+      CheckSeparated(a, moved, dirs);
+    } else {
+      const SignedDistanceResult r = signed_distance(a, moved);
+      EXPECT_NEAR(r.distance, truth, kTol);
+      EXPECT_NEAR((r.p_WB - r.p_WA).norm(), r.distance, kTol);
+      EXPECT_NEAR(SignedDistanceToSurface(r.p_WA, a), 0.0, kTol);
+      EXPECT_NEAR(SignedDistanceToSurface(r.p_WB, moved), 0.0, kTol);
+    }
+    ++count;
+    if (HasFailure()) return;
+  }
+}
+
 TEST(BoxBox, RandomPenetratingIsShortestMove) {
   std::mt19937_64 rng(11);
   const std::vector<Vector3d> dirs = SampledDirections(rng, 2000);

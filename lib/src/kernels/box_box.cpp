@@ -49,6 +49,16 @@ constexpr double kPruneSlack = 1e-12;
 // used instead of the area centroid.
 constexpr double kDegenerateArea = 1e-10;
 
+// A guessed closest pair (p_A, p_B), u = p_B − p_A, is accepted when the
+// support-function gap h_A(u) − u · p_A + h_B(−u) + u · p_B (zero exactly
+// at the optimum) is at most this fraction of the scale times |u|: the true
+// distance is then at least |u| − that fraction of the scale. At the optimum
+// the computed gap is rounding, ~1e-16 · scale · |u|.
+constexpr double kCertificateTolerance = 1e-13;
+
+// Rounds of alternating projection tried before the full enumeration.
+constexpr int kProjectionRounds = 3;
+
 enum class AxisKind { kFaceA, kFaceB, kEdge };
 
 struct BestAxis {
@@ -342,6 +352,252 @@ inline EdgeCrossing support_edge_crossing(const Matrix3d& R, const Vector3d& t, 
   return out;
 }
 
+
+// --- Separated: guess a closest pair, certify it, else enumerate. ---------
+//
+// A pair p_A ∈ A, p_B ∈ B with u = p_B − p_A ≠ 0 is closest iff u·x <=
+// u·p_A for all x in A and u·y >= u·p_B for all y in B (the KKT conditions),
+// i.e. iff the gap h_A(u) − u·p_A + h_B(−u) + u·p_B vanishes; in general
+// distance >= |u| − gap / |u| (the separation along u). In coordinates
+// (v = R^T u, q = p_B in B's frame) the gap is Σ |u_i| a_i − u_i p_A_i +
+// Σ |v_j| b_j + v_j q_j, each term >= 0, and its rounding is ~1e-16 · |u| ·
+// scale. The pair is carried so that u and v are each other's rotations to
+// relative rounding (never differences of far-apart points in one frame and
+// a rotation of that in the other), so a true optimum gives a gap at that
+// level even when |u| is small.
+struct CandidatePair {
+  Vector3d p_A;  // on A, A's frame
+  Vector3d q;    // on B, B's frame
+  Vector3d u;    // p_B − p_A, A's frame
+  Vector3d v;    // the same, B's frame
+};
+
+// Closest point of A to the point q of B: a clamp. u keeps exact zeros
+// where nothing was clamped.
+inline void project_onto_a(const Matrix3d& R, const Vector3d& t, const Vector3d& a,
+                           CandidatePair* c) noexcept {
+  const Vector3d p_B = t + R * c->q;
+  c->p_A = detail::clamp_to_box(p_B, a);
+  c->u = p_B - c->p_A;
+  c->v = R.transpose() * c->u;
+}
+
+// Closest point of B to the point p_A of A, done in B's frame; v keeps
+// exact zeros where nothing was clamped.
+inline void project_onto_b(const Matrix3d& R, const Vector3d& t, const Vector3d& b,
+                           CandidatePair* c) noexcept {
+  const Vector3d x = R.transpose() * (c->p_A - t);
+  c->q = detail::clamp_to_box(x, b);
+  c->v = c->q - x;
+  c->u = R * c->v;
+}
+
+// gap <= tolerance · |u|: the distance is at least |u| − tolerance.
+inline bool certified(const CandidatePair& c, const Vector3d& a, const Vector3d& b,
+                      double tolerance) noexcept {
+  const double gap =
+      (c.u.cwiseAbs().dot(a) - c.u.dot(c.p_A)) + (c.v.cwiseAbs().dot(b) + c.v.dot(c.q));
+  const double u_sq = c.u.squaredNorm();
+  return u_sq > 0.0 && (gap <= 0.0 || gap * gap <= tolerance * tolerance * u_sq);
+}
+
+// The closest pair by enumeration (used when no guess is certified): A's
+// vertices clamped into B and B's into A, keeping only vertices whose three
+// face planes the other box reaches, and the support edges of every cross
+// axis separating by less than the best distance so far. Writes the pair in
+// A's frame.
+//
+// Vertices: only those whose three faces B reaches (resp. A) are tried. This
+// keeps the optimum: d = p_B − p_A lies in A's normal cone at p_A, spanned by
+// the normals n_f of the faces f through p_A; these are orthogonal, so
+// d = Σ λ_f n_f with λ_f = n_f · d >= 0, hence n_f · p_B >= n_f · p_A =
+// offset_f: B reaches every face through p_A. (For a zero half extent the two
+// coincident faces ±e_i include one with n_f · d >= 0, so one copy of the
+// vertex is kept.) Same for B.
+//
+// Edge pairs: for each cross axis that separates by less than the best
+// distance so far, only the edges in the support sets along ±u can be the
+// pair, and only they are tried (both, on a tie). An edge pair whose closest
+// point is an endpoint is a vertex case, already covered.
+[[gnu::noinline]] void closest_by_enumeration(const Matrix3d& R, const Vector3d& t,
+                                              const Vector3d& a, const Vector3d& b,
+                                              double prune_slack, Vector3d* q_A,
+                                              Vector3d* q_B) noexcept {
+  // front_a[i][s]: B reaches the plane of A's face (i, s = 0: −, 1: +), i.e.
+  // the support of B along that face normal is at least the face offset.
+  const Matrix3d abs_R = R.cwiseAbs();
+  const Vector3d t_B = R.transpose() * t;
+  bool front_a[3][2];
+  bool front_b[3][2];
+  for (int i = 0; i < 3; ++i) {
+    const double r_b = b.dot(abs_R.row(i));
+    front_a[i][1] = t[i] + r_b >= a[i] - prune_slack;
+    front_a[i][0] = -t[i] + r_b >= a[i] - prune_slack;
+    const double r_a = a.dot(abs_R.col(i));
+    front_b[i][1] = -t_B[i] + r_a >= b[i] - prune_slack;
+    front_b[i][0] = t_B[i] + r_a >= b[i] - prune_slack;
+  }
+  double best_sq = std::numeric_limits<double>::infinity();
+  auto try_vertices = [&](bool all) {
+    for (int v = 0; v < 8; ++v) {
+      const int s0 = v & 1;
+      const int s1 = (v >> 1) & 1;
+      const int s2 = (v >> 2) & 1;
+      if (all || (front_a[0][s0] && front_a[1][s1] && front_a[2][s2])) {
+        const Vector3d p(s0 ? a[0] : -a[0], s1 ? a[1] : -a[1], s2 ? a[2] : -a[2]);
+        const Vector3d p_B = R.transpose() * (p - t);
+        const Vector3d c = detail::clamp_to_box(p_B, b);
+        const double d_sq = (p_B - c).squaredNorm();
+        if (d_sq < best_sq) {
+          best_sq = d_sq;
+          *q_A = p;
+          *q_B = t + R * c;
+        }
+      }
+      if (all || (front_b[0][s0] && front_b[1][s1] && front_b[2][s2])) {
+        const Vector3d w_B(s0 ? b[0] : -b[0], s1 ? b[1] : -b[1], s2 ? b[2] : -b[2]);
+        const Vector3d w = t + R * w_B;
+        const Vector3d c = detail::clamp_to_box(w, a);
+        const double d_sq = (w - c).squaredNorm();
+        if (d_sq < best_sq) {
+          best_sq = d_sq;
+          *q_A = c;
+          *q_B = w;
+        }
+      }
+    }
+  };
+  try_vertices(false);
+  // Cross axes separating by less than the best distance so far (the
+  // separation is a lower bound on the distance): sep² < best² ⇔ raw² <
+  // best² |u|² (raw = −|u| sep < 0), no square root.
+  for_each_edge_axis([&](auto I, auto J) {
+    constexpr int i = decltype(I)::value;
+    constexpr int j = decltype(J)::value;
+    if (a[i] == 0.0 || b[j] == 0.0) return;  // a zero-length edge is a vertex
+    const EdgeAxis axis = edge_axis<i, j>(R, t, a, b);
+    const double raw = axis.raw_overlap;
+    if (axis.norm_sq <= kMinEdgeAxisSquaredNorm || raw >= 0.0 ||
+        raw * raw >= best_sq * axis.norm_sq) {
+      return;
+    }
+    const Vector3d n = edge_normal(axis, i, 1.0 / std::sqrt(axis.norm_sq));
+    const EdgeCrossing crossing = support_edge_crossing(R, t, a, b, i, j, n, axis.norm_sq);
+    if (!crossing.usable) {
+      support_edges_closest(R, t, a, b, i, j, n, &best_sq, q_A, q_B);
+    } else if (crossing.interior) {
+      const double d_sq = (crossing.p_B - crossing.p_A).squaredNorm();
+      if (d_sq < best_sq) {
+        best_sq = d_sq;
+        *q_A = crossing.p_A;
+        *q_B = crossing.p_B;
+      }
+    }
+  });
+  // Guard only: the optimum is always among the candidates above, so
+  // nothing found would mean a rounding accident; all vertices then.
+  if (!(best_sq < std::numeric_limits<double>::infinity())) try_vertices(true);
+}
+
+// The closest pair of separated boxes, in A's frame; `best` is the most
+// separating of the axes examined so far (separation −best.overlap > 0).
+// Guesses, in order: (1) the support vertex of one box along the best axis,
+// projected onto the other box, then one projection back and forth
+// (alternating projection: the distance never grows, and it lands exactly on
+// vertex–face, vertex–edge and vertex–vertex optima), each certified as
+// above; (2) the crossing of the support edges of the most separating cross
+// axis, when both crossing points are inside the edges: its length then
+// equals that axis's separation, a lower bound, so it is optimal with no
+// check; (3) a few more projection rounds. Else the full enumeration (~2% of
+// random separated pairs; in the benchmark pool 59% stop at the first guess).
+void closest_separated(const Matrix3d& R, const Vector3d& t, const Vector3d& a,
+                       const Vector3d& b, const BestAxis& best, bool edges_examined,
+                       double scale, Vector3d* q_A, Vector3d* q_B, Vector3d* u_A) noexcept {
+  const double tolerance = kCertificateTolerance * scale;
+  CandidatePair c;
+  if (best.kind == AxisKind::kFaceB) {
+    // A's support vertex along n, onto B.
+    for (int k = 0; k < 3; ++k) c.p_A[k] = best.n_A[k] < 0.0 ? -a[k] : a[k];
+    project_onto_b(R, t, b, &c);
+  } else {
+    // B's support vertex along −n, onto A.
+    const Vector3d g = R.transpose() * best.n_A;
+    for (int k = 0; k < 3; ++k) c.q[k] = g[k] > 0.0 ? -b[k] : b[k];
+    project_onto_a(R, t, a, &c);
+  }
+  bool found = certified(c, a, b, tolerance);
+  // Alternate, starting with the projection not done first: a round or
+  // two settles most vertex–edge and edge–vertex pairs.
+  bool onto_b = best.kind != AxisKind::kFaceB;
+  int step = 0;
+  auto alternate = [&](int steps) {
+    for (; step < steps && !found; ++step, onto_b = !onto_b) {
+      if (onto_b) {
+        project_onto_b(R, t, b, &c);
+      } else {
+        project_onto_a(R, t, a, &c);
+      }
+      found = certified(c, a, b, tolerance);
+     
+    }
+  };
+  alternate(2);
+  if (!found) {
+    // The most separating cross axis and its support edges.
+    double sep = -best.overlap;
+    int best_i = -1;
+    int best_j = -1;
+    Vector3d n_edge = best.n_A;
+    double sin_sq = 0.0;
+    if (edges_examined) {
+      if (best.kind == AxisKind::kEdge) {
+        best_i = best.i;
+        best_j = best.j;
+        sin_sq = R(next(best_i), best_j) * R(next(best_i), best_j) +
+                 R(prev(best_i), best_j) * R(prev(best_i), best_j);
+      }
+    } else {
+      for_each_edge_axis([&](auto I, auto J) {
+        constexpr int i = decltype(I)::value;
+        constexpr int j = decltype(J)::value;
+        if (a[i] == 0.0 || b[j] == 0.0) return;  // a zero-length edge is a vertex
+        const EdgeAxis axis = edge_axis<i, j>(R, t, a, b);
+        const double raw = axis.raw_overlap;
+        // sep(u) = −raw / |u| > sep ⇔ raw < 0 and raw² > sep² |u|².
+        if (axis.norm_sq <= kMinEdgeAxisSquaredNorm || raw >= 0.0 ||
+            raw * raw <= sep * sep * axis.norm_sq) {
+          return;
+        }
+        const double inv_norm = 1.0 / std::sqrt(axis.norm_sq);
+        sep = -raw * inv_norm;
+        best_i = i;
+        best_j = j;
+        sin_sq = axis.norm_sq;
+        n_edge = edge_normal(axis, i, inv_norm);
+      });
+    }
+    if (best_i >= 0) {
+      const EdgeCrossing crossing =
+          support_edge_crossing(R, t, a, b, best_i, best_j, n_edge, sin_sq);
+      if (crossing.usable && crossing.interior) {
+        *q_A = crossing.p_A;
+        *q_B = crossing.p_B;
+        *u_A = crossing.p_B - crossing.p_A;
+        return;
+      }
+    }
+    alternate(2 * kProjectionRounds);
+  }
+  if (found) {
+    *q_A = c.p_A;
+    *q_B = t + R * c.q;
+    *u_A = c.u;  // free of the rounding of the far-apart witnesses
+    return;
+  }
+  closest_by_enumeration(R, t, a, b, kPruneSlack * scale, q_A, q_B);
+  *u_A = *q_B - *q_A;
+}
+
 }  // namespace
 
 SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcept {
@@ -356,20 +612,13 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
   const Matrix3d abs_R = R.cwiseAbs();
   const double scale = a.sum() + b.sum() + t.cwiseAbs().sum();
   const double contact_gap = kContactTolerance * scale;
-  const double prune_slack = kPruneSlack * scale;
 
   // --- 1. Separating axes. overlap(u) = h_A(u) + h_B(u) − |t · u| is how far
   // B must move along ±u to clear A; it is negative when u separates.
   BestAxis best;
-  // front_a[i][s]: B reaches the plane of A's face (i, s = 0: −, 1: +), i.e.
-  // the support of B along that face normal is at least the face offset.
-  bool front_a[3][2];
-  bool front_b[3][2];
   for (int i = 0; i < 3; ++i) {
     const double r_b = b.dot(abs_R.row(i));
     const double overlap = a[i] + r_b - std::abs(t[i]);
-    front_a[i][1] = t[i] + r_b >= a[i] - prune_slack;
-    front_a[i][0] = -t[i] + r_b >= a[i] - prune_slack;
     if (overlap < best.overlap) {
       best.overlap = overlap;
       best.kind = AxisKind::kFaceA;
@@ -381,8 +630,6 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
   for (int j = 0; j < 3; ++j) {
     const double r_a = a.dot(abs_R.col(j));
     const double overlap = b[j] + r_a - std::abs(t_B[j]);
-    front_b[j][1] = -t_B[j] + r_a >= b[j] - prune_slack;
-    front_b[j][0] = t_B[j] + r_a >= b[j] - prune_slack;
     if (overlap < best.overlap) {
       best.overlap = overlap;
       best.kind = AxisKind::kFaceB;
@@ -390,7 +637,8 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
       best.n_A = R.col(j) * sign_of(t_B[j]);
     }
   }
-  if (-best.overlap <= contact_gap) {
+  const bool edges_examined = -best.overlap <= contact_gap;
+  if (edges_examined) {
     // An edge axis must get below `threshold` to win. overlap = raw / |u|,
     // so when both are non-negative raw² >= threshold² |u|² rejects it
     // without a square root (the common case: edge axes rarely win).
@@ -423,84 +671,10 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
   Vector3d n_A = best.n_A;
 
   if (-best.overlap > contact_gap) {
-    // --- 2. Separated. A closest pair is realised by a vertex of one box
-    // against the other box, or by two edges whose closest points are inside
-    // both; in the latter case d = p_B − p_A is along their cross axis
-    // e_i × c_j and |d| is the separation along it.
-    //
-    // Vertices: only those whose three faces B reaches (resp. A) are tried.
-    // This keeps the optimum: d lies in A's normal cone at p_A, spanned by the
-    // normals n_f of the faces f through p_A; these are orthogonal, so
-    // d = Σ λ_f n_f with λ_f = n_f · d >= 0, hence n_f · p_B >= n_f · p_A =
-    // offset_f: B reaches every face through p_A. (For a zero half extent the
-    // two coincident faces ±e_i include one with n_f · d >= 0, so one copy of
-    // the vertex is kept.) Same for B.
-    //
-    // Edge pairs: for each cross axis that separates by less than the best
-    // distance so far, only the edges in the support sets along ±u can be the
-    // pair, and only they are tried (both, on a tie). An edge pair whose
-    // closest point is an endpoint is a vertex case, already covered.
-    double best_sq = std::numeric_limits<double>::infinity();
-    auto try_vertices = [&](bool all) {
-      for (int v = 0; v < 8; ++v) {
-        const int s0 = v & 1;
-        const int s1 = (v >> 1) & 1;
-        const int s2 = (v >> 2) & 1;
-        if (all || (front_a[0][s0] && front_a[1][s1] && front_a[2][s2])) {
-          const Vector3d p(s0 ? a[0] : -a[0], s1 ? a[1] : -a[1], s2 ? a[2] : -a[2]);
-          const Vector3d p_B = R.transpose() * (p - t);
-          const Vector3d c = detail::clamp_to_box(p_B, b);
-          const double d_sq = (p_B - c).squaredNorm();
-          if (d_sq < best_sq) {
-            best_sq = d_sq;
-            q_A = p;
-            q_B = t + R * c;
-          }
-        }
-        if (all || (front_b[0][s0] && front_b[1][s1] && front_b[2][s2])) {
-          const Vector3d w_B(s0 ? b[0] : -b[0], s1 ? b[1] : -b[1], s2 ? b[2] : -b[2]);
-          const Vector3d w = t + R * w_B;
-          const Vector3d c = detail::clamp_to_box(w, a);
-          const double d_sq = (w - c).squaredNorm();
-          if (d_sq < best_sq) {
-            best_sq = d_sq;
-            q_A = c;
-            q_B = w;
-          }
-        }
-      }
-    };
-    try_vertices(false);
-    // Cross axes separating by less than the best distance so far (the
-    // separation is a lower bound on the distance): sep² < best² ⇔ raw² <
-    // best² |u|² (raw = −|u| sep < 0), no square root.
-    for_each_edge_axis([&](auto I, auto J) {
-      constexpr int i = decltype(I)::value;
-      constexpr int j = decltype(J)::value;
-      if (a[i] == 0.0 || b[j] == 0.0) return;  // a zero-length edge is a vertex
-      const EdgeAxis axis = edge_axis<i, j>(R, t, a, b);
-      const double raw = axis.raw_overlap;
-      if (axis.norm_sq <= kMinEdgeAxisSquaredNorm || raw >= 0.0 ||
-          raw * raw >= best_sq * axis.norm_sq) {
-        return;
-      }
-      const Vector3d n = edge_normal(axis, i, 1.0 / std::sqrt(axis.norm_sq));
-      const EdgeCrossing crossing = support_edge_crossing(R, t, a, b, i, j, n, axis.norm_sq);
-      if (!crossing.usable) {
-        support_edges_closest(R, t, a, b, i, j, n, &best_sq, &q_A, &q_B);
-      } else if (crossing.interior) {
-        const double d_sq = (crossing.p_B - crossing.p_A).squaredNorm();
-        if (d_sq < best_sq) {
-          best_sq = d_sq;
-          q_A = crossing.p_A;
-          q_B = crossing.p_B;
-        }
-      }
-    });
-    // Guard only: the optimum is always among the candidates above, so
-    // nothing found would mean a rounding accident; all vertices then.
-    if (!(best_sq < std::numeric_limits<double>::infinity())) try_vertices(true);
-    const Vector3d diff = q_B - q_A;
+    // --- 2. Separated: the closest pair (guessed and certified, else
+    // enumerated), see closest_separated.
+    Vector3d diff;
+    closest_separated(R, t, a, b, best, edges_examined, scale, &q_A, &q_B, &diff);
     const double distance = diff.norm();
     result.distance = distance;
     // distance >= the separation > contact_gap, far above rounding; the

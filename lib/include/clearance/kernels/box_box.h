@@ -14,15 +14,26 @@
 //    along ±u to clear A. The cross axes' components are entries of R (no
 //    cancellation); one is skipped only when |e_i × c_j|² <= 1e-200.
 // 2. Separated (some axis separates by more than 1e-13 · scale, scale =
-//    Σa + Σb + |t|₁): the distance is the least of (i) A's vertices clamped
-//    into B and B's vertices clamped into A, keeping only vertices whose
-//    three face planes the other box reaches (the closest direction lies in
-//    the normal cone, whose face normals are orthogonal, so this never drops
-//    the optimum; proof in box_box.cpp), and (ii) for each cross axis that
-//    separates by less than the best so far, the two support edges along
-//    ±u, if the common perpendicular of their lines meets both inside (an
-//    edge pair touched at an endpoint is a vertex case). n_AB_W = (p_WB −
-//    p_WA) / distance.
+//    Σa + Σb + |t|₁): guess a closest pair, certify it, else enumerate.
+//    Guesses: the support vertex of one box along the best axis projected
+//    onto the other (clamps), then alternating projections, accepted when
+//    the support-function certificate (KKT) holds: with u = p_B − p_A,
+//    h_A(u) − u · p_A + h_B(−u) + u · p_B <= 1e-13 · scale · |u|, which
+//    proves distance >= |u| − 1e-13 · scale; and the crossing of the support
+//    edges of the most separating cross axis, accepted when it is inside
+//    both edges (its length then equals that axis's separation, a lower
+//    bound). If none is accepted (1.6% of the benchmark's random separated
+//    pairs), the full enumeration: (i) A's
+//    vertices clamped into B and B's vertices clamped into A, keeping only
+//    vertices whose three face planes the other box reaches (the closest
+//    direction lies in the normal cone, whose face normals are orthogonal,
+//    so this never drops the optimum; proof in box_box.cpp), and (ii) for
+//    each cross axis that separates by less than the best so far, the two
+//    support edges along ±u, if the common perpendicular of their lines
+//    meets both inside (an edge pair touched at an endpoint is a vertex
+//    case). n_AB_W = (p_WB − p_WA) / distance, where for a certified guess
+//    p_WB − p_WA is the projection step's own offset u (exact zeros off the
+//    clamped coordinates, so vertex–face normals are exact).
 // 3. Overlapping or touching: depth = least overlap over the 15 axes (the
 //    facets of A ⊕ (−B) have exactly these normals), n_AB_W = that axis
 //    pointing from A to B (translating B by depth · n makes them touch), and
@@ -58,8 +69,10 @@
 // - Vertex exactly on a face, edges crossing at 90°, faces flush: distance 0,
 //   witnesses the contact point, normal the face (resp. cross) axis.
 // - Separated with non-unique closest points (parallel faces, an edge parallel
-//   to a face): the first minimal candidate in the order A's vertices, B's
-//   vertices (interleaved by index), then cross axes in row order.
+//   to a face): the first certified guess (usually a vertex of the box whose
+//   face is not the best axis, or its projection), else the first minimal
+//   candidate of the enumeration in the order A's vertices, B's vertices
+//   (interleaved by index), then cross axes in row order.
 // - Nearly touching (best separation within 1e-13 · scale): answered as
 //   touching, by step 3; the distance is off by at most ~2e-13 · scale.
 // - Zero half extents (rectangles, segments, points): no special case; a
