@@ -28,9 +28,10 @@ SignedDistanceResult signed_distance(const Capsule& a, const Capsule& b) noexcep
       detail::closest_points_segment_segment(a.p_WP, a.p_WQ, b.p_WP, b.p_WQ);
   const Eigen::Vector3d d_a = a.p_WQ - a.p_WP;
   const Eigen::Vector3d d_b = b.p_WQ - b.p_WP;
-  const Eigen::Vector3d plane_normal = d_a.cross(d_b);
+  const Eigen::Vector3d& plane_normal = closest.d1_cross_d2;
   const double sin2_scaled = plane_normal.squaredNorm();
-  const bool cores_parallel = !(sin2_scaled > detail::kParallelSinSquared * d_a.squaredNorm() * d_b.squaredNorm() &&
+  const double lengths_squared = closest.d1_squared * closest.d2_squared;
+  const bool cores_parallel = !(sin2_scaled > detail::kParallelSinSquared * lengths_squared &&
                                 sin2_scaled > detail::kNormalisableSquaredNorm);
   const bool interior_a = closest.s > 0.0 && closest.s < 1.0;
   const bool interior_b = closest.t > 0.0 && closest.t < 1.0;
@@ -44,7 +45,7 @@ SignedDistanceResult signed_distance(const Capsule& a, const Capsule& b) noexcep
   const Eigen::Vector3d d = closest.c2 - closest.c1;
   Eigen::Vector3d offset = d;
   if (interior_a && interior_b && !cores_parallel) {
-    if (d.squaredNorm() * d_a.squaredNorm() * d_b.squaredNorm() < sin2_scaled * coordinates * coordinates) {
+    if (d.squaredNorm() * lengths_squared < sin2_scaled * coordinates * coordinates) {
       offset = (d.dot(plane_normal) / sin2_scaled) * plane_normal;
     }
   } else if (interior_a) {

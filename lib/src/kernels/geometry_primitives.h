@@ -78,9 +78,13 @@ struct SegmentSegmentClosest {
   Eigen::Vector3d c1;
   Eigen::Vector3d c2;
   double squared_distance;
+  /// Byproducts callers reuse: d1 × d2 (zero if a segment is a point), |d1|², |d2|².
+  Eigen::Vector3d d1_cross_d2;
+  double d1_squared;
+  double d2_squared;
 };
 
-inline SegmentSegmentClosest closest_points_segment_segment(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1,
+[[gnu::always_inline]] inline SegmentSegmentClosest closest_points_segment_segment(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1,
                                                             const Eigen::Vector3d& p2,
                                                             const Eigen::Vector3d& q2) noexcept {
   const Eigen::Vector3d d1 = q1 - p1;
@@ -91,6 +95,7 @@ inline SegmentSegmentClosest closest_points_segment_segment(const Eigen::Vector3
   const double f = d2.dot(r);
   double s = 0.0;
   double t = 0.0;
+  Eigen::Vector3d n = Eigen::Vector3d::Zero();
   if (a <= 0.0 && e <= 0.0) {
     // Both points.
   } else if (a <= 0.0) {
@@ -107,7 +112,7 @@ inline SegmentSegmentClosest closest_points_segment_segment(const Eigen::Vector3
       // ε / sin²θ for nearly parallel segments; the cross products keep it to
       // ε / sinθ, the conditioning of the problem itself. A zero |n| (parallel
       // segments) leaves s = 0, and t is solved for from it.
-      const Eigen::Vector3d n = d1.cross(d2);
+      n = d1.cross(d2);
       const double denom = n.squaredNorm();
       if (denom > kSquaredEpsilon * a * e) s = clamp01((p2 - p1).cross(d2).dot(n) / denom);
       // t from s; if it leaves [0, 1], clamp it and recompute s.
@@ -123,7 +128,7 @@ inline SegmentSegmentClosest closest_points_segment_segment(const Eigen::Vector3
       }
     }
   }
-  SegmentSegmentClosest out{s, t, p1 + s * d1, p2 + t * d2, 0.0};
+  SegmentSegmentClosest out{s, t, p1 + s * d1, p2 + t * d2, 0.0, n, a, e};
   out.squared_distance = (out.c1 - out.c2).squaredNorm();
   return out;
 }
