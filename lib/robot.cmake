@@ -10,6 +10,7 @@ add_library(clearance_robot
   ${CMAKE_CURRENT_LIST_DIR}/src/robot/kinematics.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/robot/mesh_fit.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/robot/urdf_loader.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/robot/srdf.cpp
 )
 add_library(clearance::urdf ALIAS clearance_robot)
 target_include_directories(clearance_robot
