@@ -19,27 +19,18 @@
 #include <string>
 
 #include "clearance/robot/urdf_loader.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-
-// GCC pairs the inlined malloc/free of these replacements with new/delete
-// expressions and warns; the pairing is the intended one.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+#include "support/allocation_counter.h"
+#include "support/expect_throw_naming.h"
+#include "support/robot_configurations.h"
 
 namespace clearance {
 namespace {
+
+using testing::g_allocations;
+using testing::g_counting;
+using testing::random_q;
+using testing::rotation_angle;
+constexpr auto expect_throw_naming = testing::expect_throw_naming<std::invalid_argument>;
 
 const std::string kRobots = std::string(CLEARANCE_SHARED_DIR) + "/robots";
 const std::string kGen3 = kRobots + "/kortex_description/arms/gen3/7dof/urdf/GEN3-7DOF-NOVISION_FOR_URDF_ARM_V12.urdf";
@@ -52,11 +43,6 @@ constexpr double kKdlTolerance = 1e-12;
 constexpr double kFdStep = 1e-6;
 constexpr double kFdTolerance = 1e-8;
 constexpr int kKdlConfigurations = 10000;
-
-// Angle of R_a^T R_b without acos: ||R_a - R_b||_F = 2 sqrt(2) |sin(theta/2)|.
-double rotation_angle(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b) {
-  return 2.0 * std::asin(std::min(1.0, (R_a - R_b).norm() / (2.0 * std::sqrt(2.0))));
-}
 
 KDL::Frame to_kdl(const urdf::Pose& p) {
   return KDL::Frame(KDL::Rotation::Quaternion(p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w),
@@ -95,17 +81,6 @@ KdlRobot make_kdl(const std::string& path) {
     if (joint.getType() != KDL::Joint::None) kdl.q_nr_of_joint[joint.getName()] = GetTreeElementQNr(element);
   }
   return kdl;
-}
-
-Eigen::VectorXd random_q(const RobotModel& model, std::mt19937_64& rng) {
-  Eigen::VectorXd q(model.num_positions());
-  for (int i = 0; i < q.size(); ++i) {
-    const JointLimits& lim = model.joints()[static_cast<std::size_t>(model.joint_of_position(i))].limits;
-    const double lo = std::isfinite(lim.lower) ? lim.lower : -2.0 * M_PI;
-    const double hi = std::isfinite(lim.upper) ? lim.upper : 2.0 * M_PI;
-    q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
-  }
-  return q;
 }
 
 struct KdlAgreement {
@@ -275,15 +250,6 @@ TEST(Kinematics, BadInputReportedThroughStatus) {
   EXPECT_EQ(point_jacobian(model, state, -1, Eigen::Vector3d::Zero(), J), KinematicsStatus::kBadLink);
   EXPECT_EQ(point_jacobian(model, state, 2, Eigen::Vector3d::Zero(), J_small), KinematicsStatus::kWrongOutputSize);
   EXPECT_EQ(point_jacobian(model, state, 2, Eigen::Vector3d(NAN, 0, 0), J), KinematicsStatus::kNonFinitePose);
-}
-
-void expect_throw_naming(const std::function<void()>& f, const std::vector<std::string>& words) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    for (const std::string& w : words) EXPECT_NE(std::string(e.what()).find(w), std::string::npos) << e.what();
-  }
 }
 
 TEST(Kinematics, CheckedVariantsNameTheField) {

@@ -21,6 +21,8 @@
 #include "clearance/robot/kinematics.h"
 #include "clearance/robot/mesh_fit.h"
 #include "clearance/robot/urdf_loader.h"
+#include "support/mesh_vertices.h"
+#include "support/robot_configurations.h"
 
 namespace clearance {
 namespace {
@@ -33,65 +35,15 @@ const std::string kRealGen3 =
 const std::string kSourceDir = fs::path(__FILE__).parent_path().parent_path().parent_path().string();
 const std::string kOurGen3 = kSourceDir + "/robots/gen3.urdf";
 const std::string kMobile = kSourceDir + "/robots/mobile_manipulator.urdf";
-constexpr double kPi = 3.14159265358979323846;
+using testing::excess;
+using testing::random_q;
+using testing::read_binary_stl;
+using testing::rotation_angle;
 
 // Same double-precision joint origins composed in the same order: only the
 // rounding of the two parses can differ.
 constexpr double kFkTolerance = 1e-12;
 constexpr int kConfigurations = 10000;
-
-// The same binary STL reader as urdf_loader_test.cpp (independent of assimp):
-// 80-byte header, uint32 count, per triangle normal + 3 vertices (float32) and
-// a uint16.
-std::vector<Eigen::Vector3d> read_binary_stl(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  EXPECT_TRUE(in) << path;
-  char header[80];
-  in.read(header, 80);
-  std::uint32_t count = 0;
-  in.read(reinterpret_cast<char*>(&count), 4);
-  EXPECT_EQ(fs::file_size(path), 84u + 50u * count) << path << " is not a binary STL";
-  std::vector<Eigen::Vector3d> vertices;
-  for (std::uint32_t t = 0; t < count; ++t) {
-    float f[12];
-    in.read(reinterpret_cast<char*>(f), sizeof f);
-    in.ignore(2);
-    for (int v = 1; v < 4; ++v) vertices.emplace_back(f[3 * v], f[3 * v + 1], f[3 * v + 2]);
-  }
-  return vertices;
-}
-
-// How far p lies outside the shape (m): > 0 outside, <= 0 inside (as in
-// urdf_loader_test.cpp).
-double excess(const Shape& shape, const Eigen::Vector3d& p) {
-  if (const auto* c = std::get_if<Capsule>(&shape)) {
-    const Eigen::Vector3d d = c->p_WQ - c->p_WP;
-    const double t = d.squaredNorm() > 0.0 ? std::clamp((p - c->p_WP).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
-    return (p - (c->p_WP + t * d)).norm() - c->radius;
-  }
-  if (const auto* b = std::get_if<Box>(&shape)) {
-    const Eigen::Vector3d p_B = b->X_WB.inverse() * p;
-    return (p_B.cwiseAbs() - b->half_extents).maxCoeff();
-  }
-  if (const auto* s = std::get_if<Sphere>(&shape)) return (p - s->p_WC).norm() - s->radius;
-  ADD_FAILURE() << "unexpected shape " << shape_name(shape);
-  return 1.0;
-}
-
-Eigen::VectorXd random_q(const RobotModel& model, std::mt19937_64& rng) {
-  Eigen::VectorXd q(model.num_positions());
-  for (int i = 0; i < q.size(); ++i) {
-    const JointLimits& lim = model.joints()[static_cast<std::size_t>(model.joint_of_position(i))].limits;
-    const double lo = std::isfinite(lim.lower) ? lim.lower : -2.0 * kPi;
-    const double hi = std::isfinite(lim.upper) ? lim.upper : 2.0 * kPi;
-    q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
-  }
-  return q;
-}
-
-double rotation_angle(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b) {
-  return 2.0 * std::asin(std::min(1.0, (R_a - R_b).norm() / (2.0 * std::sqrt(2.0))));
-}
 
 // The fit written as a URDF <collision>: sizes grown by kWriteMargin and
 // rounded up to 1 um, centres to 1 nm, angles in full precision, so that the

@@ -15,6 +15,8 @@
 #include <vector>
 
 #include "clearance/robot/urdf_loader.h"
+#include "support/expect_throw_naming.h"
+#include "support/temp_files.h"
 
 namespace clearance {
 namespace {
@@ -26,31 +28,8 @@ const std::string kPanda = kPandaDir + "/urdf/panda.urdf";
 const std::string kPandaCollision = kPandaDir + "/urdf/panda_collision.urdf";
 const std::string kPandaSrdf = kPandaDir + "/srdf/panda.srdf";
 
-struct TempDir {
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "clearance_srdf_XXXXXX").string();
-    path = mkdtemp(pattern.data());
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string write(const std::string& name, const std::string& text) const {
-    const fs::path file = fs::path(path) / name;
-    std::ofstream(file, std::ios::binary) << text;
-    return file.string();
-  }
-  fs::path path;
-};
-
-void expect_error_naming(const std::function<void()>& action, const std::vector<std::string>& words) {
-  try {
-    action();
-    ADD_FAILURE() << "no exception";
-  } catch (const SrdfError& e) {
-    for (const std::string& w : words) EXPECT_NE(std::string(e.what()).find(w), std::string::npos) << e.what();
-  }
-}
+using testing::TempDir;
+constexpr auto expect_error_naming = testing::expect_throw_naming<SrdfError>;
 
 using NamePair = std::pair<std::string, std::string>;
 

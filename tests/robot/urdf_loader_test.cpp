@@ -19,6 +19,9 @@
 #include <vector>
 
 #include "clearance/robot/kinematics.h"
+#include "support/expect_throw_naming.h"
+#include "support/mesh_vertices.h"
+#include "support/temp_files.h"
 
 namespace clearance {
 namespace {
@@ -31,42 +34,10 @@ const std::string kPanda = kPandaDir + "/urdf/panda.urdf";
 const std::string kPandaCollision = kPandaDir + "/urdf/panda_collision.urdf";
 const std::string kFingerStl = kPandaDir + "/meshes/collision/finger.stl";
 constexpr double kPi = 3.14159265358979323846;
-
-// Binary STL: 80-byte header, uint32 triangle count, then per triangle a
-// normal and three vertices (float32 x 3 each) and a uint16.
-std::vector<Eigen::Vector3d> read_binary_stl(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  EXPECT_TRUE(in) << path;
-  char header[80];
-  in.read(header, 80);
-  std::uint32_t count = 0;
-  in.read(reinterpret_cast<char*>(&count), 4);
-  EXPECT_EQ(fs::file_size(path), 84u + 50u * count) << path << " is not a binary STL";
-  std::vector<Eigen::Vector3d> vertices;
-  for (std::uint32_t t = 0; t < count; ++t) {
-    float f[12];
-    in.read(reinterpret_cast<char*>(f), sizeof f);
-    in.ignore(2);
-    for (int v = 1; v < 4; ++v) vertices.emplace_back(f[3 * v], f[3 * v + 1], f[3 * v + 2]);
-  }
-  return vertices;
-}
-
-// How far p lies outside the shape (m): > 0 outside, <= 0 inside.
-double excess(const Shape& shape, const Eigen::Vector3d& p) {
-  if (const auto* c = std::get_if<Capsule>(&shape)) {
-    const Eigen::Vector3d d = c->p_WQ - c->p_WP;
-    const double t = d.squaredNorm() > 0.0 ? std::clamp((p - c->p_WP).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
-    return (p - (c->p_WP + t * d)).norm() - c->radius;
-  }
-  if (const auto* b = std::get_if<Box>(&shape)) {
-    const Eigen::Vector3d p_B = b->X_WB.inverse() * p;
-    return (p_B.cwiseAbs() - b->half_extents).maxCoeff();
-  }
-  if (const auto* s = std::get_if<Sphere>(&shape)) return (p - s->p_WC).norm() - s->radius;
-  ADD_FAILURE() << "unexpected shape " << shape_name(shape);
-  return 1.0;
-}
+using testing::excess;
+using testing::read_binary_stl;
+using testing::TempDir;
+constexpr auto expect_error_naming = testing::expect_throw_naming<UrdfError>;
 
 // URDF rpy: R = Rz(yaw) Ry(pitch) Rx(roll), computed here independently.
 Eigen::Matrix3d rpy(double r, double p, double y) {
@@ -75,35 +46,8 @@ Eigen::Matrix3d rpy(double r, double p, double y) {
       .toRotationMatrix();
 }
 
-struct TempDir {
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "clearance_urdf_XXXXXX").string();
-    path = mkdtemp(pattern.data());
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string write(const std::string& name, const std::string& text) const {
-    const fs::path file = fs::path(path) / name;
-    fs::create_directories(file.parent_path());
-    std::ofstream(file, std::ios::binary) << text;
-    return file.string();
-  }
-  fs::path path;
-};
-
 std::string one_link_urdf(const std::string& collisions) {
   return "<robot name=\"probe\"><link name=\"probe_link\">" + collisions + "</link></robot>";
-}
-
-void expect_error_naming(const std::function<void()>& load, const std::vector<std::string>& words) {
-  try {
-    load();
-    ADD_FAILURE() << "no exception";
-  } catch (const UrdfError& e) {
-    for (const std::string& w : words) EXPECT_NE(std::string(e.what()).find(w), std::string::npos) << e.what();
-  }
 }
 
 UrdfOptions shared_packages() { return UrdfOptions{{kRobots}}; }
