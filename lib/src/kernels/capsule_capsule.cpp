@@ -43,25 +43,30 @@ SignedDistanceResult signed_distance(const Capsule& a, const Capsule& b) noexcep
   // the offset's own direction to ε · coordinates / |offset|: take the
   // better of the two.
   const Eigen::Vector3d d = closest.c2 - closest.c1;
+  const double core_distance = std::sqrt(closest.squared_distance);
   Eigen::Vector3d offset = d;
+  // |offset| when offset is d itself: saves a square root on the common path.
+  double offset_norm = core_distance;
   if (interior_a && interior_b && !cores_parallel) {
-    if (d.squaredNorm() * lengths_squared < sin2_scaled * coordinates * coordinates) {
+    if (closest.squared_distance * lengths_squared < sin2_scaled * coordinates * coordinates) {
       offset = (d.dot(plane_normal) / sin2_scaled) * plane_normal;
+      offset_norm = offset.norm();
     }
   } else if (interior_a) {
     offset = detail::perpendicular_part(d, d_a);
+    offset_norm = offset.norm();
   } else if (interior_b) {
     offset = detail::perpendicular_part(d, d_b);
+    offset_norm = offset.norm();
   }
-  const double offset_squared = offset.squaredNorm();
-  const double coincident = detail::kCoincidentRelative * coordinates;
   SignedDistanceResult r;
-  if (offset_squared > coincident * coincident && offset_squared > detail::kNormalisableSquaredNorm) {
-    r.n_AB_W = offset / std::sqrt(offset_squared);
+  if (offset_norm > detail::kCoincidentRelative * coordinates &&
+      offset_norm * offset_norm > detail::kNormalisableSquaredNorm) {
+    r.n_AB_W = offset / offset_norm;
   } else {
     r.n_AB_W = crossing_normal(a, b, plane_normal, cores_parallel);
   }
-  r.distance = std::sqrt(closest.squared_distance) - a.radius - b.radius;
+  r.distance = core_distance - a.radius - b.radius;
   r.p_WA = closest.c1 + a.radius * r.n_AB_W;
   r.p_WB = closest.c2 - b.radius * r.n_AB_W;
   return r;
