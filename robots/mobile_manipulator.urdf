@@ -18,17 +18,17 @@
     <child link="left_base_link"/>
   </joint>
   <link name="left_base_link">
-    <!-- fitted box -->
+    <!-- fit_enclosing_capsule of the real mesh, as a cylinder: our loader reads it as the capsule with this radius and core length -->
     <collision>
-      <origin xyz="0.000193693 0.000078367 0.085424997" rpy="0 0 0"/>
-      <geometry><box size="0.092495 0.092159 0.170852"/></geometry>
+      <origin xyz="-0.004301668 0.000000000 0.081910041" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.050752" length="0.163823"/></geometry>
     </collision>
   </link>
   <link name="left_shoulder_link">
-    <!-- fitted box -->
+    <!-- fit_enclosing_capsule of the real mesh, as a cylinder: our loader reads it as the capsule with this radius and core length -->
     <collision>
-      <origin xyz="0.000000000 -0.001297241 -0.088375006" rpy="0 0 0"/>
-      <geometry><box size="0.092719 0.094711 0.172003"/></geometry>
+      <origin xyz="0.000000000 -0.006934810 -0.073288543" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.052993" length="0.112388"/></geometry>
     </collision>
   </link>
   <joint name="left_joint_1" type="continuous">
@@ -39,7 +39,7 @@
     <limit effort="39" velocity="1.3963"/>
   </joint>
   <link name="left_half_arm_1_link">
-    <!-- fitted cylinder: our loader reads it as the enclosing capsule -->
+    <!-- fit_enclosing_capsule of the real mesh, as a cylinder: our loader reads it as the capsule with this radius and core length -->
     <collision>
       <origin xyz="0.000019278 -0.099510409 -0.018702858" rpy="-1.6883680716822458 -3.141245074131962 3.1412837127678137"/>
       <geometry><cylinder radius="0.052135" length="0.203271"/></geometry>
@@ -53,10 +53,10 @@
     <limit lower="-2.24" upper="2.24" effort="39" velocity="1.3963"/>
   </joint>
   <link name="left_half_arm_2_link">
-    <!-- fitted box -->
+    <!-- fit_enclosing_capsule of the real mesh, as a cylinder: our loader reads it as the capsule with this radius and core length -->
     <collision>
-      <origin xyz="-0.000033599 -0.008532450 -0.127969111" rpy="-0.0016840718706129972 -3.0620975086903077 1.5652413217238379"/>
-      <geometry><box size="0.092383 0.092396 0.258708"/></geometry>
+      <origin xyz="0.000000000 -0.004116550 -0.118711767" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.051737" length="0.194418"/></geometry>
     </collision>
   </link>
   <joint name="left_joint_3" type="continuous">
@@ -67,10 +67,10 @@
     <limit effort="39" velocity="1.3963"/>
   </joint>
   <link name="left_forearm_link">
-    <!-- fitted box -->
+    <!-- fit_enclosing_capsule of the real mesh, as a cylinder: our loader reads it as the capsule with this radius and core length -->
     <collision>
-      <origin xyz="0.000056969 -0.089231023 -0.018874265" rpy="-0.0086439584888502626 1.6830578534515577 1.5628555193398821"/>
-      <geometry><box size="0.073854 0.092005 0.272168"/></geometry>
+      <origin xyz="0.000080922 -0.100270256 -0.008675312" rpy="-1.6830536737628645 -0.00075313373594115916 0.00084280588890525091"/>
+      <geometry><cylinder radius="0.047339" length="0.208278"/></geometry>
     </collision>
   </link>
   <joint name="left_joint_4" type="revolute">
@@ -81,10 +81,10 @@
     <limit lower="-2.57" upper="2.57" effort="39" velocity="1.3963"/>
   </joint>
   <link name="left_spherical_wrist_1_link">
-    <!-- fitted box -->
+    <!-- fit_enclosing_capsule of the real mesh, as a cylinder: our loader reads it as the capsule with this radius and core length -->
     <collision>
-      <origin xyz="0.000000808 -0.009023240 -0.071751842" rpy="0 0 0"/>
-      <geometry><box size="0.070001 0.088049 0.138506"/></geometry>
+      <origin xyz="0.000000000 -0.009594455 -0.060711043" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.044596" length="0.092574"/></geometry>
     </collision>
   </link>
   <joint name="left_joint_5" type="continuous">
@@ -95,10 +95,10 @@
     <limit effort="9" velocity="1.2218"/>
   </joint>
   <link name="left_spherical_wrist_2_link">
-    <!-- fitted box -->
+    <!-- fit_enclosing_capsule of the real mesh, as a cylinder: our loader reads it as the capsule with this radius and core length -->
     <collision>
-      <origin xyz="-0.000088375 -0.047713808 -0.016904582" rpy="-0.034716111039950259 1.9044939676356245 1.5394443744661406"/>
-      <geometry><box size="0.080415 0.070405 0.167059"/></geometry>
+      <origin xyz="0.000278689 -0.051771542 -0.012267886" rpy="-1.9042895881955593 -0.0050922954642299767 0.00715333889111991"/>
+      <geometry><cylinder radius="0.043264" length="0.109782"/></geometry>
     </collision>
   </link>
   <joint name="left_joint_6" type="revolute">
@@ -109,10 +109,10 @@
     <limit lower="-2.09" upper="2.09" effort="9" velocity="1.2218"/>
   </joint>
   <link name="left_bracelet_link">
-    <!-- fitted box -->
+    <!-- fit_enclosing_capsule of the real mesh, as a cylinder: our loader reads it as the capsule with this radius and core length -->
     <collision>
-      <origin xyz="-0.000045355 0.000000000 -0.032212499" rpy="0 0 0"/>
-      <geometry><box size="0.076556 0.075003 0.064428"/></geometry>
+      <origin xyz="-0.000045355 0.000000000 -0.038675501" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.038679" length="0.032923"/></geometry>
     </collision>
   </link>
   <joint name="left_joint_7" type="continuous">
@@ -134,17 +134,17 @@
     <child link="right_base_link"/>
   </joint>
   <link name="right_base_link">
-    <!-- fitted box -->
+    <!-- fit_enclosing_capsule of the real mesh, as a cylinder: our loader reads it as the capsule with this radius and core length -->
     <collision>
-      <origin xyz="0.000193693 0.000078367 0.085424997" rpy="0 0 0"/>
-      <geometry><box size="0.092495 0.092159 0.170852"/></geometry>
+      <origin xyz="-0.004301668 0.000000000 0.081910041" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.050752" length="0.163823"/></geometry>
     </collision>
   </link>
   <link name="right_shoulder_link">
-    <!-- fitted box -->
+    <!-- fit_enclosing_capsule of the real mesh, as a cylinder: our loader reads it as the capsule with this radius and core length -->
     <collision>
-      <origin xyz="0.000000000 -0.001297241 -0.088375006" rpy="0 0 0"/>
-      <geometry><box size="0.092719 0.094711 0.172003"/></geometry>
+      <origin xyz="0.000000000 -0.006934810 -0.073288543" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.052993" length="0.112388"/></geometry>
     </collision>
   </link>
   <joint name="right_joint_1" type="continuous">
@@ -155,7 +155,7 @@
     <limit effort="39" velocity="1.3963"/>
   </joint>
   <link name="right_half_arm_1_link">
-    <!-- fitted cylinder: our loader reads it as the enclosing capsule -->
+    <!-- fit_enclosing_capsule of the real mesh, as a cylinder: our loader reads it as the capsule with this radius and core length -->
     <collision>
       <origin xyz="0.000019278 -0.099510409 -0.018702858" rpy="-1.6883680716822458 -3.141245074131962 3.1412837127678137"/>
       <geometry><cylinder radius="0.052135" length="0.203271"/></geometry>
@@ -169,10 +169,10 @@
     <limit lower="-2.24" upper="2.24" effort="39" velocity="1.3963"/>
   </joint>
   <link name="right_half_arm_2_link">
-    <!-- fitted box -->
+    <!-- fit_enclosing_capsule of the real mesh, as a cylinder: our loader reads it as the capsule with this radius and core length -->
     <collision>
-      <origin xyz="-0.000033599 -0.008532450 -0.127969111" rpy="-0.0016840718706129972 -3.0620975086903077 1.5652413217238379"/>
-      <geometry><box size="0.092383 0.092396 0.258708"/></geometry>
+      <origin xyz="0.000000000 -0.004116550 -0.118711767" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.051737" length="0.194418"/></geometry>
     </collision>
   </link>
   <joint name="right_joint_3" type="continuous">
@@ -183,10 +183,10 @@
     <limit effort="39" velocity="1.3963"/>
   </joint>
   <link name="right_forearm_link">
-    <!-- fitted box -->
+    <!-- fit_enclosing_capsule of the real mesh, as a cylinder: our loader reads it as the capsule with this radius and core length -->
     <collision>
-      <origin xyz="0.000056969 -0.089231023 -0.018874265" rpy="-0.0086439584888502626 1.6830578534515577 1.5628555193398821"/>
-      <geometry><box size="0.073854 0.092005 0.272168"/></geometry>
+      <origin xyz="0.000080922 -0.100270256 -0.008675312" rpy="-1.6830536737628645 -0.00075313373594115916 0.00084280588890525091"/>
+      <geometry><cylinder radius="0.047339" length="0.208278"/></geometry>
     </collision>
   </link>
   <joint name="right_joint_4" type="revolute">
@@ -197,10 +197,10 @@
     <limit lower="-2.57" upper="2.57" effort="39" velocity="1.3963"/>
   </joint>
   <link name="right_spherical_wrist_1_link">
-    <!-- fitted box -->
+    <!-- fit_enclosing_capsule of the real mesh, as a cylinder: our loader reads it as the capsule with this radius and core length -->
     <collision>
-      <origin xyz="0.000000808 -0.009023240 -0.071751842" rpy="0 0 0"/>
-      <geometry><box size="0.070001 0.088049 0.138506"/></geometry>
+      <origin xyz="0.000000000 -0.009594455 -0.060711043" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.044596" length="0.092574"/></geometry>
     </collision>
   </link>
   <joint name="right_joint_5" type="continuous">
@@ -211,10 +211,10 @@
     <limit effort="9" velocity="1.2218"/>
   </joint>
   <link name="right_spherical_wrist_2_link">
-    <!-- fitted box -->
+    <!-- fit_enclosing_capsule of the real mesh, as a cylinder: our loader reads it as the capsule with this radius and core length -->
     <collision>
-      <origin xyz="-0.000088375 -0.047713808 -0.016904582" rpy="-0.034716111039950259 1.9044939676356245 1.5394443744661406"/>
-      <geometry><box size="0.080415 0.070405 0.167059"/></geometry>
+      <origin xyz="0.000278689 -0.051771542 -0.012267886" rpy="-1.9042895881955593 -0.0050922954642299767 0.00715333889111991"/>
+      <geometry><cylinder radius="0.043264" length="0.109782"/></geometry>
     </collision>
   </link>
   <joint name="right_joint_6" type="revolute">
@@ -225,10 +225,10 @@
     <limit lower="-2.09" upper="2.09" effort="9" velocity="1.2218"/>
   </joint>
   <link name="right_bracelet_link">
-    <!-- fitted box -->
+    <!-- fit_enclosing_capsule of the real mesh, as a cylinder: our loader reads it as the capsule with this radius and core length -->
     <collision>
-      <origin xyz="-0.000045355 0.000000000 -0.032212499" rpy="0 0 0"/>
-      <geometry><box size="0.076556 0.075003 0.064428"/></geometry>
+      <origin xyz="-0.000045355 0.000000000 -0.038675501" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.038679" length="0.032923"/></geometry>
     </collision>
   </link>
   <joint name="right_joint_7" type="continuous">

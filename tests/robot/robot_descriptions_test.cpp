@@ -3,8 +3,10 @@
 // published URDF's) and primitives that enclose every vertex of the real
 // meshes; the mobile manipulator is two such arms on a box base.
 //
-// Gen3Description.FitOfRealMeshes prints the fit the collision sizes of
-// robots/gen3.urdf were written from (see robots/README.md).
+// Gen3Description.FitOfRealMeshes prints the capsule fit the collision
+// geometry of robots/gen3.urdf (and the arms of robots/mobile_manipulator.urdf)
+// was written from, with the box and two-capsule alternatives (see
+// robots/README.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -51,48 +53,130 @@ constexpr int kConfigurations = 10000;
 constexpr double kWriteMargin = 1e-6;
 double round_up_um(double x) { return std::ceil(x * 1e6) / 1e6; }
 
-std::string urdf_collision(const Shape& shape) {
+// A capsule as a URDF <cylinder>, which our loader reads as the capsule with
+// the same radius and the core from -length/2 to +length/2 on the cylinder's
+// z axis: origin at the core's midpoint, z along it, length = core length. A
+// zero-length core (a sphere) is written as a <sphere>.
+std::string urdf_collision(const Capsule& c) {
   char text[512];
+  const Eigen::Vector3d d = c.p_WQ - c.p_WP;
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  std::string geometry;
-  if (const auto* b = std::get_if<Box>(&shape)) {
-    X = b->X_WB;
-    const Eigen::Vector3d size = 2.0 * (b->half_extents.array() + kWriteMargin);
-    std::snprintf(text, sizeof text, "<box size=\"%.6f %.6f %.6f\"/>", round_up_um(size.x()), round_up_um(size.y()),
-                  round_up_um(size.z()));
-    geometry = text;
-  } else if (const auto* c = std::get_if<Capsule>(&shape)) {
-    // URDF cylinder along its z axis; our loader maps it to the capsule with
-    // the same radius and core from cap centre to cap centre.
-    const Eigen::Vector3d d = c->p_WQ - c->p_WP;
-    X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), d).toRotationMatrix();
-    X.translation() = 0.5 * (c->p_WP + c->p_WQ);
-    std::snprintf(text, sizeof text, "<cylinder radius=\"%.6f\" length=\"%.6f\"/>",
-                  round_up_um(c->radius + kWriteMargin), round_up_um(d.norm() + 2.0 * kWriteMargin));
-    geometry = text;
+  if (d.norm() > 0.0) X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), d).toRotationMatrix();
+  X.translation() = 0.5 * (c.p_WP + c.p_WQ);
+  const double radius = round_up_um(c.radius + kWriteMargin);
+  if (d.norm() > 0.0) {
+    std::snprintf(text, sizeof text, "<cylinder radius=\"%.6f\" length=\"%.6f\"/>", radius,
+                  round_up_um(d.norm() + 2.0 * kWriteMargin));
+  } else {
+    std::snprintf(text, sizeof text, "<sphere radius=\"%.6f\"/>", radius);
   }
+  const std::string geometry = text;
   const Eigen::Vector3d ypr = X.linear().eulerAngles(2, 1, 0);  // R = Rz(y) Ry(p) Rx(r), URDF's rpy
   const Eigen::Vector3d p = X.translation();
   std::snprintf(text, sizeof text,
-                "      <collision>\n        <origin xyz=\"%.9f %.9f %.9f\" rpy=\"%.17g %.17g %.17g\"/>\n"
-                "        <geometry>%s</geometry>\n      </collision>",
+                "    <collision>\n      <origin xyz=\"%.9f %.9f %.9f\" rpy=\"%.17g %.17g %.17g\"/>\n"
+                "      <geometry>%s</geometry>\n    </collision>",
                 p.x(), p.y(), p.z(), ypr[2] + 0.0, ypr[1] + 0.0, ypr[0] + 0.0, geometry.c_str());
   return text;
 }
 
+// Two capsules on a link pay for themselves (in volume, against a second
+// shape to check in every query) only where together they take at most this
+// fraction of the single capsule's volume. No Gen3 link reaches it (the best
+// split saves 15%, see robots/README.md), so every link gets one capsule.
+constexpr double kSplitGain = 0.75;
+// Split planes tried: normal to each link axis and to the single capsule's
+// core, at every 1/kSplitSteps of the mesh's extent along that normal.
+constexpr int kSplitSteps = 20;
+
+// The best split of a mesh into two capsules, one per side of a plane. A
+// triangle crossing the plane goes to both sides, so every triangle lies whole
+// inside one capsule (capsules are convex): the union covers the mesh's
+// surface, not just its vertices.
+struct CapsulePair {
+  std::vector<Capsule> capsules;
+  double volume = INFINITY;  ///< sum of both (bounds their union from above)
+};
+
+CapsulePair best_capsule_pair(const std::vector<Eigen::Vector3d>& vertices, const Capsule& single) {
+  CapsulePair best;
+  const Eigen::Vector3d core = single.p_WQ - single.p_WP;
+  std::vector<Eigen::Vector3d> normals = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()};
+  if (core.norm() > 0.0) normals.push_back(core.normalized());
+  for (const Eigen::Vector3d& n : normals) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (const Eigen::Vector3d& v : vertices) lo = std::min(lo, n.dot(v)), hi = std::max(hi, n.dot(v));
+    for (int step = 1; step < kSplitSteps; ++step) {
+      const double cut = lo + (hi - lo) * step / kSplitSteps;
+      std::vector<Eigen::Vector3d> below, above;
+      for (std::size_t t = 0; t + 2 < vertices.size(); t += 3) {
+        const double s0 = n.dot(vertices[t]), s1 = n.dot(vertices[t + 1]), s2 = n.dot(vertices[t + 2]);
+        const auto first = vertices.begin() + static_cast<std::ptrdiff_t>(t);
+        if (std::min({s0, s1, s2}) <= cut) below.insert(below.end(), first, first + 3);
+        if (std::max({s0, s1, s2}) >= cut) above.insert(above.end(), first, first + 3);
+      }
+      if (below.empty() || above.empty()) continue;
+      const Capsule a = fit_enclosing_capsule(below), b = fit_enclosing_capsule(above);
+      const double volume = shape_volume(a) + shape_volume(b);
+      if (volume < best.volume) best = CapsulePair{{a, b}, volume};
+    }
+  }
+  return best;
+}
+
+// Largest over the triangles of the least over the shapes of the triangle's
+// worst vertex excess: <= 0 iff every triangle has all three vertices inside
+// one shape, so lies whole inside it (the shapes are convex).
+double worst_triangle_excess(const std::vector<Eigen::Vector3d>& vertices, const std::vector<Shape>& shapes) {
+  double worst = -INFINITY;
+  for (std::size_t t = 0; t + 2 < vertices.size(); t += 3) {
+    double least = INFINITY;
+    for (const Shape& c : shapes) {
+      least = std::min(least, std::max({excess(c, vertices[t]), excess(c, vertices[t + 1]), excess(c, vertices[t + 2])}));
+    }
+    worst = std::max(worst, least);
+  }
+  return worst;
+}
+
+void print_capsule(const char* label, const Capsule& c) {
+  std::printf("    %s radius %.9f core %.9f P (%.6f %.6f %.6f) Q (%.6f %.6f %.6f) volume %.4e\n", label, c.radius,
+              (c.p_WQ - c.p_WP).norm(), c.p_WP.x(), c.p_WP.y(), c.p_WP.z(), c.p_WQ.x(), c.p_WQ.y(), c.p_WQ.z(),
+              shape_volume(c));
+}
+
+// The numbers robots/gen3.urdf's collision geometry was written from: per
+// link the fit_enclosing_capsule of the real mesh (and the URDF lines), the
+// fit_enclosing_box for comparison, and the best two-capsule split.
 TEST(Gen3Description, FitOfRealMeshes) {
   const RobotModel real = load_urdf(kRealGen3, UrdfOptions{{kRobots}});
-  std::printf("fit_enclosing_primitive on the real Gen3 meshes (link frame, m):\n");
+  std::printf("fit_enclosing_capsule on the real Gen3 meshes (link frame, m, m^3):\n");
   for (const Link& link : real.links()) {
     for (const CollisionElement& c : link.collisions) {
       const std::vector<Eigen::Vector3d> vertices = read_binary_stl(c.mesh_file);
+      const Capsule capsule = fit_enclosing_capsule(vertices);
+      const Box box = fit_enclosing_box(vertices);
+      const CapsulePair pair = best_capsule_pair(vertices, capsule);
+      EXPECT_LE(worst_triangle_excess(vertices, {capsule}), 0.0) << link.name;
+      EXPECT_LE(worst_triangle_excess(vertices, {pair.capsules.begin(), pair.capsules.end()}), 0.0) << link.name;
+      // fit_enclosing_primitive is the smaller of the two.
       const MeshFit fit = fit_enclosing_primitive(vertices);
-      double worst = -1.0;
-      for (const Eigen::Vector3d& v : vertices) worst = std::max(worst, excess(fit.shape, v));
-      EXPECT_LE(worst, 0.0) << link.name;
-      std::printf("  %-24s %s  volume %.4e (best box %.4e, best capsule %.4e), mesh encloses %.4e\n", link.name.c_str(),
-                  shape_name(fit.shape), fit.volume, fit.best_box_volume, fit.best_capsule_volume, c.source_volume);
-      std::printf("%s\n", urdf_collision(fit.shape).c_str());
+      EXPECT_EQ(fit.best_capsule_volume, shape_volume(capsule)) << link.name;
+      EXPECT_EQ(fit.best_box_volume, shape_volume(box)) << link.name;
+      EXPECT_EQ(fit.volume, std::min(shape_volume(capsule), shape_volume(box))) << link.name;
+      const double capsule_volume = shape_volume(capsule);
+      std::printf("  %s: capsule volume %.4e, mesh encloses %.4e, tightness %.2f; box %.4e (tightness %.2f); "
+                  "best two capsules %.4e (%.0f%% of one)%s\n",
+                  link.name.c_str(), capsule_volume, c.source_volume, capsule_volume / c.source_volume,
+                  shape_volume(box), shape_volume(box) / c.source_volume, pair.volume,
+                  100.0 * pair.volume / capsule_volume, pair.volume <= kSplitGain * capsule_volume ? ": SPLIT" : "");
+      print_capsule("capsule", capsule);
+      for (const Capsule& half : pair.capsules) print_capsule("split  ", half);
+      if (pair.volume <= kSplitGain * capsule_volume) {
+        for (const Capsule& half : pair.capsules) std::printf("%s\n", urdf_collision(half).c_str());
+      } else {
+        std::printf("%s\n", urdf_collision(capsule).c_str());
+      }
     }
   }
 }
@@ -104,7 +188,7 @@ TEST(RobotDescriptions, Load) {
   EXPECT_EQ(gen3.num_positions(), 7);
   for (const Link& link : gen3.links()) {
     EXPECT_EQ(link.collisions.size(), link.name == "end_effector_link" ? 0u : 1u) << link.name;
-    for (const CollisionElement& c : link.collisions) EXPECT_NE(c.source, GeometrySource::kMesh) << link.name;
+    for (const CollisionElement& c : link.collisions) EXPECT_EQ(c.source, GeometrySource::kCylinder) << link.name;
   }
   const RobotModel mobile = load_urdf(kMobile);
   EXPECT_EQ(mobile.name(), "mobile_manipulator");
@@ -156,27 +240,40 @@ TEST(RobotDescriptions, Gen3KinematicsMatchPublished) {
   EXPECT_LE(worst_R, kFkTolerance);
 }
 
-// Conservative: every vertex of each real link mesh lies inside that link's
-// primitive in robots/gen3.urdf; tight: some vertex within the write margin
-// (plus the 1 um rounding) of its surface.
+// Conservative: every triangle of each real link mesh lies whole inside one
+// of that link's capsules in robots/gen3.urdf (so every vertex, and the whole
+// surface, is covered); tight: some vertex within the write margin (plus the
+// 1 um rounding) of the surface of their union.
 TEST(RobotDescriptions, Gen3PrimitivesEncloseRealMeshes) {
   const RobotModel ours = load_urdf(kOurGen3);
   const RobotModel real = load_urdf(kRealGen3, UrdfOptions{{kRobots}});
   int meshes = 0;
-  std::printf("robots/gen3.urdf primitives vs the real meshes:\n");
+  std::printf("robots/gen3.urdf capsules vs the real meshes:\n");
   for (const Link& link : real.links()) {
     for (const CollisionElement& c : link.collisions) {
       ++meshes;
       const Link& mine = ours.links()[static_cast<std::size_t>(ours.link_index(link.name))];
-      ASSERT_EQ(mine.collisions.size(), 1u) << link.name;
-      const CollisionElement& prim = mine.collisions[0];
-      double worst = -1.0;
-      for (const Eigen::Vector3d& v : read_binary_stl(c.mesh_file)) worst = std::max(worst, excess(prim.shape_L, v));
+      ASSERT_FALSE(mine.collisions.empty()) << link.name;
+      std::vector<Shape> shapes;
+      double volume = 0.0;
+      for (const CollisionElement& prim : mine.collisions) {
+        EXPECT_TRUE(std::holds_alternative<Capsule>(prim.shape_L)) << link.name;
+        shapes.push_back(prim.shape_L);
+        volume += prim.primitive_volume;
+      }
+      const std::vector<Eigen::Vector3d> vertices = read_binary_stl(c.mesh_file);
+      EXPECT_LE(worst_triangle_excess(vertices, shapes), 0.0) << link.name;
+      double worst = -INFINITY;  // over vertices of the least excess over the shapes
+      for (const Eigen::Vector3d& v : vertices) {
+        double least = INFINITY;
+        for (const Shape& shape : shapes) least = std::min(least, excess(shape, v));
+        worst = std::max(worst, least);
+      }
       EXPECT_LE(worst, 0.0) << link.name;
       EXPECT_GE(worst, -4.0 * kWriteMargin) << link.name;
-      std::printf("  %-24s %-7s volume %.4e m^3, mesh %.4e m^3, tightness %.2f, closest vertex %.2e m inside\n",
-                  link.name.c_str(), shape_name(prim.shape_L), prim.primitive_volume, c.source_volume,
-                  prim.primitive_volume / c.source_volume, -worst);
+      std::printf("  %-24s %zu capsule(s), volume %.4e m^3, mesh %.4e m^3, tightness %.2f, closest vertex %.2e m "
+                  "inside\n",
+                  link.name.c_str(), shapes.size(), volume, c.source_volume, volume / c.source_volume, -worst);
     }
   }
   EXPECT_EQ(meshes, 8);
@@ -210,17 +307,22 @@ TEST(RobotDescriptions, MobileManipulatorArmsAreMountedGen3s) {
         worst = std::max(worst, (s_mobile.X_WL[static_cast<std::size_t>(m)].matrix() - expected.matrix()).norm());
         const auto& mc = mobile.links()[static_cast<std::size_t>(m)].collisions;
         ASSERT_EQ(mc.size(), link.collisions.size()) << prefix << link.name;
-        if (k == 0 && !mc.empty()) {
-          EXPECT_EQ(mc[0].primitive_volume, link.collisions[0].primitive_volume);
+        if (k == 0) {
+          for (std::size_t e = 0; e < mc.size(); ++e) {
+            EXPECT_EQ(mc[e].primitive_volume, link.collisions[e].primitive_volume) << prefix << link.name;
+            EXPECT_EQ(shape_name(mc[e].shape_L), std::string(shape_name(link.collisions[e].shape_L)));
+          }
         }
       }
     }
   }
   EXPECT_LE(worst, kFkTolerance);
-  // The two arm bases stand on the top face, 0.30 m apart.
-  const Box& left_base = std::get<Box>(
+  // The arm base mesh's flat bottom lies on the mount plane (its link frame's
+  // z = 0), so the lower cap centre of its capsule does: the cap dips one
+  // radius into the base box, a pair never checked (adjacent links).
+  const Capsule& left_base = std::get<Capsule>(
       mobile.links()[static_cast<std::size_t>(mobile.link_index("left_base_link"))].collisions[0].shape_L);
-  EXPECT_NEAR(left_base.X_WB.translation().z() - left_base.half_extents.z(), 0.0, 1e-5);  // its bottom at the mount
+  EXPECT_NEAR(std::min(left_base.p_WP.z(), left_base.p_WQ.z()), 0.0, 1e-5);
 }
 
 }  // namespace

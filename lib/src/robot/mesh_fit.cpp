@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -109,9 +110,9 @@ Capsule fit_capsule_min_radius(const std::vector<Eigen::Vector3d>& points, const
   return fit_capsule(points, c.x() * u + c.y() * v, a);
 }
 
-}  // namespace
-
-MeshFit fit_enclosing_primitive(const std::vector<Eigen::Vector3d>& points) {
+// The two frames every candidate is built on: the principal axes of the
+// points (PCA, made a proper rotation) and the points' own frame.
+std::array<Eigen::Matrix3d, 2> candidate_axes(const std::vector<Eigen::Vector3d>& points) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3d& p : points) mean += p;
   mean /= static_cast<double>(points.size());
@@ -120,30 +121,56 @@ MeshFit fit_enclosing_primitive(const std::vector<Eigen::Vector3d>& points) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(covariance);
   Eigen::Matrix3d R_pca = eigen.eigenvectors();
   if (R_pca.determinant() < 0.0) R_pca.col(0) *= -1.0;
+  return {R_pca, Eigen::Matrix3d::Identity()};
+}
 
-  MeshFit fit;
-  fit.best_box_volume = kInf;
-  fit.best_capsule_volume = kInf;
-  fit.volume = kInf;
-  for (const Eigen::Matrix3d& R : {R_pca, Eigen::Matrix3d(Eigen::Matrix3d::Identity())}) {
+}  // namespace
+
+Box fit_enclosing_box(const std::vector<Eigen::Vector3d>& points) {
+  Box best;
+  double best_volume = kInf;
+  for (const Eigen::Matrix3d& R : candidate_axes(points)) {
     const Box box = fit_box(points, R);
-    const double box_volume = shape_volume(box);
-    fit.best_box_volume = std::min(fit.best_box_volume, box_volume);
-    if (box_volume < fit.volume) {
-      fit.volume = box_volume;
-      fit.shape = box;
+    const double volume = shape_volume(box);
+    if (volume < best_volume) {
+      best_volume = volume;
+      best = box;
     }
+  }
+  return best;
+}
+
+Capsule fit_enclosing_capsule(const std::vector<Eigen::Vector3d>& points) {
+  Capsule best;
+  double best_volume = kInf;
+  for (const Eigen::Matrix3d& R : candidate_axes(points)) {
+    const Eigen::Vector3d centre = fit_box(points, R).X_WB.translation();
     for (int axis = 0; axis < 3; ++axis) {
       for (const Capsule& capsule :
-           {fit_capsule(points, box.X_WB.translation(), R.col(axis)), fit_capsule_min_radius(points, R.col(axis))}) {
-        const double capsule_volume = shape_volume(capsule);
-        fit.best_capsule_volume = std::min(fit.best_capsule_volume, capsule_volume);
-        if (capsule_volume < fit.volume) {
-          fit.volume = capsule_volume;
-          fit.shape = capsule;
+           {fit_capsule(points, centre, R.col(axis)), fit_capsule_min_radius(points, R.col(axis))}) {
+        const double volume = shape_volume(capsule);
+        if (volume < best_volume) {
+          best_volume = volume;
+          best = capsule;
         }
       }
     }
+  }
+  return best;
+}
+
+MeshFit fit_enclosing_primitive(const std::vector<Eigen::Vector3d>& points) {
+  const Box box = fit_enclosing_box(points);
+  const Capsule capsule = fit_enclosing_capsule(points);
+  MeshFit fit;
+  fit.best_box_volume = shape_volume(box);
+  fit.best_capsule_volume = shape_volume(capsule);
+  if (fit.best_capsule_volume < fit.best_box_volume) {
+    fit.shape = capsule;
+    fit.volume = fit.best_capsule_volume;
+  } else {
+    fit.shape = box;
+    fit.volume = fit.best_box_volume;
   }
   return fit;
 }

@@ -27,6 +27,20 @@ struct MeshFit {
   double best_capsule_volume = 0.0;
 };
 
+/// The least-volume box candidate (principal or frame axes) holding every
+/// point, half extents inflated by kFitMargin.
+/// @pre points non-empty and finite.
+Box fit_enclosing_box(const std::vector<Eigen::Vector3d>& points);
+
+/// The least-volume capsule candidate (core along one of the six axes, through
+/// the box centre or the centre of the least enclosing circle) holding every
+/// point, radius inflated by kFitMargin. A zero-length core (a sphere) is
+/// possible for compact point sets.
+/// @pre points non-empty and finite.
+Capsule fit_enclosing_capsule(const std::vector<Eigen::Vector3d>& points);
+
+/// Whichever of fit_enclosing_box and fit_enclosing_capsule has less volume
+/// (the box on a tie).
 /// @pre points non-empty and finite (the loader checks).
 MeshFit fit_enclosing_primitive(const std::vector<Eigen::Vector3d>& points);
 
