@@ -9,6 +9,7 @@ add_library(clearance_robot
   ${CMAKE_CURRENT_LIST_DIR}/src/robot/robot_state.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/robot/kinematics.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/robot/mesh_fit.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/robot/mesh_loader.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/robot/urdf_loader.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/robot/srdf.cpp
 )

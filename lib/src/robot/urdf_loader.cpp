@@ -1,11 +1,8 @@
 #include "clearance/robot/urdf_loader.h"
 
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
-#include <assimp/Importer.hpp>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -16,6 +13,7 @@
 #include <sstream>
 
 #include "clearance/robot/mesh_fit.h"
+#include "clearance/robot/mesh_loader.h"
 
 namespace clearance {
 namespace {
@@ -254,38 +252,21 @@ class Loader {
   void mesh(const urdf::Mesh& m, const Eigen::Isometry3d& X_LC, const std::string& where, CollisionElement& out) const {
     out.source = GeometrySource::kMesh;
     out.mesh_file = resolve(m.filename, where);
-    Assimp::Importer importer;
-    const aiScene* scene = importer.ReadFile(
-        out.mesh_file, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices);
-    if (scene == nullptr) {
-      // assimp also refuses a file with no vertices ("No output meshes").
-      fail(where + ": cannot read mesh '" + out.mesh_file +
-           "', or it has no vertices (assimp: " + importer.GetErrorString() + ")");
+    out.mesh_scale = Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z);
+    TriangleMesh mesh;
+    try {
+      mesh = load_mesh(out.mesh_file, out.mesh_scale);
+    } catch (const MeshError& e) {
+      fail(where + ": " + e.reason());
     }
-    const Eigen::Vector3d scale(m.scale.x, m.scale.y, m.scale.z);
     std::vector<Eigen::Vector3d> p_L;
-    std::vector<int> triangles;
-    for (unsigned int i = 0; i < scene->mNumMeshes; ++i) {
-      const aiMesh& mesh = *scene->mMeshes[i];
-      const int offset = static_cast<int>(p_L.size());
-      for (unsigned int v = 0; v < mesh.mNumVertices; ++v) {
-        const aiVector3D& p = mesh.mVertices[v];
-        const Eigen::Vector3d p_C = scale.cwiseProduct(Eigen::Vector3d(p.x, p.y, p.z));
-        if (!p_C.allFinite()) fail(where + ": mesh '" + out.mesh_file + "' has a non-finite vertex");
-        p_L.push_back(X_LC * p_C);
-      }
-      for (unsigned int f = 0; f < mesh.mNumFaces; ++f) {
-        const aiFace& face = mesh.mFaces[f];
-        if (face.mNumIndices != 3) continue;
-        for (int k = 0; k < 3; ++k) triangles.push_back(offset + static_cast<int>(face.mIndices[k]));
-      }
-    }
-    if (p_L.empty()) fail(where + ": mesh '" + out.mesh_file + "' has no vertices");
+    p_L.reserve(mesh.vertices.size());
+    for (const Eigen::Vector3d& p_C : mesh.vertices) p_L.push_back(X_LC * p_C);
     const MeshFit fit = fit_enclosing_primitive(p_L);
     out.shape_L = fit.shape;
     out.mesh_vertices = static_cast<int>(p_L.size());
     out.primitive_volume = fit.volume;
-    out.source_volume = enclosed_volume(p_L, triangles);
+    out.source_volume = enclosed_volume(p_L, mesh.triangles);
     Eigen::Vector3d lo = p_L[0], hi = p_L[0];
     for (const Eigen::Vector3d& p : p_L) {
       lo = lo.cwiseMin(p);

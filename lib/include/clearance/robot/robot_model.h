@@ -55,6 +55,10 @@ struct CollisionElement {
   Shape shape_L;
   GeometrySource source = GeometrySource::kDirect;
   std::string mesh_file;  ///< resolved path, for kMesh
+  /// The URDF <mesh scale>, for kMesh: load_mesh(mesh_file, mesh_scale) gives
+  /// the vertices in the mesh frame; the fit encloses them placed at the
+  /// collision origin.
+  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
   int mesh_vertices = 0;  ///< for kMesh
   /// Volume of shape_L (m^3).
   double primitive_volume = 0.0;
