@@ -69,9 +69,16 @@ struct BestAxis {
   Vector3d n_A = Vector3d::UnitX();  // unit, from A to B, in A's frame
 };
 
-inline int next(int k) { return k == 2 ? 0 : k + 1; }
-inline int prev(int k) { return k == 0 ? 2 : k - 1; }
-inline double sign_of(double x) { return x < 0.0 ? -1.0 : 1.0; }
+// Branch-free helpers (their arguments are data, so branches on them would
+// mispredict): table lookups for the cyclic successor and predecessor.
+constexpr int kNext[3] = {1, 2, 0};
+constexpr int kPrev[3] = {2, 0, 1};
+inline int next(int k) { return kNext[k]; }
+inline int prev(int k) { return kPrev[k]; }
+// −1 for x < 0, else +1 (so +1 for ±0: −0 + 0 = +0), by bit operations.
+inline double sign_of(double x) { return std::copysign(1.0, x + 0.0); }
+// x² for x >= 0, else −1: raw >= 0 is below x |u| iff raw² < signed_square(x) |u|².
+inline double signed_square(double x) { return x < 0.0 ? -1.0 : x * x; }
 
 // Clips the segment p + s d, s in [0, 1], to the rectangle [lo, hi]
 // (Liang–Barsky) and returns the midpoint of what is left. An empty clip
@@ -172,7 +179,7 @@ Vector3d face_contact(const Vector3d& h_ref, int axis, double sign, const Matrix
     if (std::abs(g) <= kSupportTie && free_count < 2) {
       free_dirs[free_count++] = Vector2d(offset[u], offset[v]);
     } else {
-      centre += g > 0.0 ? offset : Vector3d(-offset);
+      centre += std::copysign(1.0, g) * offset;  // |g| > kSupportTie here (3 tied axes: impossible)
     }
   }
   const Vector2d c(centre[u], centre[v]);
@@ -251,6 +258,46 @@ template <typename F>
   f(I2{}, I0{});
   f(I2{}, I1{});
   f(I2{}, I2{});
+}
+
+// All 9 edge axes at once, with the same values as edge_axis<i, j> bit for
+// bit (same products, same order) but sharing the work: u · c_k for u =
+// e_i × c_j is (c_j × c_k)[i], and c_j × c_k = −c_k × c_j, so the three
+// cross products of B's axes give every h_B; t · u = (c_j × t)[i]. Entry
+// (i, j) of each matrix belongs to axis e_i × c_j.
+struct EdgeAxisTable {
+  Matrix3d raw_overlap;  // |u| · overlap(û)
+  Matrix3d norm_sq;      // |u|²
+};
+
+[[gnu::always_inline]] inline void edge_axis_table(const Matrix3d& R, const Matrix3d& abs_R,
+                                                   const Vector3d& t, const Vector3d& a,
+                                                   const Vector3d& b,
+                                                   EdgeAxisTable* table) noexcept {
+  // cross_abs(i, k) = |(c_k × c_{k+1})[i]|.
+  Matrix3d cross_abs;
+  for_each_edge_axis([&](auto I, auto K) {
+    constexpr int i = decltype(I)::value;
+    constexpr int k = decltype(K)::value;
+    constexpr int i1 = (i + 1) % 3;
+    constexpr int i2 = (i + 2) % 3;
+    constexpr int k1 = (k + 1) % 3;
+    cross_abs(i, k) = std::abs(R(i1, k) * R(i2, k1) - R(i2, k) * R(i1, k1));
+  });
+  const Matrix3d R_sq = R.cwiseAbs2();
+  for_each_edge_axis([&](auto I, auto J) {
+    constexpr int i = decltype(I)::value;
+    constexpr int j = decltype(J)::value;
+    constexpr int i1 = (i + 1) % 3;
+    constexpr int i2 = (i + 2) % 3;
+    constexpr int j1 = (j + 1) % 3;
+    constexpr int j2 = (j + 2) % 3;
+    const double h_a = a[i1] * abs_R(i2, j) + a[i2] * abs_R(i1, j);
+    const double h_b = b[j1] * cross_abs(i, j) + b[j2] * cross_abs(i, j2);
+    const double t_u = R(i1, j) * t[i2] - R(i2, j) * t[i1];
+    table->raw_overlap(i, j) = h_a + h_b - std::abs(t_u);
+    table->norm_sq(i, j) = R_sq(i2, j) + R_sq(i1, j);
+  });
 }
 
 // Closest points between A's edges along e_i in A's support set along n and
@@ -334,16 +381,16 @@ inline EdgeCrossing support_edge_crossing(const Matrix3d& R, const Vector3d& t, 
   out.usable = true;
   Vector3d p0;
   p0[i] = 0.0;
-  p0[i1] = n_A[i1] > 0.0 ? a[i1] : -a[i1];
-  p0[i2] = n_A[i2] > 0.0 ? a[i2] : -a[i2];
+  p0[i1] = std::copysign(a[i1], n_A[i1]);  // the signs are nonzero here
+  p0[i2] = std::copysign(a[i2], n_A[i2]);
   const Vector3d m =
-      t - R.col(j1) * (g1 > 0.0 ? b[j1] : -b[j1]) - R.col(j2) * (g2 > 0.0 ? b[j2] : -b[j2]);
+      t - R.col(j1) * std::copysign(b[j1], g1) - R.col(j2) * std::copysign(b[j2], g2);
   const Vector3d w = p0 - m;
   const double w_c = w.dot(R.col(j));
   const double cos_t = R(i, j);
   double s = (cos_t * w_c - w[i]) / sin_sq;
   double tau = (w_c - cos_t * w[i]) / sin_sq;
-  out.interior = std::abs(s) <= a[i] && std::abs(tau) <= b[j];
+  out.interior = (std::abs(s) <= a[i]) & (std::abs(tau) <= b[j]);
   s = std::min(a[i], std::max(-a[i], s));
   tau = std::min(b[j], std::max(-b[j], tau));
   out.p_A = p0;
@@ -623,7 +670,6 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
       best.overlap = overlap;
       best.kind = AxisKind::kFaceA;
       best.i = i;
-      best.n_A = Vector3d::Unit(i) * sign_of(t[i]);
     }
   }
   const Vector3d t_B = R.transpose() * t;  // B's centre on B's axes
@@ -634,35 +680,54 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
       best.overlap = overlap;
       best.kind = AxisKind::kFaceB;
       best.j = j;
-      best.n_A = R.col(j) * sign_of(t_B[j]);
     }
+  }
+  // The best face's normal, built once.
+  if (best.kind == AxisKind::kFaceA) {
+    best.n_A = Vector3d::Unit(best.i) * sign_of(t[best.i]);
+  } else {
+    best.n_A = R.col(best.j) * sign_of(t_B[best.j]);
   }
   const bool edges_examined = -best.overlap <= contact_gap;
   if (edges_examined) {
     // An edge axis must get below `threshold` to win. overlap = raw / |u|,
-    // so when both are non-negative raw² >= threshold² |u|² rejects it
-    // without a square root (the common case: edge axes rarely win).
+    // so when raw >= 0, raw² >= signed_square(threshold) |u|² rejects it
+    // without a square root (the common case: edge axes rarely win); a
+    // negative threshold gives −1, which rejects every raw >= 0.
     double threshold = best.overlap - kAxisTieTolerance * scale;
+    EdgeAxisTable table;
+    edge_axis_table(R, abs_R, t, a, b, &table);
+    double threshold_sq = signed_square(threshold);
+    double best_inv_norm = 0.0;
     for_each_edge_axis([&](auto I, auto J) {
       constexpr int i = decltype(I)::value;
       constexpr int j = decltype(J)::value;
-      const EdgeAxis axis = edge_axis<i, j>(R, t, a, b);
-      if (axis.norm_sq <= kMinEdgeAxisSquaredNorm) return;
-      const double raw = axis.raw_overlap;
-      if (raw >= 0.0 && (threshold < 0.0 || raw * raw >= threshold * threshold * axis.norm_sq)) {
-        return;
-      }
-      const double inv_norm = 1.0 / std::sqrt(axis.norm_sq);
+      const double norm_sq = table.norm_sq(i, j);
+      const double raw = table.raw_overlap(i, j);
+      if ((raw >= 0.0) & (raw * raw >= threshold_sq * norm_sq)) return;
+      if (norm_sq <= kMinEdgeAxisSquaredNorm) return;
+      const double inv_norm = 1.0 / std::sqrt(norm_sq);
       const double overlap = raw * inv_norm;
       if (overlap < threshold) {
         threshold = overlap;
+        threshold_sq = signed_square(overlap);
         best.overlap = overlap;
         best.kind = AxisKind::kEdge;
         best.i = i;
         best.j = j;
-        best.n_A = edge_normal(axis, i, inv_norm);
+        best_inv_norm = inv_norm;
       }
     });
+    if (best.kind == AxisKind::kEdge) {
+      // The winner's unit normal, built once.
+      const int i = best.i;
+      const int j = best.j;
+      const double t_u = R(next(i), j) * t[prev(i)] - R(prev(i), j) * t[next(i)];
+      const double scale_n = best_inv_norm * sign_of(t_u);
+      best.n_A = Vector3d::Zero();
+      best.n_A[next(i)] = -R(prev(i), j) * scale_n;
+      best.n_A[prev(i)] = R(next(i), j) * scale_n;
+    }
   }
 
   SignedDistanceResult result;
