@@ -6,6 +6,7 @@ find_package(tinyxml2 REQUIRED CONFIG)
 
 add_library(clearance_robot
   ${CMAKE_CURRENT_LIST_DIR}/src/robot/robot_model.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/robot/convex_hull.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/robot/robot_state.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/robot/kinematics.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/robot/mesh_fit.cpp

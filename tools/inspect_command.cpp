@@ -114,19 +114,27 @@ void print_model(const RobotModel& model, const InspectArgs& args) {
 
   std::printf(
       "\ncollision shapes (link frame, metres; tightness = primitive volume / volume of what it stands for: the\n"
-      "primitive itself, or for a mesh the volume the mesh encloses, an upper bound of primitive / hull)\n");
+      "primitive itself, or for a mesh the convex hull of its vertices; a mesh also shows primitive / the volume\n"
+      "the mesh encloses and primitive / its AABB)\n");
   int shapes = 0;
   for (const Link& link : links) {
     for (const CollisionElement& c : link.collisions) {
       ++shapes;
       std::printf("  %-24s %-34s %-8s %s\n", link.name.c_str(), c.name.c_str(), source_name(c.source),
                   describe(c.shape_L).c_str());
-      std::printf("  %-24s %-34s %-8s volume %.4e m^3, source %.4e m^3, tightness %.3f", "", "", "", c.primitive_volume,
-                  c.source_volume, c.source_volume > 0.0 ? c.primitive_volume / c.source_volume : 1.0);
       if (c.source == GeometrySource::kMesh) {
-        std::printf(", vs mesh AABB %.3f, %d vertices, %s",
-                    c.mesh_aabb_volume > 0.0 ? c.primitive_volume / c.mesh_aabb_volume : 1.0, c.mesh_vertices,
-                    c.mesh_file.c_str());
+        std::printf(
+            "  %-24s %-34s %-8s volume %.4e m^3, hull %.4e m^3, tightness (primitive / hull volume) %.3f, "
+            "encloses %.4e m^3 (%.3f), vs mesh AABB %.3f, %d vertices, %s",
+            "", "", "", c.primitive_volume, c.mesh_hull_volume,
+            c.mesh_hull_volume > 0.0 ? c.primitive_volume / c.mesh_hull_volume : 1.0, c.source_volume,
+            c.source_volume > 0.0 ? c.primitive_volume / c.source_volume : 1.0,
+            c.mesh_aabb_volume > 0.0 ? c.primitive_volume / c.mesh_aabb_volume : 1.0, c.mesh_vertices,
+            c.mesh_file.c_str());
+      } else {
+        std::printf("  %-24s %-34s %-8s volume %.4e m^3, source %.4e m^3, tightness %.3f", "", "", "",
+                    c.primitive_volume, c.source_volume,
+                    c.source_volume > 0.0 ? c.primitive_volume / c.source_volume : 1.0);
       }
       std::printf("\n");
     }

@@ -12,6 +12,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "clearance/robot/convex_hull.h"
 #include "clearance/robot/mesh_fit.h"
 #include "clearance/robot/mesh_loader.h"
 
@@ -267,6 +268,7 @@ class Loader {
     out.mesh_vertices = static_cast<int>(p_L.size());
     out.primitive_volume = fit.volume;
     out.source_volume = enclosed_volume(p_L, mesh.triangles);
+    out.mesh_hull_volume = convex_hull_volume(p_L);
     Eigen::Vector3d lo = p_L[0], hi = p_L[0];
     for (const Eigen::Vector3d& p : p_L) {
       lo = lo.cwiseMin(p);

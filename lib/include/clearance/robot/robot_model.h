@@ -63,10 +63,13 @@ struct CollisionElement {
   /// Volume of shape_L (m^3).
   double primitive_volume = 0.0;
   /// Volume of what it stands for (m^3): the sphere, box or cylinder itself, or
-  /// for a mesh the volume the mesh encloses (divergence theorem). The mesh's
-  /// convex hull is not computed: its volume is at least this, so
-  /// primitive_volume / source_volume bounds primitive / hull from above.
+  /// for a mesh the volume the mesh encloses (divergence theorem), at most
+  /// mesh_hull_volume.
   double source_volume = 0.0;
+  /// Volume of the convex hull of the mesh's vertices (m^3), for kMesh
+  /// (convex_hull_volume): the least a convex primitive holding the mesh can
+  /// have, so primitive_volume / mesh_hull_volume is the fit's tightness.
+  double mesh_hull_volume = 0.0;
   /// Volume of the mesh's axis-aligned bounding box in L (m^3), for kMesh.
   double mesh_aabb_volume = 0.0;
 };
