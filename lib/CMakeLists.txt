@@ -1,5 +1,6 @@
 add_library(clearance_core
   src/geometry/shapes.cpp
+  src/geometry/aabb.cpp
   src/kernels/sphere_sphere.cpp
   src/kernels/sphere_capsule.cpp
   src/kernels/sphere_box.cpp
@@ -18,3 +19,10 @@ target_include_directories(clearance_core
 target_link_libraries(clearance_core PUBLIC Eigen3::Eigen)
 set_target_properties(clearance_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 include(${CMAKE_CURRENT_SOURCE_DIR}/robot.cmake)
+
+# clearance::monitor: the robot among obstacles, on clearance::urdf's model.
+add_library(clearance_monitor src/monitor/aabb_tree.cpp src/monitor/monitor.cpp)
+add_library(clearance::monitor ALIAS clearance_monitor)
+target_include_directories(clearance_monitor PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(clearance_monitor PUBLIC clearance::urdf)
+set_target_properties(clearance_monitor PROPERTIES POSITION_INDEPENDENT_CODE ON)

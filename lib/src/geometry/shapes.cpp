@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace clearance {
 namespace {
@@ -97,6 +98,28 @@ void validate(const Shape& shape) {
 const char* shape_name(const Shape& shape) noexcept {
   constexpr const char* names[] = {"sphere", "capsule", "box", "halfspace"};
   return names[shape.index()];
+}
+
+Shape transformed(const Eigen::Isometry3d& X_AB, const Shape& shape_B) noexcept {
+  return std::visit(
+      [&X_AB](const auto& s) -> Shape {
+        using T = std::decay_t<decltype(s)>;
+        T moved = s;
+        if constexpr (std::is_same_v<T, Sphere>) {
+          moved.p_WC = X_AB * s.p_WC;
+        } else if constexpr (std::is_same_v<T, Capsule>) {
+          moved.p_WP = X_AB * s.p_WP;
+          moved.p_WQ = X_AB * s.p_WQ;
+        } else if constexpr (std::is_same_v<T, Box>) {
+          moved.X_WB = X_AB * s.X_WB;
+        } else {
+          // {x_B : n_B . x_B <= c} maps to {x_A : (R n_B) . x_A <= c + (R n_B) . t}.
+          moved.n_W = X_AB.linear() * s.n_W;
+          moved.offset = s.offset + moved.n_W.dot(X_AB.translation());
+        }
+        return moved;
+      },
+      shape_B);
 }
 
 }  // namespace clearance

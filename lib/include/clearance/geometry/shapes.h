@@ -78,4 +78,9 @@ void validate(const Shape& shape);
 /// Short lower-case name: "sphere", "capsule", "box", "halfspace".
 const char* shape_name(const Shape& shape) noexcept;
 
+/// shape_B, given in frame B, expressed in frame A: X_AB applied to every
+/// point (the result's "W" reads as A). For the real-time path: no
+/// validation, no allocation; X_AB must be a rigid motion.
+Shape transformed(const Eigen::Isometry3d& X_AB, const Shape& shape_B) noexcept;
+
 }  // namespace clearance

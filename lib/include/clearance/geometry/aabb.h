@@ -1,0 +1,59 @@
+#pragma once
+// Axis-aligned bounding boxes in the world frame, for broad phases: every
+// point of a shape lies inside its Aabb, so the gap between two boxes is a
+// lower bound on the distance between what they hold.
+
+#include <Eigen/Core>
+#include <limits>
+
+#include "clearance/geometry/shapes.h"
+
+namespace clearance {
+
+/// {p_W : lower <= p_W <= upper} componentwise, metres, world frame. A
+/// half-space's box is infinite.
+struct Aabb {
+  Eigen::Vector3d lower = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d upper = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
+
+  /// Smallest box holding both.
+  [[nodiscard]] Aabb merged(const Aabb& other) const noexcept {
+    return {lower.cwiseMin(other.lower), upper.cwiseMax(other.upper)};
+  }
+  /// Half the surface area (m^2), the insertion cost of a bounding-volume
+  /// hierarchy (Goldsmith and Salmon's surface-area heuristic).
+  [[nodiscard]] double half_area() const noexcept {
+    const Eigen::Vector3d e = upper - lower;
+    return e.x() * e.y() + e.y() * e.z() + e.z() * e.x();
+  }
+  [[nodiscard]] bool contains(const Aabb& other) const noexcept {
+    return (lower.array() <= other.lower.array()).all() && (other.upper.array() <= upper.array()).all();
+  }
+};
+
+/// The smallest Aabb holding `shape` (exact for spheres, capsules and boxes).
+Aabb aabb_of(const Shape& shape) noexcept;
+
+/// Squared Euclidean gap (m^2) between the boxes: 0 when they touch or
+/// overlap.
+inline double gap_squared(const Aabb& a, const Aabb& b) noexcept {
+  const Eigen::Vector3d g = (a.lower - b.upper).cwiseMax(b.lower - a.upper).cwiseMax(0.0);
+  return g.squaredNorm();
+}
+
+/// True when two shapes inside `a` and `b` may be at a signed distance
+/// strictly below `bound` (m): the boxes are closer than `bound`, or, for a
+/// bound <= 0 (penetration), they touch.
+inline bool may_be_closer_than(const Aabb& a, const Aabb& b, double bound) noexcept {
+  const double g2 = gap_squared(a, b);
+  return bound > 0.0 ? g2 < bound * bound : g2 == 0.0;
+}
+
+/// True when two shapes inside `a` and `b` may be at a signed distance at
+/// most `bound` (m).
+inline bool may_be_within(const Aabb& a, const Aabb& b, double bound) noexcept {
+  const double g2 = gap_squared(a, b);
+  return bound >= 0.0 ? g2 <= bound * bound : g2 == 0.0;
+}
+
+}  // namespace clearance

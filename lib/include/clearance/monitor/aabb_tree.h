@@ -1,0 +1,137 @@
+#pragma once
+// Dynamic bounding-volume hierarchy of axis-aligned boxes, the monitor's
+// broad phase over obstacles (the structure of Box2D's b2DynamicTree and
+// FCL's DynamicAABBTreeCollisionManager, without their fattened boxes).
+//
+// Leaves are inserted by the surface-area heuristic and removed by promoting
+// their sibling; a moved leaf is removed and re-inserted. When the tree grows
+// taller than kHeightSlack above the balanced height it is rebuilt top-down
+// (median split on the longest axis), so a traversal stack of kMaxDepth
+// entries always suffices. Leaf ids stay valid until the leaf is removed.
+//
+// Allocation: insert() may grow the node pool; remove(), move() and every
+// traversal allocate nothing once the pool holds as many nodes as the tree
+// ever had (reserve() sets that up front).
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "clearance/geometry/aabb.h"
+
+namespace clearance {
+
+class AabbTree {
+ public:
+  static constexpr int kNone = -1;
+  static constexpr int kMaxDepth = 128;
+  static constexpr int kHeightSlack = 8;
+
+  /// Room for `leaves` leaves without growing the pools.
+  void reserve(int leaves);
+  /// Adds a leaf holding `box` and `payload`; returns its id.
+  int insert(const Aabb& box, int payload);
+  /// Removes the leaf `leaf`.
+  void remove(int leaf) noexcept;
+  /// Gives the leaf a new box.
+  void move(int leaf, const Aabb& box) noexcept;
+  void set_payload(int leaf, int payload) noexcept { nodes_[static_cast<std::size_t>(leaf)].payload = payload; }
+  /// Rebuilds the whole tree top-down; leaf ids are kept.
+  void rebuild() noexcept;
+  void clear() noexcept;
+
+  int size() const noexcept { return leaf_count_; }
+  /// Longest root-to-leaf path in edges; 0 for a single leaf, -1 when empty.
+  int height() const noexcept { return root_ == kNone ? -1 : node(root_).height; }
+  const Aabb& box(int leaf) const noexcept { return node(leaf).box; }
+  int payload(int leaf) const noexcept { return node(leaf).payload; }
+
+  /// Branch and bound. `visit_leaf(payload)` is called for every leaf whose
+  /// box passes `may_improve(box)`; internal nodes failing it are pruned, and
+  /// of two children the one with the smaller `order_key(box)` is visited
+  /// first. may_improve is re-evaluated at pop time, so a visitor that
+  /// tightens its bound prunes what is still queued.
+  template <typename MayImprove, typename OrderKey, typename VisitLeaf>
+  void branch_and_bound(MayImprove&& may_improve, OrderKey&& order_key, VisitLeaf&& visit_leaf) const noexcept;
+
+  /// Calls `visit_leaf(payload)` for every leaf whose box passes `accept`,
+  /// pruning internal nodes that fail it.
+  template <typename Accept, typename VisitLeaf>
+  void query(Accept&& accept, VisitLeaf&& visit_leaf) const noexcept;
+
+ private:
+  struct Node {
+    Aabb box;
+    int parent = kNone;  // next free node while on the free list
+    int left = kNone;    // kNone for a leaf
+    int right = kNone;
+    int height = 0;
+    int payload = kNone;
+    bool is_leaf() const noexcept { return left == kNone; }
+  };
+
+  const Node& node(int id) const noexcept { return nodes_[static_cast<std::size_t>(id)]; }
+  Node& node(int id) noexcept { return nodes_[static_cast<std::size_t>(id)]; }
+  int allocate_node();
+  int allocate_reserved_node() noexcept;
+  void free_node(int id) noexcept;
+  void insert_leaf(int leaf) noexcept;
+  void remove_leaf(int leaf) noexcept;
+  void refit_upwards(int id) noexcept;
+  int build(int begin, int end) noexcept;
+  void rebuild_if_too_tall() noexcept;
+
+  std::vector<Node> nodes_;
+  std::vector<int> leaves_scratch_;  // rebuild()'s working list, sized with the pool
+  int root_ = kNone;
+  int free_list_ = kNone;
+  int free_count_ = 0;
+  int leaf_count_ = 0;
+};
+
+template <typename MayImprove, typename OrderKey, typename VisitLeaf>
+void AabbTree::branch_and_bound(MayImprove&& may_improve, OrderKey&& order_key,
+                                VisitLeaf&& visit_leaf) const noexcept {
+  if (root_ == kNone) return;
+  std::array<int, kMaxDepth> stack;
+  int top = 0;
+  stack[top++] = root_;
+  while (top > 0) {
+    const Node& n = node(stack[--top]);
+    if (!may_improve(n.box)) continue;
+    if (n.is_leaf()) {
+      visit_leaf(n.payload);
+      continue;
+    }
+    const Node& l = node(n.left);
+    const Node& r = node(n.right);
+    // Pushed last is popped first: the nearer child.
+    if (order_key(l.box) <= order_key(r.box)) {
+      stack[top++] = n.right;
+      stack[top++] = n.left;
+    } else {
+      stack[top++] = n.left;
+      stack[top++] = n.right;
+    }
+  }
+}
+
+template <typename Accept, typename VisitLeaf>
+void AabbTree::query(Accept&& accept, VisitLeaf&& visit_leaf) const noexcept {
+  if (root_ == kNone) return;
+  std::array<int, kMaxDepth> stack;
+  int top = 0;
+  stack[top++] = root_;
+  while (top > 0) {
+    const Node& n = node(stack[--top]);
+    if (!accept(n.box)) continue;
+    if (n.is_leaf()) {
+      visit_leaf(n.payload);
+      continue;
+    }
+    stack[top++] = n.left;
+    stack[top++] = n.right;
+  }
+}
+
+}  // namespace clearance

@@ -1,0 +1,251 @@
+#pragma once
+// The collision monitor: a robot (arms on a moving base) among obstacles.
+// update() places the robot; the const queries then report signed distances
+// (kernels/signed_distance.h) between the robot's collision elements, and
+// between them and the obstacles, by pair class.
+//
+// Frames and units: every pose and point is in the world frame W, in metres
+// and radians. The base pose is planar: the robot's root link frame sits at
+// (x, y, 0) in W, rotated by yaw about +z.
+//
+// Bodies. The robot's links are grouped into the base and arms:
+//   - arms are given by MonitorOptions::arms (a name and the link at which
+//     the arm's subtree starts), or, when none are given, every subtree
+//     hanging from the root link that contains a movable joint is an arm,
+//     named by the common prefix of its link names ("left_" gives "left") or
+//     else by its first link;
+//   - every other link belongs to the base.
+// Pair classes: within one arm (kSelf; pairs inside the base also count as
+// kSelf), between two arms (kArmArm), arm and base (kArmBase), arm and
+// obstacle (kArmObstacle), base and obstacle (kBaseObstacle).
+// Skipped link pairs: parent and child of a joint, pairs disabled in the
+// model (SRDF, see robot/srdf.h), and links rigidly joined by fixed joints
+// (their distance never changes). Elements of one link are never paired.
+//
+// Real time: update() and every query allocate nothing after setup, do not
+// throw, and report bad input through a status. Queries are const and read
+// only the monitor, so any number of threads may run them at once between
+// two updates. Adding, moving and removing obstacles and update() must not
+// run concurrently with queries.
+//
+// Broad phase: obstacles other than half-spaces live in a dynamic AABB tree
+// (monitor/aabb_tree.h); a query descends it by branch and bound (minimum)
+// or pruning (range). Results are those of checking every pair.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "clearance/geometry/aabb.h"
+#include "clearance/geometry/shapes.h"
+#include "clearance/kernels/signed_distance_result.h"
+#include "clearance/monitor/aabb_tree.h"
+#include "clearance/robot/kinematics.h"
+#include "clearance/robot/robot_model.h"
+#include "clearance/robot/robot_state.h"
+
+namespace clearance {
+
+enum class PairClass { kSelf, kArmArm, kArmBase, kArmObstacle, kBaseObstacle };
+inline constexpr int kNumPairClasses = 5;
+/// "self", "arm_arm", "arm_base", "arm_obstacle", "base_obstacle".
+const char* pair_class_name(PairClass pair_class) noexcept;
+
+/// Names an obstacle for as long as it exists; never reused by one monitor.
+struct ObstacleHandle {
+  int id = -1;
+  friend bool operator==(ObstacleHandle a, ObstacleHandle b) noexcept { return a.id == b.id; }
+  friend bool operator!=(ObstacleHandle a, ObstacleHandle b) noexcept { return a.id != b.id; }
+};
+
+enum class BodyKind { kNone, kLink, kObstacle };
+
+/// One side of a pair: a collision element of a link, or an obstacle.
+struct Body {
+  BodyKind kind = BodyKind::kNone;
+  int link = -1;     ///< RobotModel link index, for kLink
+  int element = -1;  ///< index into that link's collisions, for kLink
+  ObstacleHandle obstacle;  ///< for kObstacle
+};
+
+/// A pair and its signed distance, result from a to b (a is always a link).
+/// When no pair exists (no obstacles, say) both bodies are kNone and the
+/// distance is +inf.
+struct MonitorPair {
+  PairClass pair_class = PairClass::kSelf;
+  Body a;
+  Body b;
+  SignedDistanceResult result = no_pair();
+
+  bool found() const noexcept { return a.kind != BodyKind::kNone; }
+  double distance() const noexcept { return result.distance; }
+
+ private:
+  static SignedDistanceResult no_pair() noexcept {
+    SignedDistanceResult r;
+    r.distance = std::numeric_limits<double>::infinity();
+    return r;
+  }
+};
+
+/// The minimum of each pair class, indexed by static_cast<int>(PairClass).
+using ClassMinimums = std::array<MonitorPair, kNumPairClasses>;
+
+/// Planar pose of the base in W: metres, metres, radians (yaw about +z).
+struct BasePose {
+  double x = 0.0;
+  double y = 0.0;
+  double yaw = 0.0;
+  Eigen::Isometry3d to_isometry() const noexcept;
+};
+
+struct ArmSpec {
+  std::string name;
+  std::string root_link;  ///< the arm is this link and everything below it
+};
+
+struct MonitorOptions {
+  /// Empty: arms found automatically (see the header notes).
+  std::vector<ArmSpec> arms;
+};
+
+/// The matrices of the system we grow from, signed distances in metres.
+/// Skipped pairs (see the header notes) and links without collision geometry
+/// hold +inf; a link's entry is its closest element's.
+struct DistanceMatrices {
+  /// num_links x num_obstacles; columns in obstacle_handles() order.
+  Eigen::MatrixXd link_obstacle;
+  /// num_links x num_links, symmetric, +inf on the diagonal.
+  Eigen::MatrixXd link_link;
+  /// base_links().size() x num_obstacles.
+  Eigen::MatrixXd base_obstacle;
+};
+
+class Monitor {
+ public:
+  /// Groups the links, lists the pairs to check and places the robot at
+  /// q = 0 and base pose (0, 0, 0).
+  /// @throws std::invalid_argument naming the arm or link: an arm whose
+  ///         root link does not exist, is the root, or lies inside another
+  ///         arm; duplicate or empty arm names.
+  explicit Monitor(RobotModel model, MonitorOptions options = {});
+
+  // --- Obstacles (setup-time or between updates; not concurrent with
+  // queries). Shapes are in W.
+
+  /// @throws std::invalid_argument naming the obstacle's field if invalid.
+  ObstacleHandle add_obstacle(const Shape& shape_W);
+  /// Replaces the obstacle's shape (any type). Allocates nothing unless a
+  /// half-space becomes a bounded shape or the other way round.
+  /// @throws std::invalid_argument for an unknown handle or invalid shape.
+  void move_obstacle(ObstacleHandle handle, const Shape& shape_W);
+  /// @throws std::invalid_argument for an unknown handle.
+  void remove_obstacle(ObstacleHandle handle);
+  void clear_obstacles() noexcept;
+  /// Room for `count` obstacles, so that adding up to that many later does not allocate.
+  void reserve_obstacles(int count);
+  bool contains(ObstacleHandle handle) const noexcept;
+  int num_obstacles() const noexcept { return static_cast<int>(obstacles_.size()); }
+  /// @throws std::invalid_argument for an unknown handle.
+  const Shape& obstacle(ObstacleHandle handle) const;
+  /// Current obstacles, in the order of the matrices' columns.
+  const std::vector<ObstacleHandle>& obstacle_handles() const noexcept { return obstacle_handles_; }
+
+  // --- Real-time path.
+
+  /// Places the robot: q one value per movable joint (rad or m, model
+  /// order), the base at `base`. On any status but kOk nothing changes.
+  KinematicsStatus update(const Eigen::Ref<const Eigen::VectorXd>& q, const BasePose& base) noexcept;
+  /// As above with a full root pose X_W0 (for bases that are not planar).
+  KinematicsStatus update(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Isometry3d& X_W0) noexcept;
+  /// As update(), throwing std::invalid_argument naming "q", "q[i] (joint
+  /// NAME)" or "base pose".
+  void update_checked(const Eigen::Ref<const Eigen::VectorXd>& q, const BasePose& base);
+
+  /// The closest pair over every class.
+  MonitorPair closest() const noexcept;
+  /// The closest pair of one class.
+  MonitorPair closest(PairClass pair_class) const noexcept;
+  /// The closest pair of every class.
+  ClassMinimums closest_by_class() const noexcept;
+  /// out[l]: the closest pair with link l as body a, over every class;
+  /// found() is false for links without geometry or partners. out is
+  /// resized to num_links (allocating only when its size differs).
+  void closest_per_link(std::vector<MonitorPair>& out) const;
+  /// Every checked pair at signed distance <= max_distance (m), in no
+  /// particular order. out is cleared first; it allocates only when the
+  /// pairs outgrow its capacity.
+  void pairs_within(double max_distance, std::vector<MonitorPair>& out) const;
+  /// Every distance, for reports: O(links x obstacles), no broad phase.
+  /// Allocates only when a matrix changes size.
+  void distance_matrices(DistanceMatrices& out) const;
+
+  // --- What the monitor holds.
+
+  const RobotModel& model() const noexcept { return model_; }
+  /// Link poses of the last successful update.
+  const RobotState& state() const noexcept { return state_; }
+  const std::vector<std::string>& arm_names() const noexcept { return arm_names_; }
+  /// Arm index of link l, or -1 for a base link.
+  int arm_of_link(int link) const noexcept { return arm_of_link_[static_cast<std::size_t>(link)]; }
+  /// Links of the base, in model order.
+  const std::vector<int>& base_links() const noexcept { return base_links_; }
+  /// Robot-internal element pairs checked, with their class.
+  int num_robot_pairs() const noexcept { return static_cast<int>(robot_pairs_.size()); }
+  /// Link pairs (i < j) with at least one element pair checked, sorted.
+  std::vector<std::pair<int, int>> checked_link_pairs() const;
+  /// World-frame shape of a link's collision element at the last update.
+  const Shape& element_shape(int link, int element) const noexcept;
+  /// "link NAME" or "obstacle ID"; "none" for kNone.
+  std::string body_name(const Body& body) const;
+
+ private:
+  struct Element {
+    int link;
+    int element;
+    int arm;  // -1 base
+  };
+  struct RobotPair {
+    int a;  // element indices
+    int b;
+    PairClass pair_class;
+  };
+
+  void group_links(const MonitorOptions& options);
+  void list_pairs();
+  void place_elements() noexcept;
+  int slot_of(ObstacleHandle handle) const;
+  Body element_body(int e) const noexcept;
+  MonitorPair robot_pair_result(const RobotPair& pair, const SignedDistanceResult& r) const noexcept;
+  // Closest obstacle to element e, if strictly closer than best.distance.
+  void closest_obstacle(int e, PairClass pair_class, MonitorPair& best) const noexcept;
+  void closest_robot_pair(PairClass pair_class, MonitorPair& best) const noexcept;
+
+  RobotModel model_;
+  RobotState state_;
+  std::vector<std::string> arm_names_;
+  std::vector<int> arm_of_link_;
+  std::vector<int> base_links_;
+  std::vector<Element> elements_;
+  std::vector<int> first_element_of_link_;  // elements of link l: [first[l], first[l + 1])
+  std::vector<Shape> element_shapes_W_;
+  std::vector<Aabb> element_boxes_;
+  std::vector<RobotPair> robot_pairs_;              // sorted by class
+  std::array<int, kNumPairClasses + 1> class_begin_{};  // robot_pairs_ of class c: [begin[c], begin[c + 1])
+  std::vector<int> arm_elements_;
+  std::vector<int> base_elements_;
+
+  // Obstacles, dense: slot i holds obstacles_[i] named obstacle_handles_[i].
+  std::vector<Shape> obstacles_;
+  std::vector<Aabb> obstacle_boxes_;
+  std::vector<ObstacleHandle> obstacle_handles_;
+  std::vector<int> obstacle_leaf_;   // tree leaf, or -1 for a half-space
+  std::vector<int> slot_of_handle_;  // by handle id; -1 once removed
+  std::vector<int> halfspace_slots_;
+  AabbTree tree_;
+};
+
+}  // namespace clearance

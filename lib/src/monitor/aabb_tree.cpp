@@ -1,0 +1,222 @@
+#include "clearance/monitor/aabb_tree.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace clearance {
+
+void AabbTree::reserve(int leaves) {
+  const std::size_t nodes = 2 * static_cast<std::size_t>(std::max(leaves, 1));
+  if (nodes_.size() >= nodes) return;
+  nodes_.reserve(nodes);
+  leaves_scratch_.reserve(static_cast<std::size_t>(leaves));
+  // Pre-build the free nodes so that later inserts take them without growing.
+  while (nodes_.size() < nodes) {
+    nodes_.emplace_back();
+    free_node(static_cast<int>(nodes_.size()) - 1);
+  }
+}
+
+int AabbTree::allocate_node() {
+  if (free_list_ == kNone) {
+    nodes_.emplace_back();
+    free_node(static_cast<int>(nodes_.size()) - 1);
+  }
+  return allocate_reserved_node();
+}
+
+int AabbTree::allocate_reserved_node() noexcept {
+  const int id = free_list_;
+  free_list_ = node(id).parent;
+  --free_count_;
+  node(id) = Node{};
+  return id;
+}
+
+void AabbTree::free_node(int id) noexcept {
+  node(id).parent = free_list_;
+  node(id).height = -1;
+  free_list_ = id;
+  ++free_count_;
+}
+
+int AabbTree::insert(const Aabb& box, int payload) {
+  // Two nodes per leaf (the leaf and its new parent): take both now so that
+  // insert_leaf cannot fail half-way.
+  const int leaf = allocate_node();
+  if (free_list_ == kNone) {
+    nodes_.emplace_back();
+    free_node(static_cast<int>(nodes_.size()) - 1);
+  }
+  if (leaves_scratch_.capacity() < static_cast<std::size_t>(leaf_count_ + 1)) {
+    leaves_scratch_.reserve(2 * static_cast<std::size_t>(leaf_count_ + 1));
+  }
+  node(leaf).box = box;
+  node(leaf).payload = payload;
+  insert_leaf(leaf);
+  ++leaf_count_;
+  rebuild_if_too_tall();
+  return leaf;
+}
+
+void AabbTree::remove(int leaf) noexcept {
+  remove_leaf(leaf);
+  free_node(leaf);
+  --leaf_count_;
+}
+
+void AabbTree::move(int leaf, const Aabb& box) noexcept {
+  remove_leaf(leaf);
+  node(leaf).box = box;
+  insert_leaf(leaf);
+  rebuild_if_too_tall();
+}
+
+void AabbTree::clear() noexcept {
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    if (nodes_[i].height >= 0) free_node(static_cast<int>(i));
+  }
+  root_ = kNone;
+  leaf_count_ = 0;
+}
+
+// Descends to the sibling whose enlargement costs least (Catto's b2DynamicTree
+// insertion, surface-area heuristic), then splices a new parent above it.
+void AabbTree::insert_leaf(int leaf) noexcept {
+  node(leaf).parent = kNone;
+  node(leaf).left = node(leaf).right = kNone;
+  node(leaf).height = 0;
+  if (root_ == kNone) {
+    root_ = leaf;
+    return;
+  }
+  const Aabb& box = node(leaf).box;
+  int sibling = root_;
+  while (!node(sibling).is_leaf()) {
+    const Node& s = node(sibling);
+    const double area = s.box.half_area();
+    const double combined = s.box.merged(box).half_area();
+    // Making a new parent here costs `combined`; pushing the leaf further
+    // down enlarges this node by (combined - area) in any case.
+    const double cost_here = 2.0 * combined;
+    const double inherited = 2.0 * (combined - area);
+    auto descend_cost = [&](int child) {
+      const Node& c = node(child);
+      const double merged = c.box.merged(box).half_area();
+      return (c.is_leaf() ? merged : merged - c.box.half_area()) + inherited;
+    };
+    const double cost_left = descend_cost(s.left);
+    const double cost_right = descend_cost(s.right);
+    if (cost_here < cost_left && cost_here < cost_right) break;
+    sibling = cost_left <= cost_right ? s.left : s.right;
+  }
+  const int old_parent = node(sibling).parent;
+  const int parent = allocate_reserved_node();
+  node(parent).parent = old_parent;
+  node(parent).left = sibling;
+  node(parent).right = leaf;
+  node(sibling).parent = parent;
+  node(leaf).parent = parent;
+  if (old_parent == kNone) {
+    root_ = parent;
+  } else if (node(old_parent).left == sibling) {
+    node(old_parent).left = parent;
+  } else {
+    node(old_parent).right = parent;
+  }
+  refit_upwards(parent);
+}
+
+void AabbTree::remove_leaf(int leaf) noexcept {
+  if (leaf == root_) {
+    root_ = kNone;
+    return;
+  }
+  const int parent = node(leaf).parent;
+  const int grandparent = node(parent).parent;
+  const int sibling = node(parent).left == leaf ? node(parent).right : node(parent).left;
+  if (grandparent == kNone) {
+    root_ = sibling;
+    node(sibling).parent = kNone;
+  } else {
+    if (node(grandparent).left == parent) {
+      node(grandparent).left = sibling;
+    } else {
+      node(grandparent).right = sibling;
+    }
+    node(sibling).parent = grandparent;
+    refit_upwards(grandparent);
+  }
+  free_node(parent);
+}
+
+void AabbTree::refit_upwards(int id) noexcept {
+  while (id != kNone) {
+    Node& n = node(id);
+    const Node& l = node(n.left);
+    const Node& r = node(n.right);
+    n.box = l.box.merged(r.box);
+    n.height = 1 + std::max(l.height, r.height);
+    id = n.parent;
+  }
+}
+
+void AabbTree::rebuild_if_too_tall() noexcept {
+  if (leaf_count_ < 2) return;
+  const int balanced = static_cast<int>(std::ceil(std::log2(static_cast<double>(leaf_count_))));
+  if (height() > balanced + kHeightSlack) rebuild();
+}
+
+void AabbTree::rebuild() noexcept {
+  if (root_ == kNone) return;
+  leaves_scratch_.clear();  // capacity >= leaf_count_, kept by insert()
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    Node& n = nodes_[i];
+    if (n.height < 0) continue;
+    if (n.is_leaf()) {
+      leaves_scratch_.push_back(static_cast<int>(i));
+    } else {
+      free_node(static_cast<int>(i));
+    }
+  }
+  root_ = build(0, static_cast<int>(leaves_scratch_.size()));
+  node(root_).parent = kNone;
+}
+
+// Top-down: split the leaves at the median centre along the longest axis of
+// their centres' bounds. Depth is ceil(log2(n)).
+int AabbTree::build(int begin, int end) noexcept {
+  if (end - begin == 1) {
+    const int leaf = leaves_scratch_[static_cast<std::size_t>(begin)];
+    node(leaf).height = 0;
+    return leaf;
+  }
+  Aabb centres;
+  for (int i = begin; i < end; ++i) {
+    const Aabb& b = node(leaves_scratch_[static_cast<std::size_t>(i)]).box;
+    const Eigen::Vector3d c = 0.5 * (b.lower + b.upper);
+    centres = centres.merged({c, c});
+  }
+  int axis = 0;
+  (centres.upper - centres.lower).maxCoeff(&axis);
+  const int middle = begin + (end - begin) / 2;
+  auto first = leaves_scratch_.begin() + begin;
+  std::nth_element(first, leaves_scratch_.begin() + middle, leaves_scratch_.begin() + end, [&](int a, int b) {
+    const Aabb& ba = node(a).box;
+    const Aabb& bb = node(b).box;
+    return ba.lower[axis] + ba.upper[axis] < bb.lower[axis] + bb.upper[axis];
+  });
+  const int left = build(begin, middle);
+  const int right = build(middle, end);
+  const int parent = allocate_reserved_node();
+  Node& p = node(parent);
+  p.left = left;
+  p.right = right;
+  p.box = node(left).box.merged(node(right).box);
+  p.height = 1 + std::max(node(left).height, node(right).height);
+  node(left).parent = parent;
+  node(right).parent = parent;
+  return parent;
+}
+
+}  // namespace clearance

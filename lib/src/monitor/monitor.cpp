@@ -1,0 +1,539 @@
+#include "clearance/monitor/monitor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include "clearance/kernels/signed_distance.h"
+
+namespace clearance {
+namespace {
+
+int parent_link_of(const RobotModel& model, int link) {
+  const int joint = model.links()[static_cast<std::size_t>(link)].parent_joint;
+  return joint < 0 ? -1 : model.joints()[static_cast<std::size_t>(joint)].parent_link;
+}
+
+bool in_subtree(const RobotModel& model, int link, int subtree_root) {
+  for (int l = link; l >= 0; l = parent_link_of(model, l)) {
+    if (l == subtree_root) return true;
+  }
+  return false;
+}
+
+// "left_base_link", "left_shoulder_link" -> "left"; "" when the names share
+// no prefix ending at an underscore.
+std::string common_prefix_name(const RobotModel& model, const std::vector<int>& links) {
+  std::string prefix = model.links()[static_cast<std::size_t>(links.front())].name;
+  for (int l : links) {
+    const std::string& name = model.links()[static_cast<std::size_t>(l)].name;
+    std::size_t n = 0;
+    while (n < prefix.size() && n < name.size() && prefix[n] == name[n]) ++n;
+    prefix.resize(n);
+  }
+  const std::size_t underscore = prefix.rfind('_');
+  return underscore == std::string::npos ? std::string() : prefix.substr(0, underscore);
+}
+
+bool is_halfspace(const Shape& shape) noexcept { return std::holds_alternative<Halfspace>(shape); }
+
+void resize_filled(Eigen::MatrixXd& m, Eigen::Index rows, Eigen::Index cols) {
+  if (m.rows() != rows || m.cols() != cols) m.resize(rows, cols);
+  m.setConstant(std::numeric_limits<double>::infinity());
+}
+
+}  // namespace
+
+const char* pair_class_name(PairClass pair_class) noexcept {
+  switch (pair_class) {
+    case PairClass::kSelf:
+      return "self";
+    case PairClass::kArmArm:
+      return "arm_arm";
+    case PairClass::kArmBase:
+      return "arm_base";
+    case PairClass::kArmObstacle:
+      return "arm_obstacle";
+    case PairClass::kBaseObstacle:
+      return "base_obstacle";
+  }
+  return "unknown";
+}
+
+Eigen::Isometry3d BasePose::to_isometry() const noexcept {
+  Eigen::Isometry3d X_W0 = Eigen::Isometry3d::Identity();
+  X_W0.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X_W0.translation() = Eigen::Vector3d(x, y, 0.0);
+  return X_W0;
+}
+
+Monitor::Monitor(RobotModel model, MonitorOptions options) : model_(std::move(model)), state_(model_) {
+  group_links(options);
+  list_pairs();
+  element_shapes_W_.resize(elements_.size());
+  element_boxes_.resize(elements_.size());
+  const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(model_.num_positions());
+  update(q0, BasePose{});
+}
+
+void Monitor::group_links(const MonitorOptions& options) {
+  const int n = model_.num_links();
+  arm_of_link_.assign(static_cast<std::size_t>(n), -1);
+  auto subtree_of = [&](int root) {
+    std::vector<int> links;
+    for (int l = root; l < n; ++l) {
+      if (in_subtree(model_, l, root)) links.push_back(l);
+    }
+    return links;
+  };
+  auto has_movable_joint = [&](const std::vector<int>& links) {
+    return std::any_of(links.begin(), links.end(), [&](int l) {
+      const int j = model_.links()[static_cast<std::size_t>(l)].parent_joint;
+      return j >= 0 && model_.joints()[static_cast<std::size_t>(j)].type != JointType::kFixed;
+    });
+  };
+  auto assign = [&](const std::vector<int>& links) {
+    for (int l : links) arm_of_link_[static_cast<std::size_t>(l)] = static_cast<int>(arm_names_.size());
+  };
+
+  if (options.arms.empty()) {
+    for (const Joint& joint : model_.joints()) {
+      if (joint.parent_link != 0) continue;
+      const std::vector<int> links = subtree_of(joint.child_link);
+      if (!has_movable_joint(links)) continue;
+      std::string name = common_prefix_name(model_, links);
+      if (name.empty()) name = model_.links()[static_cast<std::size_t>(joint.child_link)].name;
+      assign(links);
+      arm_names_.push_back(name);
+    }
+  } else {
+    for (const ArmSpec& arm : options.arms) {
+      const std::string where = "monitor of robot '" + model_.name() + "': arm '" + arm.name + "'";
+      if (arm.name.empty()) throw std::invalid_argument("monitor of robot '" + model_.name() + "': an arm has no name");
+      if (std::find(arm_names_.begin(), arm_names_.end(), arm.name) != arm_names_.end()) {
+        throw std::invalid_argument(where + " is given twice");
+      }
+      const int root = model_.find_link(arm.root_link);
+      if (root < 0) throw std::invalid_argument(where + ": root_link '" + arm.root_link + "' is not a link");
+      if (root == 0) throw std::invalid_argument(where + ": root_link '" + arm.root_link + "' is the robot's root");
+      const std::vector<int> links = subtree_of(root);
+      for (int l : links) {
+        const int other = arm_of_link_[static_cast<std::size_t>(l)];
+        if (other >= 0) {
+          throw std::invalid_argument(where + ": link '" + model_.links()[static_cast<std::size_t>(l)].name +
+                                      "' is also in arm '" + arm_names_[static_cast<std::size_t>(other)] + "'");
+        }
+      }
+      assign(links);
+      arm_names_.push_back(arm.name);
+    }
+  }
+  for (int l = 0; l < n; ++l) {
+    if (arm_of_link_[static_cast<std::size_t>(l)] < 0) base_links_.push_back(l);
+  }
+}
+
+void Monitor::list_pairs() {
+  const int n = model_.num_links();
+  // Links joined by fixed joints move as one rigid body.
+  std::vector<int> rigid_body(static_cast<std::size_t>(n));
+  first_element_of_link_.assign(static_cast<std::size_t>(n) + 1, 0);
+  for (int l = 0; l < n; ++l) {
+    const Link& link = model_.links()[static_cast<std::size_t>(l)];
+    const int j = link.parent_joint;
+    rigid_body[static_cast<std::size_t>(l)] =
+        (j >= 0 && model_.joints()[static_cast<std::size_t>(j)].type == JointType::kFixed)
+            ? rigid_body[static_cast<std::size_t>(parent_link_of(model_, l))]
+            : l;
+    first_element_of_link_[static_cast<std::size_t>(l)] = static_cast<int>(elements_.size());
+    for (std::size_t c = 0; c < link.collisions.size(); ++c) {
+      const int arm = arm_of_link_[static_cast<std::size_t>(l)];
+      elements_.push_back({l, static_cast<int>(c), arm});
+      (arm >= 0 ? arm_elements_ : base_elements_).push_back(static_cast<int>(elements_.size()) - 1);
+    }
+  }
+  first_element_of_link_[static_cast<std::size_t>(n)] = static_cast<int>(elements_.size());
+
+  for (std::size_t ea = 0; ea < elements_.size(); ++ea) {
+    for (std::size_t eb = ea + 1; eb < elements_.size(); ++eb) {
+      const Element& a = elements_[ea];
+      const Element& b = elements_[eb];
+      if (a.link == b.link || model_.is_disabled(a.link, b.link)) continue;
+      if (rigid_body[static_cast<std::size_t>(a.link)] == rigid_body[static_cast<std::size_t>(b.link)]) continue;
+      PairClass pair_class = PairClass::kSelf;
+      int first = static_cast<int>(ea);
+      int second = static_cast<int>(eb);
+      if (a.arm >= 0 && b.arm >= 0 && a.arm != b.arm) {
+        pair_class = PairClass::kArmArm;
+      } else if ((a.arm < 0) != (b.arm < 0)) {
+        pair_class = PairClass::kArmBase;
+        if (a.arm < 0) std::swap(first, second);  // the arm's element first
+      }
+      robot_pairs_.push_back({first, second, pair_class});
+    }
+  }
+  std::stable_sort(robot_pairs_.begin(), robot_pairs_.end(),
+                   [](const RobotPair& x, const RobotPair& y) { return x.pair_class < y.pair_class; });
+  for (int c = 0; c <= kNumPairClasses; ++c) {
+    class_begin_[static_cast<std::size_t>(c)] = static_cast<int>(
+        std::lower_bound(robot_pairs_.begin(), robot_pairs_.end(), c,
+                         [](const RobotPair& p, int cls) { return static_cast<int>(p.pair_class) < cls; }) -
+        robot_pairs_.begin());
+  }
+}
+
+// --- Obstacles.
+
+int Monitor::slot_of(ObstacleHandle handle) const {
+  if (!contains(handle)) {
+    throw std::invalid_argument("monitor: obstacle " + std::to_string(handle.id) + " does not exist");
+  }
+  return slot_of_handle_[static_cast<std::size_t>(handle.id)];
+}
+
+bool Monitor::contains(ObstacleHandle handle) const noexcept {
+  return handle.id >= 0 && handle.id < static_cast<int>(slot_of_handle_.size()) &&
+         slot_of_handle_[static_cast<std::size_t>(handle.id)] >= 0;
+}
+
+const Shape& Monitor::obstacle(ObstacleHandle handle) const {
+  return obstacles_[static_cast<std::size_t>(slot_of(handle))];
+}
+
+void Monitor::reserve_obstacles(int count) {
+  const std::size_t total = obstacles_.size() + static_cast<std::size_t>(std::max(count, 0));
+  obstacles_.reserve(total);
+  obstacle_boxes_.reserve(total);
+  obstacle_handles_.reserve(total);
+  obstacle_leaf_.reserve(total);
+  slot_of_handle_.reserve(slot_of_handle_.size() + static_cast<std::size_t>(std::max(count, 0)));
+  tree_.reserve(static_cast<int>(total));
+}
+
+ObstacleHandle Monitor::add_obstacle(const Shape& shape_W) {
+  const ObstacleHandle handle{static_cast<int>(slot_of_handle_.size())};
+  try {
+    validate(shape_W);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("monitor: obstacle " + std::to_string(handle.id) + ": " + e.what());
+  }
+  const int slot = static_cast<int>(obstacles_.size());
+  const Aabb box = aabb_of(shape_W);
+  obstacles_.push_back(shape_W);
+  obstacle_boxes_.push_back(box);
+  obstacle_handles_.push_back(handle);
+  if (is_halfspace(shape_W)) {
+    halfspace_slots_.push_back(slot);
+    obstacle_leaf_.push_back(-1);
+  } else {
+    obstacle_leaf_.push_back(tree_.insert(box, slot));
+  }
+  slot_of_handle_.push_back(slot);
+  return handle;
+}
+
+void Monitor::move_obstacle(ObstacleHandle handle, const Shape& shape_W) {
+  const int slot = slot_of(handle);
+  try {
+    validate(shape_W);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("monitor: obstacle " + std::to_string(handle.id) + ": " + e.what());
+  }
+  const std::size_t s = static_cast<std::size_t>(slot);
+  const bool was_halfspace = obstacle_leaf_[s] < 0;
+  const Aabb box = aabb_of(shape_W);
+  if (was_halfspace && !is_halfspace(shape_W)) {
+    halfspace_slots_.erase(std::find(halfspace_slots_.begin(), halfspace_slots_.end(), slot));
+    obstacle_leaf_[s] = tree_.insert(box, slot);
+  } else if (!was_halfspace && is_halfspace(shape_W)) {
+    tree_.remove(obstacle_leaf_[s]);
+    obstacle_leaf_[s] = -1;
+    halfspace_slots_.push_back(slot);
+  } else if (!was_halfspace) {
+    tree_.move(obstacle_leaf_[s], box);
+  }
+  obstacles_[s] = shape_W;
+  obstacle_boxes_[s] = box;
+}
+
+void Monitor::remove_obstacle(ObstacleHandle handle) {
+  const int slot = slot_of(handle);
+  const std::size_t s = static_cast<std::size_t>(slot);
+  if (obstacle_leaf_[s] < 0) {
+    halfspace_slots_.erase(std::find(halfspace_slots_.begin(), halfspace_slots_.end(), slot));
+  } else {
+    tree_.remove(obstacle_leaf_[s]);
+  }
+  // Keep the slots dense: the last obstacle takes the freed slot.
+  const std::size_t last = obstacles_.size() - 1;
+  if (s != last) {
+    obstacles_[s] = obstacles_[last];
+    obstacle_boxes_[s] = obstacle_boxes_[last];
+    obstacle_handles_[s] = obstacle_handles_[last];
+    obstacle_leaf_[s] = obstacle_leaf_[last];
+    if (obstacle_leaf_[s] < 0) {
+      *std::find(halfspace_slots_.begin(), halfspace_slots_.end(), static_cast<int>(last)) = slot;
+    } else {
+      tree_.set_payload(obstacle_leaf_[s], slot);
+    }
+    slot_of_handle_[static_cast<std::size_t>(obstacle_handles_[s].id)] = slot;
+  }
+  obstacles_.pop_back();
+  obstacle_boxes_.pop_back();
+  obstacle_handles_.pop_back();
+  obstacle_leaf_.pop_back();
+  slot_of_handle_[static_cast<std::size_t>(handle.id)] = -1;
+}
+
+void Monitor::clear_obstacles() noexcept {
+  for (ObstacleHandle h : obstacle_handles_) slot_of_handle_[static_cast<std::size_t>(h.id)] = -1;
+  obstacles_.clear();
+  obstacle_boxes_.clear();
+  obstacle_handles_.clear();
+  obstacle_leaf_.clear();
+  halfspace_slots_.clear();
+  tree_.clear();
+}
+
+// --- Real-time path.
+
+KinematicsStatus Monitor::update(const Eigen::Ref<const Eigen::VectorXd>& q, const BasePose& base) noexcept {
+  if (!std::isfinite(base.x) || !std::isfinite(base.y) || !std::isfinite(base.yaw)) {
+    return KinematicsStatus::kNonFinitePose;
+  }
+  return update(q, base.to_isometry());
+}
+
+KinematicsStatus Monitor::update(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Isometry3d& X_W0) noexcept {
+  const KinematicsStatus status = forward_kinematics(model_, state_, X_W0, q);
+  if (status == KinematicsStatus::kOk) place_elements();
+  return status;
+}
+
+void Monitor::update_checked(const Eigen::Ref<const Eigen::VectorXd>& q, const BasePose& base) {
+  const KinematicsStatus status = update(q, base);
+  if (status == KinematicsStatus::kOk) return;
+  std::ostringstream message;
+  message << "monitor of robot '" << model_.name() << "': ";
+  if (status == KinematicsStatus::kWrongJointCount) {
+    message << "q has " << q.size() << " values, the robot has " << model_.num_positions() << " movable joints";
+  } else if (status == KinematicsStatus::kNonFiniteJoint) {
+    int i = 0;
+    while (i < q.size() && std::isfinite(q[i])) ++i;
+    message << "q[" << i << "] (joint "
+            << model_.joints()[static_cast<std::size_t>(model_.joint_of_position(i))].name << ") is not finite";
+  } else {
+    message << "base pose (x " << base.x << ", y " << base.y << ", yaw " << base.yaw << ") is not finite";
+  }
+  throw std::invalid_argument(message.str());
+}
+
+void Monitor::place_elements() noexcept {
+  for (std::size_t e = 0; e < elements_.size(); ++e) {
+    const Element& el = elements_[e];
+    const Link& link = model_.links()[static_cast<std::size_t>(el.link)];
+    element_shapes_W_[e] = transformed(state_.X_WL[static_cast<std::size_t>(el.link)],
+                                       link.collisions[static_cast<std::size_t>(el.element)].shape_L);
+    element_boxes_[e] = aabb_of(element_shapes_W_[e]);
+  }
+}
+
+// --- Queries.
+
+Body Monitor::element_body(int e) const noexcept {
+  const Element& el = elements_[static_cast<std::size_t>(e)];
+  Body body;
+  body.kind = BodyKind::kLink;
+  body.link = el.link;
+  body.element = el.element;
+  return body;
+}
+
+MonitorPair Monitor::robot_pair_result(const RobotPair& pair, const SignedDistanceResult& r) const noexcept {
+  MonitorPair out;
+  out.pair_class = pair.pair_class;
+  out.a = element_body(pair.a);
+  out.b = element_body(pair.b);
+  out.result = r;
+  return out;
+}
+
+void Monitor::closest_robot_pair(PairClass pair_class, MonitorPair& best) const noexcept {
+  const int c = static_cast<int>(pair_class);
+  for (int i = class_begin_[static_cast<std::size_t>(c)]; i < class_begin_[static_cast<std::size_t>(c) + 1]; ++i) {
+    const RobotPair& p = robot_pairs_[static_cast<std::size_t>(i)];
+    const std::size_t a = static_cast<std::size_t>(p.a);
+    const std::size_t b = static_cast<std::size_t>(p.b);
+    if (!may_be_closer_than(element_boxes_[a], element_boxes_[b], best.result.distance)) continue;
+    const SignedDistanceResult r = signed_distance(element_shapes_W_[a], element_shapes_W_[b]);
+    if (r.distance < best.result.distance) best = robot_pair_result(p, r);
+  }
+}
+
+void Monitor::closest_obstacle(int e, PairClass pair_class, MonitorPair& best) const noexcept {
+  const std::size_t ei = static_cast<std::size_t>(e);
+  const Shape& shape = element_shapes_W_[ei];
+  const Aabb& box = element_boxes_[ei];
+  auto consider = [&](int slot) {
+    const SignedDistanceResult r = signed_distance(shape, obstacles_[static_cast<std::size_t>(slot)]);
+    if (r.distance < best.result.distance) {
+      best.pair_class = pair_class;
+      best.a = element_body(e);
+      best.b = Body{};
+      best.b.kind = BodyKind::kObstacle;
+      best.b.obstacle = obstacle_handles_[static_cast<std::size_t>(slot)];
+      best.result = r;
+    }
+  };
+  for (int slot : halfspace_slots_) consider(slot);
+  tree_.branch_and_bound([&](const Aabb& node) { return may_be_closer_than(box, node, best.result.distance); },
+                         [&](const Aabb& node) { return gap_squared(box, node); }, consider);
+}
+
+MonitorPair Monitor::closest(PairClass pair_class) const noexcept {
+  MonitorPair best;
+  best.pair_class = pair_class;
+  if (pair_class == PairClass::kArmObstacle) {
+    for (int e : arm_elements_) closest_obstacle(e, pair_class, best);
+  } else if (pair_class == PairClass::kBaseObstacle) {
+    for (int e : base_elements_) closest_obstacle(e, pair_class, best);
+  } else {
+    closest_robot_pair(pair_class, best);
+  }
+  return best;
+}
+
+ClassMinimums Monitor::closest_by_class() const noexcept {
+  ClassMinimums out;
+  for (int c = 0; c < kNumPairClasses; ++c) out[static_cast<std::size_t>(c)] = closest(static_cast<PairClass>(c));
+  return out;
+}
+
+MonitorPair Monitor::closest() const noexcept {
+  // One bound shared by every class prunes more than five separate minima.
+  MonitorPair best;
+  for (int c = 0; c < kNumPairClasses; ++c) {
+    const auto pair_class = static_cast<PairClass>(c);
+    if (pair_class == PairClass::kArmObstacle) {
+      for (int e : arm_elements_) closest_obstacle(e, pair_class, best);
+    } else if (pair_class == PairClass::kBaseObstacle) {
+      for (int e : base_elements_) closest_obstacle(e, pair_class, best);
+    } else {
+      closest_robot_pair(pair_class, best);
+    }
+  }
+  return best;
+}
+
+void Monitor::closest_per_link(std::vector<MonitorPair>& out) const {
+  out.resize(static_cast<std::size_t>(model_.num_links()));
+  std::fill(out.begin(), out.end(), MonitorPair{});
+  for (const RobotPair& p : robot_pairs_) {
+    const std::size_t a = static_cast<std::size_t>(p.a);
+    const std::size_t b = static_cast<std::size_t>(p.b);
+    MonitorPair& best_a = out[static_cast<std::size_t>(elements_[a].link)];
+    MonitorPair& best_b = out[static_cast<std::size_t>(elements_[b].link)];
+    const double bound = std::max(best_a.result.distance, best_b.result.distance);
+    if (!may_be_closer_than(element_boxes_[a], element_boxes_[b], bound)) continue;
+    const SignedDistanceResult r = signed_distance(element_shapes_W_[a], element_shapes_W_[b]);
+    if (r.distance < best_a.result.distance) best_a = robot_pair_result(p, r);
+    if (r.distance < best_b.result.distance) best_b = robot_pair_result({p.b, p.a, p.pair_class}, r.swapped());
+  }
+  for (std::size_t e = 0; e < elements_.size(); ++e) {
+    const PairClass pair_class = elements_[e].arm >= 0 ? PairClass::kArmObstacle : PairClass::kBaseObstacle;
+    closest_obstacle(static_cast<int>(e), pair_class, out[static_cast<std::size_t>(elements_[e].link)]);
+  }
+}
+
+void Monitor::pairs_within(double max_distance, std::vector<MonitorPair>& out) const {
+  out.clear();
+  for (const RobotPair& p : robot_pairs_) {
+    const std::size_t a = static_cast<std::size_t>(p.a);
+    const std::size_t b = static_cast<std::size_t>(p.b);
+    if (!may_be_within(element_boxes_[a], element_boxes_[b], max_distance)) continue;
+    const SignedDistanceResult r = signed_distance(element_shapes_W_[a], element_shapes_W_[b]);
+    if (r.distance <= max_distance) out.push_back(robot_pair_result(p, r));
+  }
+  for (std::size_t e = 0; e < elements_.size(); ++e) {
+    const PairClass pair_class = elements_[e].arm >= 0 ? PairClass::kArmObstacle : PairClass::kBaseObstacle;
+    const Shape& shape = element_shapes_W_[e];
+    const Aabb& box = element_boxes_[e];
+    auto consider = [&](int slot) {
+      const SignedDistanceResult r = signed_distance(shape, obstacles_[static_cast<std::size_t>(slot)]);
+      if (!(r.distance <= max_distance)) return;
+      MonitorPair pair;
+      pair.pair_class = pair_class;
+      pair.a = element_body(static_cast<int>(e));
+      pair.b.kind = BodyKind::kObstacle;
+      pair.b.obstacle = obstacle_handles_[static_cast<std::size_t>(slot)];
+      pair.result = r;
+      out.push_back(pair);
+    };
+    for (int slot : halfspace_slots_) consider(slot);
+    tree_.query([&](const Aabb& node) { return may_be_within(box, node, max_distance); }, consider);
+  }
+}
+
+void Monitor::distance_matrices(DistanceMatrices& out) const {
+  const Eigen::Index links = model_.num_links();
+  const Eigen::Index obstacles = num_obstacles();
+  resize_filled(out.link_obstacle, links, obstacles);
+  resize_filled(out.link_link, links, links);
+  resize_filled(out.base_obstacle, static_cast<Eigen::Index>(base_links_.size()), obstacles);
+  for (std::size_t e = 0; e < elements_.size(); ++e) {
+    const Eigen::Index row = elements_[e].link;
+    for (Eigen::Index o = 0; o < obstacles; ++o) {
+      const double d = signed_distance(element_shapes_W_[e], obstacles_[static_cast<std::size_t>(o)]).distance;
+      out.link_obstacle(row, o) = std::min(out.link_obstacle(row, o), d);
+    }
+  }
+  for (const RobotPair& p : robot_pairs_) {
+    const std::size_t a = static_cast<std::size_t>(p.a);
+    const std::size_t b = static_cast<std::size_t>(p.b);
+    const double d = signed_distance(element_shapes_W_[a], element_shapes_W_[b]).distance;
+    const Eigen::Index la = elements_[a].link;
+    const Eigen::Index lb = elements_[b].link;
+    out.link_link(la, lb) = out.link_link(lb, la) = std::min(out.link_link(la, lb), d);
+  }
+  for (std::size_t i = 0; i < base_links_.size(); ++i) {
+    out.base_obstacle.row(static_cast<Eigen::Index>(i)) = out.link_obstacle.row(base_links_[i]);
+  }
+}
+
+// --- What the monitor holds.
+
+std::vector<std::pair<int, int>> Monitor::checked_link_pairs() const {
+  std::vector<std::pair<int, int>> pairs;
+  for (const RobotPair& p : robot_pairs_) {
+    const int la = elements_[static_cast<std::size_t>(p.a)].link;
+    const int lb = elements_[static_cast<std::size_t>(p.b)].link;
+    pairs.emplace_back(std::min(la, lb), std::max(la, lb));
+  }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  return pairs;
+}
+
+const Shape& Monitor::element_shape(int link, int element) const noexcept {
+  return element_shapes_W_[static_cast<std::size_t>(first_element_of_link_[static_cast<std::size_t>(link)] + element)];
+}
+
+std::string Monitor::body_name(const Body& body) const {
+  switch (body.kind) {
+    case BodyKind::kLink: {
+      const Link& link = model_.links()[static_cast<std::size_t>(body.link)];
+      std::string name = "link " + link.name;
+      if (link.collisions.size() > 1) name += " (" + link.collisions[static_cast<std::size_t>(body.element)].name + ")";
+      return name;
+    }
+    case BodyKind::kObstacle:
+      return "obstacle " + std::to_string(body.obstacle.id);
+    case BodyKind::kNone:
+      break;
+  }
+  return "none";
+}
+
+}  // namespace clearance

@@ -1,0 +1,369 @@
+// The monitor against hand-derived scenes and against checking every pair.
+
+#include "clearance/monitor/monitor.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+#include <thread>
+#include <tuple>
+#include <vector>
+
+#include "clearance/robot/urdf_loader.h"
+#include "support/expect_throw_naming.h"
+#include "support/monitor_scenes.h"
+#include "support/robot_configurations.h"
+
+namespace clearance {
+namespace {
+
+using Eigen::Vector3d;
+using testing::brute_force_minimums;
+using testing::expect_throw_naming;
+using testing::random_obstacle;
+
+constexpr double kPi = 3.14159265358979323846;
+// Hand-derived distances go through a few rotations and square roots.
+constexpr double kHandTol = 1e-12;
+
+std::string robot_path(const std::string& file) { return std::string(CLEARANCE_PROJECT_DIR) + "/robots/" + file; }
+
+Link make_link(const std::string& name, int parent_joint, std::vector<Shape> shapes) {
+  Link link;
+  link.name = name;
+  link.parent_joint = parent_joint;
+  for (std::size_t i = 0; i < shapes.size(); ++i) {
+    CollisionElement e;
+    e.name = name + "/collision_" + std::to_string(i);
+    e.shape_L = shapes[i];
+    link.collisions.push_back(e);
+  }
+  return link;
+}
+
+Joint revolute(const std::string& name, int parent, int child, const Vector3d& origin, const Vector3d& axis) {
+  Joint j;
+  j.name = name;
+  j.type = JointType::kRevolute;
+  j.parent_link = parent;
+  j.child_link = child;
+  j.X_PJ.translation() = origin;
+  j.axis_J = axis;
+  j.limits = {-3.0, 3.0, 1.0};
+  return j;
+}
+
+// A 1 x 1 x 0.2 m box base (centre at the root origin) carrying arm "a"
+// (two capsule links, radii 5 and 4 cm) at y = +0.3 and arm "b" (one link)
+// at y = -0.3. Joint a_1 and b_1 turn about z, a_2 about x at the top of
+// a_link1; at q = 0 everything points up (+z).
+RobotModel two_arm_model() {
+  const Capsule up_05(Vector3d::Zero(), Vector3d(0, 0, 0.5), 0.05);
+  std::vector<Link> links = {
+      make_link("base", -1, {Box(Eigen::Isometry3d::Identity(), Vector3d(0.5, 0.5, 0.1))}),
+      make_link("a_link1", 0, {up_05}),
+      make_link("a_link2", 1, {Capsule(Vector3d::Zero(), Vector3d(0, 0, 0.4), 0.04)}),
+      make_link("b_link1", 2, {up_05}),
+  };
+  std::vector<Joint> joints = {
+      revolute("a_1", 0, 1, Vector3d(0, 0.3, 0.1), Vector3d::UnitZ()),
+      revolute("a_2", 1, 2, Vector3d(0, 0, 0.5), Vector3d::UnitX()),
+      revolute("b_1", 0, 3, Vector3d(0, -0.3, 0.1), Vector3d::UnitZ()),
+  };
+  return RobotModel("two_arms", links, joints);
+}
+
+TEST(Monitor, GroupsAndPairsOfHandModel) {
+  const Monitor m(two_arm_model());
+  ASSERT_EQ(m.arm_names(), (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(m.arm_of_link(0), -1);
+  EXPECT_EQ(m.arm_of_link(1), 0);
+  EXPECT_EQ(m.arm_of_link(2), 0);
+  EXPECT_EQ(m.arm_of_link(3), 1);
+  EXPECT_EQ(m.base_links(), std::vector<int>{0});
+  // Adjacent pairs (base-a_link1, a_link1-a_link2, base-b_link1) are skipped.
+  const std::vector<std::pair<int, int>> expected = {{0, 2}, {1, 3}, {2, 3}};
+  EXPECT_EQ(m.checked_link_pairs(), expected);
+}
+
+TEST(Monitor, HandModelDistancesAtZero) {
+  Monitor m(two_arm_model());
+  // At q = 0: a_link1 is the segment x = 0, y = 0.3, z in [0.1, 0.6];
+  // a_link2 z in [0.6, 1.0]; b_link1 y = -0.3, z in [0.1, 0.6]; base top z = 0.1.
+  const ObstacleHandle ball = m.add_obstacle(Sphere(Vector3d(0, 0.3, 1.2), 0.1));
+  const ObstacleHandle floor = m.add_obstacle(Halfspace(Vector3d::UnitZ(), -0.15));
+  const ClassMinimums c = m.closest_by_class();
+
+  EXPECT_FALSE(c[static_cast<int>(PairClass::kSelf)].found());
+  EXPECT_EQ(c[static_cast<int>(PairClass::kSelf)].distance(), std::numeric_limits<double>::infinity());
+
+  // Parallel cores 0.6 apart, radii 0.05 + 0.05.
+  const MonitorPair& arm_arm = c[static_cast<int>(PairClass::kArmArm)];
+  EXPECT_NEAR(arm_arm.distance(), 0.5, kHandTol);
+  EXPECT_EQ(arm_arm.a.link, 1);
+  EXPECT_EQ(arm_arm.b.link, 3);
+
+  // a_link2's lower end (z = 0.6, radius 0.04) above the base top (z = 0.1).
+  const MonitorPair& arm_base = c[static_cast<int>(PairClass::kArmBase)];
+  EXPECT_NEAR(arm_base.distance(), 0.46, kHandTol);
+  EXPECT_EQ(arm_base.a.link, 2);
+  EXPECT_EQ(arm_base.b.link, 0);
+  EXPECT_TRUE(arm_base.result.p_WA.isApprox(Vector3d(0, 0.3, 0.56), kHandTol));
+  EXPECT_TRUE(arm_base.result.n_AB_W.isApprox(Vector3d(0, 0, -1), kHandTol));
+
+  // Ball centre 0.2 above a_link2's top end: 0.2 - 0.04 - 0.1.
+  const MonitorPair& arm_obstacle = c[static_cast<int>(PairClass::kArmObstacle)];
+  EXPECT_NEAR(arm_obstacle.distance(), 0.06, kHandTol);
+  EXPECT_EQ(arm_obstacle.a.link, 2);
+  EXPECT_EQ(arm_obstacle.b.kind, BodyKind::kObstacle);
+  EXPECT_EQ(arm_obstacle.b.obstacle, ball);
+  EXPECT_TRUE(arm_obstacle.result.p_WB.isApprox(Vector3d(0, 0.3, 1.1), kHandTol));
+
+  // Base bottom z = -0.1 above the floor plane z = -0.15.
+  const MonitorPair& base_obstacle = c[static_cast<int>(PairClass::kBaseObstacle)];
+  EXPECT_NEAR(base_obstacle.distance(), 0.05, kHandTol);
+  EXPECT_EQ(base_obstacle.b.obstacle, floor);
+
+  const MonitorPair overall = m.closest();
+  EXPECT_NEAR(overall.distance(), 0.05, kHandTol);
+  EXPECT_EQ(overall.pair_class, PairClass::kBaseObstacle);
+
+  // Per link: base to the floor; a_link1's bottom (z = 0.05) 0.2 above the
+  // floor (ball 0.45, b_link1 0.5); a_link2 the ball; b_link1 the floor.
+  std::vector<MonitorPair> per_link;
+  m.closest_per_link(per_link);
+  ASSERT_EQ(per_link.size(), 4u);
+  const double expected_per_link[] = {0.05, 0.2, 0.06, 0.2};
+  for (int l = 0; l < 4; ++l) {
+    EXPECT_NEAR(per_link[l].distance(), expected_per_link[l], kHandTol) << l;
+    EXPECT_EQ(per_link[l].a.link, l);
+  }
+
+  std::vector<MonitorPair> near;
+  m.pairs_within(0.21, near);
+  std::set<std::tuple<int, int, int>> got;  // (link a, link b or -1, obstacle id or -1)
+  for (const MonitorPair& p : near) got.insert({p.a.link, p.b.link, p.b.obstacle.id});
+  const std::set<std::tuple<int, int, int>> want = {
+      {0, -1, floor.id}, {1, -1, floor.id}, {2, -1, ball.id}, {3, -1, floor.id}};
+  EXPECT_EQ(got, want);
+
+  DistanceMatrices mat;
+  m.distance_matrices(mat);
+  ASSERT_EQ(mat.link_obstacle.rows(), 4);
+  ASSERT_EQ(mat.link_obstacle.cols(), 2);
+  EXPECT_NEAR(mat.link_obstacle(2, 0), 0.06, kHandTol);
+  EXPECT_NEAR(mat.link_obstacle(1, 1), 0.2, kHandTol);
+  EXPECT_NEAR(mat.link_link(1, 3), 0.5, kHandTol);
+  EXPECT_NEAR(mat.link_link(3, 2), std::hypot(0.6, 0.0) - 0.09, kHandTol);
+  EXPECT_EQ(mat.link_link(0, 1), std::numeric_limits<double>::infinity());  // adjacent: skipped
+  ASSERT_EQ(mat.base_obstacle.rows(), 1);
+  EXPECT_NEAR(mat.base_obstacle(0, 1), 0.05, kHandTol);
+}
+
+TEST(Monitor, HandModelMovesWithJointsAndBase) {
+  Monitor m(two_arm_model());
+  // a_2 = +90 deg about x turns a_link2 from +z to -y: the segment y in
+  // [-0.1, 0.3] at z = 0.6, whose end is 0.2 from b_link1's top (0, -0.3, 0.6).
+  Eigen::Vector3d q(0.0, kPi / 2, 0.0);
+  ASSERT_EQ(m.update(q, BasePose{}), KinematicsStatus::kOk);
+  EXPECT_NEAR(m.closest(PairClass::kArmArm).distance(), 0.2 - 0.09, kHandTol);
+  EXPECT_EQ(m.closest(PairClass::kArmArm).a.link, 2);
+  // b_link1's closest is that pair seen from its side: a is b_link1, the
+  // normal points from it to a_link2 (+y).
+  std::vector<MonitorPair> per_link;
+  m.closest_per_link(per_link);
+  EXPECT_EQ(per_link[3].a.link, 3);
+  EXPECT_EQ(per_link[3].b.link, 2);
+  EXPECT_NEAR(per_link[3].distance(), 0.11, kHandTol);
+  EXPECT_TRUE(per_link[3].result.n_AB_W.isApprox(Vector3d::UnitY(), kHandTol));
+
+  // The base at (2, -1) turned by yaw 90 deg: a sphere 0.3 in front of the
+  // base's +x face (world +y) is 0.3 - 0.1 from it.
+  m.add_obstacle(Sphere(Vector3d(2.0, -1.0 + 0.5 + 0.3, 0.0), 0.1));
+  ASSERT_EQ(m.update(q, BasePose{2.0, -1.0, kPi / 2}), KinematicsStatus::kOk);
+  const MonitorPair base = m.closest(PairClass::kBaseObstacle);
+  EXPECT_NEAR(base.distance(), 0.2, kHandTol);
+  EXPECT_TRUE(base.result.n_AB_W.isApprox(Vector3d::UnitY(), kHandTol));
+}
+
+TEST(Monitor, MobileManipulatorGroupsAndPairs) {
+  const Monitor m(load_urdf(robot_path("mobile_manipulator.urdf")));
+  ASSERT_EQ(m.arm_names(), (std::vector<std::string>{"left", "right"}));
+  EXPECT_EQ(m.base_links(), std::vector<int>{0});
+  std::array<int, kNumPairClasses> per_class{};
+  for (const auto& [a, b] : m.checked_link_pairs()) ++per_class[static_cast<int>(testing::expected_class(m, a, b))];
+  // Each arm: 8 links with geometry in a chain, C(8, 2) - 7 adjacent = 21
+  // pairs; arm-arm 8 x 8 less the two arm bases (both fixed to base_link);
+  // arm-base: base_link against the 7 links not mounted on it, per arm.
+  EXPECT_EQ(per_class[static_cast<int>(PairClass::kSelf)], 42);
+  EXPECT_EQ(per_class[static_cast<int>(PairClass::kArmArm)], 63);
+  EXPECT_EQ(per_class[static_cast<int>(PairClass::kArmBase)], 14);
+  const int left_base = m.model().link_index("left_base_link");
+  const int right_base = m.model().link_index("right_base_link");
+  const auto pairs = m.checked_link_pairs();
+  EXPECT_EQ(std::count(pairs.begin(), pairs.end(), std::make_pair(left_base, right_base)), 0);
+  EXPECT_EQ(m.body_name(m.closest().a).rfind("link ", 0), 0u);
+}
+
+TEST(Monitor, ExplicitArms) {
+  MonitorOptions options;
+  options.arms = {{"only_a2", "a_link2"}};
+  const Monitor m(two_arm_model(), options);
+  EXPECT_EQ(m.arm_names(), std::vector<std::string>{"only_a2"});
+  EXPECT_EQ(m.arm_of_link(1), -1);
+  EXPECT_EQ(m.arm_of_link(2), 0);
+  EXPECT_EQ(m.base_links(), (std::vector<int>{0, 1, 3}));
+}
+
+TEST(Monitor, BadInputIsNamed) {
+  using Err = std::invalid_argument;
+  expect_throw_naming<Err>([] { Monitor(two_arm_model(), MonitorOptions{{{"x", "no_such_link"}}}); },
+                           {"arm 'x'", "no_such_link"});
+  expect_throw_naming<Err>([] { Monitor(two_arm_model(), MonitorOptions{{{"x", "base"}}}); }, {"root"});
+  expect_throw_naming<Err>(
+      [] { Monitor(two_arm_model(), MonitorOptions{{{"x", "a_link1"}, {"y", "a_link2"}}}); },
+      {"arm 'y'", "a_link2", "also in arm 'x'"});
+  expect_throw_naming<Err>([] { Monitor(two_arm_model(), MonitorOptions{{{"x", "a_link1"}, {"x", "b_link1"}}}); },
+                           {"arm 'x'", "twice"});
+
+  Monitor m(two_arm_model());
+  const Eigen::Vector3d good(0.1, 0.2, 0.3);
+  ASSERT_EQ(m.update(good, BasePose{}), KinematicsStatus::kOk);
+  const Eigen::Isometry3d before = m.state().X_WL[2];
+  EXPECT_EQ(m.update(Eigen::VectorXd::Zero(2), BasePose{}), KinematicsStatus::kWrongJointCount);
+  EXPECT_EQ(m.update(Eigen::Vector3d(0, NAN, 0), BasePose{}), KinematicsStatus::kNonFiniteJoint);
+  EXPECT_EQ(m.update(good, BasePose{0, INFINITY, 0}), KinematicsStatus::kNonFinitePose);
+  EXPECT_TRUE(m.state().X_WL[2].isApprox(before, 0.0));  // nothing changed
+  expect_throw_naming<Err>([&] { m.update_checked(Eigen::VectorXd::Zero(2), BasePose{}); }, {"q has 2", "3"});
+  expect_throw_naming<Err>([&] { m.update_checked(Eigen::Vector3d(0, NAN, 0), BasePose{}); }, {"q[1]", "a_2"});
+  expect_throw_naming<Err>([&] { m.update_checked(good, BasePose{NAN, 0, 0}); }, {"base pose"});
+
+  Sphere bad;
+  bad.radius = -1.0;
+  expect_throw_naming<Err>([&] { m.add_obstacle(bad); }, {"obstacle", "radius"});
+  EXPECT_EQ(m.num_obstacles(), 0);
+  const ObstacleHandle h = m.add_obstacle(Sphere(Vector3d(1, 1, 1), 0.1));
+  expect_throw_naming<Err>([&] { m.move_obstacle(h, bad); }, {"obstacle 0", "radius"});
+  m.remove_obstacle(h);
+  expect_throw_naming<Err>([&] { m.remove_obstacle(h); }, {"obstacle 0", "does not exist"});
+  expect_throw_naming<Err>([&] { m.obstacle(ObstacleHandle{}); }, {"obstacle -1"});
+}
+
+// Random scenes: every query equals checking every pair, including after
+// obstacles move, change type, and are removed.
+TEST(Monitor, BroadPhaseEqualsEveryPair) {
+  const double scale = std::getenv("CLEARANCE_TEST_SCALE") ? std::atof(std::getenv("CLEARANCE_TEST_SCALE")) : 1.0;
+  const int scenes = std::max(4, static_cast<int>(40 * scale));
+  Monitor m(load_urdf(robot_path("mobile_manipulator.urdf")));
+  std::mt19937_64 rng(7);
+  std::vector<MonitorPair> per_link;
+  std::vector<MonitorPair> near;
+  long compared = 0;
+  for (int scene = 0; scene < scenes; ++scene) {
+    SCOPED_TRACE("scene " + std::to_string(scene));
+    m.clear_obstacles();
+    const int count = std::uniform_int_distribution<int>(0, 400)(rng);
+    const Vector3d centre(0, 0, 0.7);
+    for (int i = 0; i < count; ++i) m.add_obstacle(random_obstacle(rng, centre, 1.2));
+    if (scene % 3 == 0) m.add_obstacle(Halfspace(Vector3d(0.1, 0, 1), -0.05));
+    // Move a third, remove a fifth, turn one into a half-space and back.
+    const std::vector<ObstacleHandle> handles = m.obstacle_handles();
+    for (std::size_t i = 0; i < handles.size(); ++i) {
+      if (i % 3 == 0) m.move_obstacle(handles[i], random_obstacle(rng, centre, 1.2));
+      if (i % 5 == 1) m.remove_obstacle(handles[i]);
+    }
+    if (m.num_obstacles() > 2) {
+      const ObstacleHandle h = m.obstacle_handles()[1];
+      m.move_obstacle(h, Halfspace(Vector3d(0, 1, 0), -2.0));
+      if (scene % 2 == 0) m.move_obstacle(h, random_obstacle(rng, centre, 1.2));
+    }
+    ASSERT_EQ(m.update(testing::random_q(m.model(), rng), BasePose{0.1 * scene, -0.05 * scene, 0.3 * scene}),
+              KinematicsStatus::kOk);
+
+    const auto brute = brute_force_minimums(m);
+    const ClassMinimums got = m.closest_by_class();
+    double overall = std::numeric_limits<double>::infinity();
+    for (int c = 0; c < kNumPairClasses; ++c) {
+      // The same kernel on the same shapes: bit-identical.
+      EXPECT_EQ(got[static_cast<std::size_t>(c)].distance(), brute[static_cast<std::size_t>(c)])
+          << pair_class_name(static_cast<PairClass>(c));
+      EXPECT_EQ(got[static_cast<std::size_t>(c)].found(), std::isfinite(brute[static_cast<std::size_t>(c)]));
+      overall = std::min(overall, brute[static_cast<std::size_t>(c)]);
+    }
+    EXPECT_EQ(m.closest().distance(), overall);
+
+    // Per link and within a range, against the matrices (every pair, no broad phase).
+    DistanceMatrices mat;
+    m.distance_matrices(mat);
+    m.closest_per_link(per_link);
+    for (int l = 0; l < m.model().num_links(); ++l) {
+      double want = std::numeric_limits<double>::infinity();
+      if (mat.link_obstacle.cols() > 0) want = mat.link_obstacle.row(l).minCoeff();
+      want = std::min(want, mat.link_link.row(l).minCoeff());
+      EXPECT_EQ(per_link[static_cast<std::size_t>(l)].distance(), want) << m.model().links()[l].name;
+      if (per_link[static_cast<std::size_t>(l)].found()) {
+        EXPECT_EQ(per_link[static_cast<std::size_t>(l)].a.link, l);
+      }
+    }
+    for (double range : {-0.01, 0.0, 0.05, 0.3}) {
+      m.pairs_within(range, near);
+      long want = 0;
+      for (Eigen::Index r = 0; r < mat.link_obstacle.rows(); ++r) {
+        // Links have one element each here, so entries are pair distances.
+        for (Eigen::Index o = 0; o < mat.link_obstacle.cols(); ++o) want += mat.link_obstacle(r, o) <= range;
+        for (Eigen::Index o = r + 1; o < mat.link_link.cols(); ++o) want += mat.link_link(r, o) <= range;
+      }
+      EXPECT_EQ(static_cast<long>(near.size()), want) << "range " << range;
+      for (const MonitorPair& p : near) EXPECT_LE(p.distance(), range);
+      compared += want;
+    }
+  }
+  std::cout << "scenes " << scenes << ", pairs in ranges compared " << compared << "\n";
+}
+
+// Queries on a const monitor from several threads give the single-thread answers.
+TEST(Monitor, ConcurrentQueries) {
+  Monitor m(load_urdf(robot_path("mobile_manipulator.urdf")));
+  std::mt19937_64 rng(11);
+  for (int i = 0; i < 500; ++i) m.add_obstacle(random_obstacle(rng, Vector3d(0, 0, 0.7), 1.2));
+  m.add_obstacle(Halfspace(Vector3d::UnitZ(), -0.01));
+  m.update_checked(testing::random_q(m.model(), rng), BasePose{0.2, 0.1, 0.4});
+  const Monitor& shared = m;
+  const ClassMinimums want = shared.closest_by_class();
+  std::vector<MonitorPair> want_links;
+  shared.closest_per_link(want_links);
+  std::vector<MonitorPair> want_near;
+  shared.pairs_within(0.1, want_near);
+
+  constexpr int kThreads = 4;
+  std::vector<int> mismatches(kThreads, 0);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&, t] {
+      std::vector<MonitorPair> links;
+      std::vector<MonitorPair> near;
+      for (int it = 0; it < 200; ++it) {
+        const ClassMinimums got = shared.closest_by_class();
+        for (int c = 0; c < kNumPairClasses; ++c) {
+          mismatches[t] += got[static_cast<std::size_t>(c)].distance() != want[static_cast<std::size_t>(c)].distance();
+        }
+        shared.closest_per_link(links);
+        for (std::size_t l = 0; l < links.size(); ++l) mismatches[t] += links[l].distance() != want_links[l].distance();
+        shared.pairs_within(0.1, near);
+        mismatches[t] += near.size() != want_near.size();
+        mismatches[t] += shared.closest().distance() != want[static_cast<std::size_t>(PairClass::kSelf)].distance() &&
+                         shared.closest().distance() != std::min_element(want.begin(), want.end(), [](auto& a, auto& b) {
+                                                          return a.distance() < b.distance();
+                                                        })->distance();
+      }
+    });
+  }
+  for (std::thread& th : threads) th.join();
+  for (int t = 0; t < kThreads; ++t) EXPECT_EQ(mismatches[t], 0) << "thread " << t;
+}
+
+}  // namespace
+}  // namespace clearance
