@@ -1,6 +1,7 @@
 add_library(clearance_core
   src/geometry/shapes.cpp
   src/geometry/aabb.cpp
+  src/geometry/bounding_sphere.cpp
   src/kernels/sphere_sphere.cpp
   src/kernels/sphere_capsule.cpp
   src/kernels/sphere_box.cpp

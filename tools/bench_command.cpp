@@ -30,6 +30,8 @@
 #include <vector>
 
 #include "clearance/validation/generators.h"
+#include "bench_support.h"
+#include "monitor_report.h"
 #include "commands.h"
 
 extern char** environ;
@@ -52,6 +54,9 @@ struct BenchArgs {
   std::string filter;
   int repetitions = 3;
   std::string kernel_bench;  // empty: next to this executable
+  std::string monitor_bench;  // empty: next to this executable
+  std::string monitor_filter;
+  bool skip_monitor = false;
   std::string python = "/usr/bin/python3";
   bool check_goals = false;
 };
@@ -87,76 +92,6 @@ std::vector<Goal> goals_for(const std::string& pair, const std::string& state) {
   }
   return goals;
 }
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-double to_ns(double t, const std::string& unit) {
-  if (unit == "ns") return t;
-  if (unit == "us") return t * 1e3;
-  if (unit == "ms") return t * 1e6;
-  if (unit == "s") return t * 1e9;
-  throw std::runtime_error("kernel_bench reported an unknown time unit '" + unit + "'");
-}
-
-void write_file(const std::string& path, const std::string& text) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write " + path);
-  out << text;
-  if (!out) throw std::runtime_error("failed writing " + path);
-}
-
-fs::path default_kernel_bench() {
-  std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) throw std::runtime_error("cannot locate the running executable (/proc/self/exe): " + ec.message());
-  return self.parent_path() / "kernel_bench";
-}
-
-/// Runs `argv` (argv[0] is the program path) and waits; returns a message
-/// describing a failure, or nothing when it exited with status 0.
-std::optional<std::string> run_program(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ);
-  if (rc != 0) return "cannot start " + args[0] + ": " + std::strerror(rc);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return "waitpid on " + args[0] + " failed: " + std::strerror(errno);
-  }
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return std::nullopt;
-  if (WIFEXITED(status)) return args[0] + " exited with status " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) return args[0] + " was killed by signal " + std::to_string(WTERMSIG(status)) + " (" +
-                                  strsignal(WTERMSIG(status)) + ")";
-  return args[0] + " ended abnormally";
-}
-
-/// Temporary file path, created empty; removed by the destructor.
-class TempFile {
- public:
-  TempFile() {
-    std::string templ = (fs::temp_directory_path() / "clearance-bench-XXXXXX.json").string();
-    const int fd = mkstemps(templ.data(), 5);
-    if (fd < 0) throw std::runtime_error(std::string("cannot create a temporary file: ") + std::strerror(errno));
-    close(fd);
-    path_ = templ;
-  }
-  ~TempFile() {
-    std::error_code ec;
-    fs::remove(path_, ec);
-  }
-  TempFile(const TempFile&) = delete;
-  TempFile& operator=(const TempFile&) = delete;
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
 
 /// Medians over the repetitions of one case.
 struct EngineResult {
@@ -420,8 +355,25 @@ std::string markdown(const Parsed& parsed, const std::vector<GoalResult>& goals,
   return md.str();
 }
 
+constexpr const char* kMonitorPlot = "monitor_loop.png";
+
+/// Runs monitor_bench and summarises it; nothing (reason on stderr) if it
+/// cannot run.
+std::optional<MonitorReport> run_monitor_bench(const BenchArgs& args) {
+  const fs::path program = args.monitor_bench.empty() ? sibling_executable("monitor_bench") : fs::path(args.monitor_bench);
+  if (!fs::is_regular_file(program) || access(program.c_str(), X_OK) != 0) {
+    std::cerr << "clearance bench: monitor_bench not found (or not executable) at " << program.string()
+              << "\n  build the target monitor_bench, pass --monitor-bench PATH, or --skip-monitor\n";
+    return std::nullopt;
+  }
+  const std::optional<json> raw = run_google_benchmark(program.string(), args.repetitions, args.min_time_s,
+                                                       args.monitor_filter);
+  if (!raw) return std::nullopt;
+  return monitor_report(*raw, kMonitorPlot);
+}
+
 int run(const BenchArgs& args) {
-  const fs::path kernel_bench = args.kernel_bench.empty() ? default_kernel_bench() : fs::path(args.kernel_bench);
+  const fs::path kernel_bench = args.kernel_bench.empty() ? sibling_executable("kernel_bench") : fs::path(args.kernel_bench);
   if (!fs::is_regular_file(kernel_bench) || access(kernel_bench.c_str(), X_OK) != 0) {
     std::cerr << "clearance bench: kernel_bench not found (or not executable) at " << kernel_bench.string()
               << "\n  build it: configure with -DCLEARANCE_BUILD_BENCHMARKS=ON and build the target kernel_bench,"
@@ -430,48 +382,10 @@ int run(const BenchArgs& args) {
   }
   if (args.repetitions < 1) throw std::invalid_argument("--repetitions must be >= 1");
 
-  TempFile out;
-  std::vector<std::string> cmd = {kernel_bench.string(), "--benchmark_out=" + out.path(),
-                                  "--benchmark_out_format=json",
-                                  "--benchmark_repetitions=" + std::to_string(args.repetitions),
-                                  "--benchmark_display_aggregates_only=true"};
-  if (args.min_time_s > 0) {
-    std::ostringstream s;
-    s << std::setprecision(17) << args.min_time_s;
-    cmd.push_back("--benchmark_min_time=" + s.str());
-  }
-  if (!args.filter.empty()) cmd.push_back("--benchmark_filter=" + args.filter);
-  std::cerr << "clearance bench: running";
-  for (const auto& c : cmd) std::cerr << " " << c;
-  std::cerr << "\n";
-  std::cout.flush();
-  if (const auto failure = run_program(cmd)) {
-    std::cerr << "clearance bench: " << *failure << "; no report written";
-    if (!args.filter.empty()) std::cerr << " (does --filter '" << args.filter << "' match any case?)";
-    std::cerr << "\n";
-    return 1;
-  }
-
-  json raw;
-  {
-    std::ifstream in(out.path());
-    if (!in) throw std::runtime_error("kernel_bench wrote no output file " + out.path());
-    std::stringstream text;
-    text << in.rdbuf();
-    if (text.str().find_first_not_of(" \t\r\n") == std::string::npos) {
-      std::cerr << "clearance bench: kernel_bench ran no case; no report written\n";
-      return 1;
-    }
-    // Google Benchmark prints a NaN or infinite statistic (the cv of a
-    // counter that is 0 in every repetition) as a bare nan/inf, which is not
-    // JSON; those statistics are unused, so they become null.
-    static const std::regex kNonFinite(R"((:\s*)-?(nan|inf)\b)", std::regex::icase);
-    try {
-      raw = json::parse(std::regex_replace(text.str(), kNonFinite, "$1null"));
-    } catch (const json::exception& e) {
-      throw std::runtime_error("cannot parse kernel_bench output " + out.path() + ": " + e.what());
-    }
-  }
+  const std::optional<json> ran =
+      run_google_benchmark(kernel_bench.string(), args.repetitions, args.min_time_s, args.filter);
+  if (!ran) return 1;
+  const json& raw = *ran;
   const Parsed parsed = parse_benchmarks(raw);
   if (parsed.cases.empty() && parsed.errors.empty()) {
     std::cerr << "clearance bench: no Kernel/<pair>/<state>/<engine> case ran"
@@ -489,13 +403,20 @@ int run(const BenchArgs& args) {
     }
   }
 
-  const json summary = summary_json(parsed, goals, raw, args, kernel_bench.string());
-  const std::string md = markdown(parsed, goals, raw, args);
+  json summary = summary_json(parsed, goals, raw, args, kernel_bench.string());
+  std::string md = markdown(parsed, goals, raw, args);
+  int status = 0;
+  const std::optional<MonitorReport> monitor = args.skip_monitor ? std::nullopt : run_monitor_bench(args);
+  if (monitor) {
+    summary["monitor"] = monitor->summary;
+    md += monitor->markdown;
+  } else if (!args.skip_monitor) {
+    status = 1;
+  }
   write_file(args.json_path, summary.dump(2) + "\n");
   write_file(args.markdown_path, md);
   std::cout << "\n" << md << "\n";
 
-  int status = 0;
   std::error_code ec;
   fs::create_directories(args.plots_dir, ec);
   if (ec) throw std::runtime_error("cannot create " + args.plots_dir + ": " + ec.message());
@@ -514,15 +435,29 @@ int run(const BenchArgs& args) {
     plotted = true;
   }
 
+  const fs::path monitor_script = fs::path(CLEARANCE_SOURCE_DIR) / "tools" / "plot_monitor.py";
+  const fs::path monitor_png = fs::path(args.plots_dir) / kMonitorPlot;
+  bool monitor_plotted = false;
+  if (monitor) {
+    if (const auto failure = run_program({args.python, monitor_script.string(), args.json_path, monitor_png.string()})) {
+      std::cerr << "clearance bench: monitor plot failed: " << *failure << "\n";
+      status = 1;
+    } else {
+      monitor_plotted = true;
+    }
+  }
+
   std::cout << "clearance bench: wrote " << args.json_path << ", " << args.markdown_path;
   if (plotted) std::cout << ", " << png.string() << ", " << speedup_png.string();
+  if (monitor_plotted) std::cout << ", " << monitor_png.string();
   std::cout << "\n";
   if (!parsed.errors.empty()) {
     std::cerr << "clearance bench: " << parsed.errors.size() << " case(s) failed:\n";
     for (const auto& e : parsed.errors) std::cerr << "  " << e << "\n";
     status = 1;
   }
-  if (args.check_goals && status == 0 && !summary.at("all_goals_met").get<bool>()) {
+  if (args.check_goals && status == 0 &&
+      (!summary.at("all_goals_met").get<bool>() || (monitor && !monitor->all_goals_met))) {
     std::cerr << "clearance bench: not every goal is met\n";
     status = 3;
   }
@@ -533,7 +468,8 @@ int run(const BenchArgs& args) {
 
 void add_bench_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<BenchArgs>();
-  CLI::App* cmd = app.add_subcommand("bench", "Time the kernels against FCL and libccd (runs kernel_bench)");
+  CLI::App* cmd = app.add_subcommand(
+      "bench", "Time the kernels and the monitor against FCL and libccd (runs kernel_bench and monitor_bench)");
   cmd->add_option("--json", args->json_path, "Summary JSON to write")->required();
   cmd->add_option("--markdown", args->markdown_path, "Markdown report to write")->required();
   cmd->add_option("--plots", args->plots_dir, "Folder for the PNG bar charts (created)")->required();
@@ -543,6 +479,10 @@ void add_bench_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--repetitions", args->repetitions, "Repetitions per case; medians are reported")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--kernel-bench", args->kernel_bench, "kernel_bench executable (default: next to clearance)");
+  cmd->add_option("--monitor-bench", args->monitor_bench, "monitor_bench executable (default: next to clearance)");
+  cmd->add_option("--monitor-filter", args->monitor_filter,
+                  "Regex on monitor case names Seed/<operation>/<engine>, MonitorLoop/<engine>/<obstacles>");
+  cmd->add_flag("--skip-monitor", args->skip_monitor, "Time the kernels only");
   cmd->add_option("--python", args->python, "Python with matplotlib for the charts");
   cmd->add_flag("--check-goals", args->check_goals, "Exit with status 3 when a speed goal is not met");
   cmd->callback([args, &exit_code] { exit_code = run(*args); });

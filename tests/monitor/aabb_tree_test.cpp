@@ -72,9 +72,14 @@ TEST(AabbTree, QueriesMatchBruteForceThroughEdits) {
     double want_best = std::numeric_limits<double>::infinity();
     for (const auto& [payload, box] : live) want_best = std::min(want_best, std::sqrt(gap_squared(probe, box)));
     double best = std::numeric_limits<double>::infinity();
-    tree.branch_and_bound([&](const Aabb& node) { return std::sqrt(gap_squared(probe, node)) < best || best == 0.0; },
-                          [&](const Aabb& node) { return gap_squared(probe, node); },
-                          [&](int payload) { best = std::min(best, std::sqrt(gap_squared(probe, live.at(payload)))); });
+    int visited = 0;
+    tree.branch_and_bound([&](const Aabb& node) { return std::sqrt(gap_squared(probe, node)); },
+                          [&](double gap) { return gap >= best; },
+                          [&](int payload) {
+                            ++visited;
+                            best = std::min(best, std::sqrt(gap_squared(probe, live.at(payload))));
+                          });
+    EXPECT_LT(visited, static_cast<int>(live.size()));  // it prunes
     EXPECT_EQ(best, want_best) << "round " << round;
   }
 }

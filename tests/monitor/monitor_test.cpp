@@ -256,7 +256,7 @@ TEST(Monitor, BadInputIsNamed) {
 // obstacles move, change type, and are removed.
 TEST(Monitor, BroadPhaseEqualsEveryPair) {
   const double scale = std::getenv("CLEARANCE_TEST_SCALE") ? std::atof(std::getenv("CLEARANCE_TEST_SCALE")) : 1.0;
-  const int scenes = std::max(4, static_cast<int>(40 * scale));
+  const int scenes = std::max(10, static_cast<int>(150 * scale));
   Monitor m(load_urdf(robot_path("mobile_manipulator.urdf")));
   std::mt19937_64 rng(7);
   std::vector<MonitorPair> per_link;

@@ -37,6 +37,17 @@ std::string common_prefix_name(const RobotModel& model, const std::vector<int>& 
   return underscore == std::string::npos ? std::string() : prefix.substr(0, underscore);
 }
 
+// Elements per group searched together against the obstacle tree (runs of
+// one arm): a tree node is bounded by the union of all groups, a leaf by
+// each group's box before its elements are tested. Instruction counts per
+// loop of the mobile manipulator among 100 and 10,000 random obstacles
+// (monitor_bench's scene): groups of 3: 38.0k, 64.1k; 4: 37.6k, 62.1k; one
+// per arm: 37.7k, 63.9k. Bounding nodes by each group instead cost more
+// (one per arm: 43.0k, 73.8k).
+constexpr int kElementsPerGroup = 4;
+// Element gaps a leaf keeps between its two passes; larger groups recompute.
+constexpr std::size_t kCachedGaps = 64;
+
 bool is_halfspace(const Shape& shape) noexcept { return std::holds_alternative<Halfspace>(shape); }
 
 void resize_filled(Eigen::MatrixXd& m, Eigen::Index rows, Eigen::Index cols) {
@@ -74,6 +85,7 @@ Monitor::Monitor(RobotModel model, MonitorOptions options) : model_(std::move(mo
   list_pairs();
   element_shapes_W_.resize(elements_.size());
   element_boxes_.resize(elements_.size());
+  element_spheres_.resize(elements_.size());
   const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(model_.num_positions());
   update(q0, BasePose{});
 }
@@ -151,7 +163,13 @@ void Monitor::list_pairs() {
     for (std::size_t c = 0; c < link.collisions.size(); ++c) {
       const int arm = arm_of_link_[static_cast<std::size_t>(l)];
       elements_.push_back({l, static_cast<int>(c), arm});
-      (arm >= 0 ? arm_elements_ : base_elements_).push_back(static_cast<int>(elements_.size()) - 1);
+      const int e = static_cast<int>(elements_.size()) - 1;
+      std::vector<ElementGroup>& groups = arm < 0 ? base_groups_ : arm_groups_;
+      const bool extend = !groups.empty() &&
+                          elements_[static_cast<std::size_t>(groups.back().elements.back())].arm == arm &&
+                          static_cast<int>(groups.back().elements.size()) < kElementsPerGroup;
+      if (!extend) groups.emplace_back();
+      groups.back().elements.push_back(e);
     }
   }
   first_element_of_link_[static_cast<std::size_t>(n)] = static_cast<int>(elements_.size());
@@ -206,6 +224,7 @@ void Monitor::reserve_obstacles(int count) {
   const std::size_t total = obstacles_.size() + static_cast<std::size_t>(std::max(count, 0));
   obstacles_.reserve(total);
   obstacle_boxes_.reserve(total);
+  obstacle_spheres_.reserve(total);
   obstacle_handles_.reserve(total);
   obstacle_leaf_.reserve(total);
   slot_of_handle_.reserve(slot_of_handle_.size() + static_cast<std::size_t>(std::max(count, 0)));
@@ -223,6 +242,7 @@ ObstacleHandle Monitor::add_obstacle(const Shape& shape_W) {
   const Aabb box = aabb_of(shape_W);
   obstacles_.push_back(shape_W);
   obstacle_boxes_.push_back(box);
+  obstacle_spheres_.push_back(bounding_sphere_of(shape_W));
   obstacle_handles_.push_back(handle);
   if (is_halfspace(shape_W)) {
     halfspace_slots_.push_back(slot);
@@ -256,6 +276,7 @@ void Monitor::move_obstacle(ObstacleHandle handle, const Shape& shape_W) {
   }
   obstacles_[s] = shape_W;
   obstacle_boxes_[s] = box;
+  obstacle_spheres_[s] = bounding_sphere_of(shape_W);
 }
 
 void Monitor::remove_obstacle(ObstacleHandle handle) {
@@ -271,6 +292,7 @@ void Monitor::remove_obstacle(ObstacleHandle handle) {
   if (s != last) {
     obstacles_[s] = obstacles_[last];
     obstacle_boxes_[s] = obstacle_boxes_[last];
+    obstacle_spheres_[s] = obstacle_spheres_[last];
     obstacle_handles_[s] = obstacle_handles_[last];
     obstacle_leaf_[s] = obstacle_leaf_[last];
     if (obstacle_leaf_[s] < 0) {
@@ -282,6 +304,7 @@ void Monitor::remove_obstacle(ObstacleHandle handle) {
   }
   obstacles_.pop_back();
   obstacle_boxes_.pop_back();
+  obstacle_spheres_.pop_back();
   obstacle_handles_.pop_back();
   obstacle_leaf_.pop_back();
   slot_of_handle_[static_cast<std::size_t>(handle.id)] = -1;
@@ -291,6 +314,7 @@ void Monitor::clear_obstacles() noexcept {
   for (ObstacleHandle h : obstacle_handles_) slot_of_handle_[static_cast<std::size_t>(h.id)] = -1;
   obstacles_.clear();
   obstacle_boxes_.clear();
+  obstacle_spheres_.clear();
   obstacle_handles_.clear();
   obstacle_leaf_.clear();
   halfspace_slots_.clear();
@@ -337,7 +361,14 @@ void Monitor::place_elements() noexcept {
     element_shapes_W_[e] = transformed(state_.X_WL[static_cast<std::size_t>(el.link)],
                                        link.collisions[static_cast<std::size_t>(el.element)].shape_L);
     element_boxes_[e] = aabb_of(element_shapes_W_[e]);
+    element_spheres_[e] = bounding_sphere_of(element_shapes_W_[e]);
   }
+  auto fit = [this](ElementGroup& group) {
+    group.box = Aabb{};
+    for (int e : group.elements) group.box = group.box.merged(element_boxes_[static_cast<std::size_t>(e)]);
+  };
+  for (ElementGroup& group : arm_groups_) fit(group);
+  for (ElementGroup& group : base_groups_) fit(group);
 }
 
 // --- Queries.
@@ -360,6 +391,8 @@ MonitorPair Monitor::robot_pair_result(const RobotPair& pair, const SignedDistan
   return out;
 }
 
+// Pruned by the boxes against the best so far. (Visiting the pair with the
+// nearest boxes first cost more instructions than it saved on our robots.)
 void Monitor::closest_robot_pair(PairClass pair_class, MonitorPair& best) const noexcept {
   const int c = static_cast<int>(pair_class);
   for (int i = class_begin_[static_cast<std::size_t>(c)]; i < class_begin_[static_cast<std::size_t>(c) + 1]; ++i) {
@@ -388,17 +421,86 @@ void Monitor::closest_obstacle(int e, PairClass pair_class, MonitorPair& best) c
     }
   };
   for (int slot : halfspace_slots_) consider(slot);
-  tree_.branch_and_bound([&](const Aabb& node) { return may_be_closer_than(box, node, best.result.distance); },
-                         [&](const Aabb& node) { return gap_squared(box, node); }, consider);
+  tree_.branch_and_bound([&](const Aabb& node) { return gap_squared(box, node); },
+                         [&](double g2) { return !gap_may_be_closer_than(g2, best.result.distance); }, consider);
+}
+
+void Monitor::closest_obstacle(const std::vector<ElementGroup>& groups, PairClass pair_class,
+                               MonitorPair& best) const noexcept {
+  auto consider = [&](int slot) {
+    const std::size_t s = static_cast<std::size_t>(slot);
+    auto evaluate = [&](int e) {
+      const std::size_t ei = static_cast<std::size_t>(e);
+      const Capsule* capsule = std::get_if<Capsule>(&element_shapes_W_[ei]);
+      if (capsule ? !may_be_closer_than(*capsule, obstacle_spheres_[s], best.result.distance)
+                  : !may_be_closer_than(element_spheres_[ei], obstacle_spheres_[s], best.result.distance)) {
+        return;
+      }
+      const SignedDistanceResult r = signed_distance(element_shapes_W_[ei], obstacles_[s]);
+      if (r.distance < best.result.distance) {
+        best.pair_class = pair_class;
+        best.a = element_body(e);
+        best.b = Body{};
+        best.b.kind = BodyKind::kObstacle;
+        best.b.obstacle = obstacle_handles_[s];
+        best.result = r;
+      }
+    };
+    // The element whose box is nearest first: it sets the bound the others
+    // are pruned against. Gaps are kept for the second pass when they fit.
+    std::array<double, kCachedGaps> gaps;
+    std::size_t n = 0;
+    int first = -1;
+    double first_gap2 = std::numeric_limits<double>::infinity();
+    for (const ElementGroup& group : groups) {
+      if (!may_be_closer_than(group.box, obstacle_boxes_[s], best.result.distance)) continue;
+      for (int e : group.elements) {
+        const double g2 = gap_squared(element_boxes_[static_cast<std::size_t>(e)], obstacle_boxes_[s]);
+        if (n < kCachedGaps) gaps[n++] = g2;
+        if (g2 < first_gap2) {
+          first_gap2 = g2;
+          first = e;
+        }
+      }
+    }
+    if (first < 0 || !gap_may_be_closer_than(first_gap2, best.result.distance)) return;
+    // The second pass walks the groups the first one did, so that the kept
+    // gaps line up: it tests the group boxes against the first pass's bound.
+    const double first_pass_bound = best.result.distance;
+    evaluate(first);
+    std::size_t k = 0;
+    for (const ElementGroup& group : groups) {
+      if (!may_be_closer_than(group.box, obstacle_boxes_[s], first_pass_bound)) continue;
+      for (int e : group.elements) {
+        const double g2 =
+            k < n ? gaps[k] : gap_squared(element_boxes_[static_cast<std::size_t>(e)], obstacle_boxes_[s]);
+        ++k;
+        if (e != first && gap_may_be_closer_than(g2, best.result.distance)) evaluate(e);
+      }
+    }
+  };
+  for (int slot : halfspace_slots_) consider(slot);
+  // Nodes are bounded by the union of the groups (one box test per node);
+  // leaves by each group, then each element.
+  Aabb all;
+  for (const ElementGroup& group : groups) all = all.merged(group.box);
+  tree_.branch_and_bound([&](const Aabb& node) { return gap_squared(all, node); },
+                         [&](double g2) { return !gap_may_be_closer_than(g2, best.result.distance); }, consider);
+}
+
+void Monitor::closest_obstacle_of_class(PairClass pair_class, MonitorPair& best) const noexcept {
+  if (pair_class == PairClass::kArmObstacle) {
+    closest_obstacle(arm_groups_, pair_class, best);
+  } else {
+    closest_obstacle(base_groups_, pair_class, best);
+  }
 }
 
 MonitorPair Monitor::closest(PairClass pair_class) const noexcept {
   MonitorPair best;
   best.pair_class = pair_class;
-  if (pair_class == PairClass::kArmObstacle) {
-    for (int e : arm_elements_) closest_obstacle(e, pair_class, best);
-  } else if (pair_class == PairClass::kBaseObstacle) {
-    for (int e : base_elements_) closest_obstacle(e, pair_class, best);
+  if (pair_class == PairClass::kArmObstacle || pair_class == PairClass::kBaseObstacle) {
+    closest_obstacle_of_class(pair_class, best);
   } else {
     closest_robot_pair(pair_class, best);
   }
@@ -416,10 +518,8 @@ MonitorPair Monitor::closest() const noexcept {
   MonitorPair best;
   for (int c = 0; c < kNumPairClasses; ++c) {
     const auto pair_class = static_cast<PairClass>(c);
-    if (pair_class == PairClass::kArmObstacle) {
-      for (int e : arm_elements_) closest_obstacle(e, pair_class, best);
-    } else if (pair_class == PairClass::kBaseObstacle) {
-      for (int e : base_elements_) closest_obstacle(e, pair_class, best);
+    if (pair_class == PairClass::kArmObstacle || pair_class == PairClass::kBaseObstacle) {
+      closest_obstacle_of_class(pair_class, best);
     } else {
       closest_robot_pair(pair_class, best);
     }

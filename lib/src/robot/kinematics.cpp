@@ -55,7 +55,19 @@ KinematicsStatus forward_kinematics(const RobotModel& model, RobotState& state, 
     switch (joint.type) {
       case JointType::kRevolute:
       case JointType::kContinuous:
-        X_WJ.linear() = X_WJ.linear() * Eigen::AngleAxisd(q[joint.q_index], joint.axis_J).toRotationMatrix();
+        if (joint.axis_J.x() == 0.0 && joint.axis_J.y() == 0.0) {
+          // About +-z, the common case: R Rz(theta) mixes only R's first two
+          // columns, without building the rotation.
+          const double theta = joint.axis_J.z() > 0.0 ? q[joint.q_index] : -q[joint.q_index];
+          const double c = std::cos(theta);
+          const double s = std::sin(theta);
+          const Eigen::Vector3d x = X_WJ.linear().col(0);
+          const Eigen::Vector3d y = X_WJ.linear().col(1);
+          X_WJ.linear().col(0) = c * x + s * y;
+          X_WJ.linear().col(1) = c * y - s * x;
+        } else {
+          X_WJ.linear() = X_WJ.linear() * Eigen::AngleAxisd(q[joint.q_index], joint.axis_J).toRotationMatrix();
+        }
         break;
       case JointType::kPrismatic:
         X_WJ.translation() += X_WJ.linear() * (q[joint.q_index] * joint.axis_J);

@@ -41,12 +41,16 @@ inline double gap_squared(const Aabb& a, const Aabb& b) noexcept {
   return g.squaredNorm();
 }
 
-/// True when two shapes inside `a` and `b` may be at a signed distance
-/// strictly below `bound` (m): the boxes are closer than `bound`, or, for a
-/// bound <= 0 (penetration), they touch.
-inline bool may_be_closer_than(const Aabb& a, const Aabb& b, double bound) noexcept {
-  const double g2 = gap_squared(a, b);
+/// True when two shapes whose boxes are gap_squared = g2 apart may be at a
+/// signed distance strictly below `bound` (m): the gap is below `bound`, or,
+/// for a bound <= 0 (penetration), the boxes touch.
+inline bool gap_may_be_closer_than(double g2, double bound) noexcept {
   return bound > 0.0 ? g2 < bound * bound : g2 == 0.0;
+}
+
+/// gap_may_be_closer_than for the boxes `a` and `b`.
+inline bool may_be_closer_than(const Aabb& a, const Aabb& b, double bound) noexcept {
+  return gap_may_be_closer_than(gap_squared(a, b), bound);
 }
 
 /// True when two shapes inside `a` and `b` may be at a signed distance at

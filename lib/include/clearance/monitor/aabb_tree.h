@@ -15,6 +15,7 @@
 
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "clearance/geometry/aabb.h"
@@ -46,13 +47,14 @@ class AabbTree {
   const Aabb& box(int leaf) const noexcept { return node(leaf).box; }
   int payload(int leaf) const noexcept { return node(leaf).payload; }
 
-  /// Branch and bound. `visit_leaf(payload)` is called for every leaf whose
-  /// box passes `may_improve(box)`; internal nodes failing it are pruned, and
-  /// of two children the one with the smaller `order_key(box)` is visited
-  /// first. may_improve is re-evaluated at pop time, so a visitor that
-  /// tightens its bound prunes what is still queued.
-  template <typename MayImprove, typename OrderKey, typename VisitLeaf>
-  void branch_and_bound(MayImprove&& may_improve, OrderKey&& order_key, VisitLeaf&& visit_leaf) const noexcept;
+  /// Branch and bound. `key(box)` is a lower bound on what a node's leaves
+  /// can give (a squared gap, say), computed once per node; a node is
+  /// pruned when `prune(key)` holds at the time it is popped, so a visitor
+  /// that tightens its bound prunes what is still queued. Of two children
+  /// the one with the smaller key is visited first; `visit_leaf(payload)`
+  /// runs for every leaf not pruned.
+  template <typename Key, typename Prune, typename VisitLeaf>
+  void branch_and_bound(Key&& key, Prune&& prune, VisitLeaf&& visit_leaf) const noexcept;
 
   /// Calls `visit_leaf(payload)` for every leaf whose box passes `accept`,
   /// pruning internal nodes that fail it.
@@ -89,30 +91,30 @@ class AabbTree {
   int leaf_count_ = 0;
 };
 
-template <typename MayImprove, typename OrderKey, typename VisitLeaf>
-void AabbTree::branch_and_bound(MayImprove&& may_improve, OrderKey&& order_key,
-                                VisitLeaf&& visit_leaf) const noexcept {
+template <typename Key, typename Prune, typename VisitLeaf>
+void AabbTree::branch_and_bound(Key&& key, Prune&& prune, VisitLeaf&& visit_leaf) const noexcept {
   if (root_ == kNone) return;
-  std::array<int, kMaxDepth> stack;
+  struct Entry {
+    int node;
+    double key;
+  };
+  std::array<Entry, kMaxDepth> stack;
   int top = 0;
-  stack[top++] = root_;
+  stack[top++] = {root_, key(node(root_).box)};
   while (top > 0) {
-    const Node& n = node(stack[--top]);
-    if (!may_improve(n.box)) continue;
+    const Entry entry = stack[--top];
+    if (prune(entry.key)) continue;
+    const Node& n = node(entry.node);
     if (n.is_leaf()) {
       visit_leaf(n.payload);
       continue;
     }
-    const Node& l = node(n.left);
-    const Node& r = node(n.right);
+    Entry near{n.left, key(node(n.left).box)};
+    Entry far{n.right, key(node(n.right).box)};
+    if (far.key < near.key) std::swap(near, far);
     // Pushed last is popped first: the nearer child.
-    if (order_key(l.box) <= order_key(r.box)) {
-      stack[top++] = n.right;
-      stack[top++] = n.left;
-    } else {
-      stack[top++] = n.left;
-      stack[top++] = n.right;
-    }
+    if (!prune(far.key)) stack[top++] = far;
+    if (!prune(near.key)) stack[top++] = near;
   }
 }
 

@@ -40,6 +40,7 @@
 #include <vector>
 
 #include "clearance/geometry/aabb.h"
+#include "clearance/geometry/bounding_sphere.h"
 #include "clearance/geometry/shapes.h"
 #include "clearance/kernels/signed_distance_result.h"
 #include "clearance/monitor/aabb_tree.h"
@@ -208,6 +209,13 @@ class Monitor {
     int element;
     int arm;  // -1 base
   };
+  // Elements searched against the obstacle tree together: runs of at most
+  // kElementsPerGroup consecutive arm elements (any arm), or base elements;
+  // box = their union.
+  struct ElementGroup {
+    std::vector<int> elements;
+    Aabb box;
+  };
   struct RobotPair {
     int a;  // element indices
     int b;
@@ -222,6 +230,13 @@ class Monitor {
   MonitorPair robot_pair_result(const RobotPair& pair, const SignedDistanceResult& r) const noexcept;
   // Closest obstacle to element e, if strictly closer than best.distance.
   void closest_obstacle(int e, PairClass pair_class, MonitorPair& best) const noexcept;
+  // The same for a group of elements inside group_box: one descent of the
+  // tree, pruned against the group's box, elements tested at the leaves.
+  // One descent of the obstacle tree for all of `groups`, a node's bound
+  // being its nearest group box; elements are tested at the leaves.
+  void closest_obstacle(const std::vector<ElementGroup>& groups, PairClass pair_class,
+                        MonitorPair& best) const noexcept;
+  void closest_obstacle_of_class(PairClass pair_class, MonitorPair& best) const noexcept;
   void closest_robot_pair(PairClass pair_class, MonitorPair& best) const noexcept;
 
   RobotModel model_;
@@ -233,14 +248,16 @@ class Monitor {
   std::vector<int> first_element_of_link_;  // elements of link l: [first[l], first[l + 1])
   std::vector<Shape> element_shapes_W_;
   std::vector<Aabb> element_boxes_;
+  std::vector<BoundingSphere> element_spheres_;
   std::vector<RobotPair> robot_pairs_;              // sorted by class
   std::array<int, kNumPairClasses + 1> class_begin_{};  // robot_pairs_ of class c: [begin[c], begin[c + 1])
-  std::vector<int> arm_elements_;
-  std::vector<int> base_elements_;
+  std::vector<ElementGroup> arm_groups_;
+  std::vector<ElementGroup> base_groups_;
 
   // Obstacles, dense: slot i holds obstacles_[i] named obstacle_handles_[i].
   std::vector<Shape> obstacles_;
   std::vector<Aabb> obstacle_boxes_;
+  std::vector<BoundingSphere> obstacle_spheres_;
   std::vector<ObstacleHandle> obstacle_handles_;
   std::vector<int> obstacle_leaf_;   // tree leaf, or -1 for a half-space
   std::vector<int> slot_of_handle_;  // by handle id; -1 once removed

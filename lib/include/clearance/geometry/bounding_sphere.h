@@ -1,0 +1,45 @@
+#pragma once
+// Bounding spheres, the second cheap lower bound of the monitor's broad
+// phase: for elongated shapes lying diagonally their boxes are loose, their
+// spheres less so, and the better of the two bounds prunes more kernels.
+
+#include <Eigen/Core>
+#include <algorithm>
+
+#include "clearance/geometry/shapes.h"
+
+namespace clearance {
+
+/// Ball holding a shape: centre (m, world frame) and radius (m); a
+/// half-space's radius is +inf.
+struct BoundingSphere {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+};
+
+/// A ball holding `shape` (not the least one for boxes: centre and half
+/// diagonal).
+BoundingSphere bounding_sphere_of(const Shape& shape) noexcept;
+
+/// True when two shapes inside the balls may be at a signed distance
+/// strictly below `bound` (m): |c_a - c_b| - r_a - r_b < bound, in squares.
+inline bool may_be_closer_than(const BoundingSphere& a, const BoundingSphere& b, double bound) noexcept {
+  const double reach = bound + a.radius + b.radius;
+  return reach > 0.0 && (a.centre - b.centre).squaredNorm() < reach * reach;
+}
+
+/// The same for a capsule and a ball, from the distance between the ball's
+/// centre and the capsule's core segment: tighter than the capsule's own
+/// ball for long capsules.
+inline bool may_be_closer_than(const Capsule& a, const BoundingSphere& b, double bound) noexcept {
+  const double reach = bound + a.radius + b.radius;
+  if (!(reach > 0.0)) return false;
+  const Eigen::Vector3d d = a.p_WQ - a.p_WP;
+  const Eigen::Vector3d w = b.centre - a.p_WP;
+  const double dd = d.squaredNorm();
+  // Closest point of the core to the centre at P + t d, t clamped to [0, 1].
+  const double t = dd > 0.0 ? std::clamp(w.dot(d) / dd, 0.0, 1.0) : 0.0;
+  return (w - t * d).squaredNorm() < reach * reach;
+}
+
+}  // namespace clearance
