@@ -27,3 +27,12 @@ add_library(clearance::monitor ALIAS clearance_monitor)
 target_include_directories(clearance_monitor PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(clearance_monitor PUBLIC clearance::urdf)
 set_target_properties(clearance_monitor PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# clearance::motion: movement generation (DMPs, obstacle term) and
+# controllers for arms and base, on the monitor's answers.
+file(GLOB CLEARANCE_MOTION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/motion/*.cpp)
+add_library(clearance_motion ${CLEARANCE_MOTION_SOURCES})
+add_library(clearance::motion ALIAS clearance_motion)
+target_include_directories(clearance_motion PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(clearance_motion PUBLIC clearance::monitor)
+set_target_properties(clearance_motion PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -11,4 +11,4 @@ mkdir -p "$reports"
 "$bin/clearance" validate --pairs "${PAIRS:-1000000}" --seed 1 \
   --json "$reports/validation.json" --markdown "$reports/validation.md"
 "$bin/clearance" bench --json "$reports/bench.json" --markdown "$reports/bench.md" --plots "$reports"
-echo "Reports: $reports/validation.md, $reports/bench.md, $reports/kernel_bench.png"
+echo "Reports: $reports/validation.md, $reports/bench.md, $reports/kernel_bench.png, $reports/monitor_loop.png"

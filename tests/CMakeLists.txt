@@ -5,7 +5,7 @@ foreach(source ${CLEARANCE_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE clearance::validation clearance::monitor GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE clearance::validation clearance::monitor clearance::motion GTest::gtest GTest::gtest_main)
   # Our robot descriptions (robots/) as data.
   target_compile_definitions(${name} PRIVATE CLEARANCE_PROJECT_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
