@@ -2,3 +2,8 @@ add_executable(kernel_bench kernel_bench.cpp)
 target_link_libraries(kernel_bench PRIVATE clearance::validation benchmark::benchmark)
 # Recorded in the benchmark context so a report says what was timed.
 target_compile_definitions(kernel_bench PRIVATE CLEARANCE_BUILD_TYPE="$<IF:$<CONFIG:>,none,$<CONFIG>>")
+
+add_executable(monitor_bench monitor_bench.cpp)
+target_link_libraries(monitor_bench PRIVATE clearance::fcl clearance::monitor benchmark::benchmark)
+target_compile_definitions(monitor_bench PRIVATE CLEARANCE_BUILD_TYPE="$<IF:$<CONFIG:>,none,$<CONFIG>>"
+                                                 CLEARANCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
