@@ -37,10 +37,13 @@ constexpr double kSeedLoopFraction = 1e-3;
 constexpr double kFclRatioAt100 = 20.0;
 constexpr double kScalingLimit = 10.0;
 
-std::string fmt(double x, int precision = 3) {
+// Three significant figures without exponents: 2400, 129, 2.54, 0.0121.
+std::string fmt(double x) {
   if (!std::isfinite(x)) return "—";
+  const double magnitude = std::abs(x);
+  const int decimals = magnitude >= 100 ? 0 : magnitude >= 10 ? 1 : magnitude >= 1 ? 2 : magnitude >= 0.1 ? 3 : 4;
   std::ostringstream s;
-  s << std::setprecision(precision) << x;
+  s << std::fixed << std::setprecision(decimals) << x;
   return s.str();
 }
 
