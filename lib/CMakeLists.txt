@@ -36,3 +36,13 @@ add_library(clearance::motion ALIAS clearance_motion)
 target_include_directories(clearance_motion PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(clearance_motion PUBLIC clearance::monitor)
 set_target_properties(clearance_motion PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# clearance::simulation: scenario files (yaml-cpp) and the fixed-step
+# simulator of arms, base and obstacles around the monitor.
+find_package(yaml-cpp REQUIRED CONFIG)
+file(GLOB CLEARANCE_SIMULATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/simulation/*.cpp)
+add_library(clearance_simulation ${CLEARANCE_SIMULATION_SOURCES})
+add_library(clearance::simulation ALIAS clearance_simulation)
+target_include_directories(clearance_simulation PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(clearance_simulation PUBLIC clearance::motion PRIVATE yaml-cpp)
+set_target_properties(clearance_simulation PROPERTIES POSITION_INDEPENDENT_CODE ON)

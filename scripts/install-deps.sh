@@ -7,7 +7,7 @@ packages=(
   libeigen3-dev libfcl-dev libccd-dev
   libgtest-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
-  liburdfdom-dev libassimp-dev libtinyxml2-dev liborocos-kdl-dev
+  liburdfdom-dev libassimp-dev libtinyxml2-dev liborocos-kdl-dev libyaml-cpp-dev
   python3 python3-matplotlib
 )
 

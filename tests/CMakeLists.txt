@@ -5,7 +5,7 @@ foreach(source ${CLEARANCE_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE clearance::validation clearance::monitor clearance::motion GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE clearance::validation clearance::monitor clearance::motion clearance::simulation GTest::gtest GTest::gtest_main)
   # Our robot descriptions (robots/) as data.
   target_compile_definitions(${name} PRIVATE CLEARANCE_PROJECT_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
@@ -36,3 +36,10 @@ clearance_inspect_test(panda_srdf "self-collision pairs checked: 20 "
 clearance_inspect_test(panda_collision "panda_link7 .*cylinder +capsule" ${CLEARANCE_PANDA}/urdf/panda_collision.urdf)
 clearance_inspect_test(our_gen3 "bracelet_link" ${PROJECT_SOURCE_DIR}/robots/gen3.urdf)
 clearance_inspect_test(mobile_manipulator "right_bracelet_link" ${PROJECT_SOURCE_DIR}/robots/mobile_manipulator.urdf)
+
+# `clearance simulate` end to end on the default scenario: exit status 0, the
+# trajectory, the summary and the four plots written.
+set(CLEARANCE_SIMULATE_OUT ${CMAKE_CURRENT_BINARY_DIR}/simulate_mobile_manipulator)
+add_test(NAME simulate_mobile_manipulator
+  COMMAND sh -c "rm -rf \"$1\" && \"$0\" simulate \"$2\" --out \"$1\" --quiet && for f in trajectory.csv summary.json path.png clearance.png potential.png velocity.png; do test -s \"$1/$f\" || { echo missing $f; exit 1; }; done && grep -q '\"reached_goal\": true' \"$1/summary.json\""
+          $<TARGET_FILE:clearance> ${CLEARANCE_SIMULATE_OUT} ${PROJECT_SOURCE_DIR}/robots/scenarios/mobile_manipulator.yaml)

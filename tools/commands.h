@@ -12,6 +12,8 @@ namespace clearance::tools {
 void add_validate_command(CLI::App& app, int& exit_code);
 /// `clearance bench`: runs kernel_bench and writes the timing report and chart.
 void add_bench_command(CLI::App& app, int& exit_code);
+/// `clearance simulate`: runs a scenario and writes its trajectory, summary and plots.
+void add_simulate_command(CLI::App& app, int& exit_code);
 /// `clearance inspect`: links, joints, fitted collision shapes and checked pairs of a URDF.
 void add_inspect_command(CLI::App& app, int& exit_code);
 

@@ -1,0 +1,106 @@
+#pragma once
+// Fixed-step kinematic simulation of a scenario: every step the obstacles
+// move, the monitor places the robot, the base controller and each arm's DMP
+// and controller compute velocities, and joints and base are integrated
+// (explicit Euler for joints, the exact unicycle arc for the base). A
+// distance below zero is a collision: it is recorded and, by default, ends
+// the run.
+//
+// Real time: step() allocates nothing once constructed (buffers and the log
+// are sized from the scenario's duration).
+
+#include <Eigen/Core>
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "clearance/monitor/monitor.h"
+#include "clearance/motion/arm_controller.h"
+#include "clearance/motion/base_controller.h"
+#include "clearance/motion/dmp.h"
+#include "clearance/simulation/scenario.h"
+
+namespace clearance {
+
+struct ArmOutcome {
+  std::string arm;
+  bool hold = false;
+  bool reached = false;
+  double final_error_m = 0.0;  ///< |end effector - goal| at the end (m)
+};
+
+struct SimulationSummary {
+  std::string scenario;
+  bool reached_goal = false;  ///< every arm and the base within tolerance at the end
+  bool collided = false;
+  double collision_time_s = -1.0;
+  std::string collision_pair;  ///< "link A - obstacle B" at the collision
+  double final_error_m = 0.0;  ///< the largest arm end-effector error (m)
+  double base_position_error_m = 0.0;
+  double base_angle_error_rad = 0.0;
+  double min_clearance_m = 0.0;  ///< over the run, every class
+  std::array<double, kNumPairClasses> min_clearance_by_class{};  ///< +inf where a class has no pair
+  int steps = 0;
+  double simulated_s = 0.0;
+  double monitor_us_mean = 0.0, monitor_us_max = 0.0;
+  double controller_us_mean = 0.0, controller_us_max = 0.0;
+  std::vector<ArmOutcome> arms;
+};
+
+class Simulator {
+ public:
+  /// Loads the robot and builds monitor, controllers and DMPs.
+  /// @throws ScenarioError naming the scenario's file and field (unknown
+  ///         joint, arm or link), or whatever loading the robot throws.
+  explicit Simulator(const Scenario& scenario);
+  ~Simulator();
+
+  /// One step of dt; false once the run has ended (goals held for the
+  /// settle time, a collision with stop_on_collision, or the duration).
+  bool step() noexcept;
+  /// Steps until the end; calls `progress(t, min clearance)` about every
+  /// 0.1 s of simulated time when given.
+  SimulationSummary run(void (*progress)(double t_s, double clearance_m, void* context) = nullptr,
+                        void* context = nullptr);
+  SimulationSummary summary() const;
+
+  /// The log: one row per step, columns named by columns().
+  const std::vector<std::string>& columns() const noexcept { return columns_; }
+  const std::vector<double>& log() const noexcept { return log_; }
+  int rows() const noexcept;
+  const Monitor& monitor() const noexcept;
+  const Scenario& scenario() const noexcept { return scenario_; }
+  double time() const noexcept { return t_; }
+
+ private:
+  struct Arm;
+  struct MovingObstacle;
+  void record() noexcept;
+  bool goals_reached() noexcept;
+
+  Scenario scenario_;
+  std::unique_ptr<Monitor> monitor_;
+  std::vector<std::unique_ptr<Arm>> arms_;
+  std::vector<MovingObstacle> moving_;
+  std::unique_ptr<BaseController> base_controller_;
+  Eigen::VectorXd q_;
+  Eigen::VectorXd qdot_;
+  BasePose base_;
+  BaseCommand base_command_;
+  std::vector<MonitorPair> near_;
+  std::vector<BaseRepulsion> repulsions_;
+  double near_range_ = 0.0;
+  double t_ = 0.0;
+  int steps_ = 0;
+  double settled_s_ = 0.0;
+  bool finished_ = false;
+  SimulationSummary summary_;
+  double monitor_us_sum_ = 0.0, controller_us_sum_ = 0.0;
+  ClassMinimums current_{};
+  std::vector<std::string> columns_;
+  std::vector<double> log_;
+  std::size_t log_capacity_rows_ = 0;
+};
+
+}  // namespace clearance

@@ -1,0 +1,421 @@
+#include "clearance/simulation/simulator.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "clearance/motion/angles.h"
+#include "clearance/motion/obstacle_term.h"
+#include "clearance/robot/srdf.h"
+#include "clearance/robot/urdf_loader.h"
+
+namespace clearance {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Sampling period of the synthetic demonstration the DMPs learn (s).
+constexpr double kDemonstrationDt = 0.01;
+// Capacity of the near-pair buffer; more pairs in range only allocate.
+constexpr std::size_t kNearPairCapacity = 4096;
+
+Eigen::Isometry3d planar(const BasePose& base) { return base.to_isometry(); }
+
+// Minimum-jerk segments through the waypoints (rest at each), one sample
+// every kDemonstrationDt over `duration` s, segment times proportional to
+// their lengths (Flash and Hogan 1985).
+Eigen::MatrixXd minimum_jerk_demonstration(const std::vector<Eigen::Vector3d>& points, double duration) {
+  std::vector<double> lengths;
+  double total = 0.0;
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    lengths.push_back((points[i] - points[i - 1]).norm());
+    total += lengths.back();
+  }
+  const int samples = std::max(3, static_cast<int>(std::ceil(duration / kDemonstrationDt)) + 1);
+  Eigen::MatrixXd demo(samples, 3);
+  for (int k = 0; k < samples; ++k) {
+    const double t = std::min(duration, k * kDemonstrationDt);
+    // Which segment: by time share of length (equal shares when all are 0).
+    double start = 0.0;
+    std::size_t seg = 0;
+    double seg_time = duration / static_cast<double>(lengths.size());
+    for (; seg < lengths.size(); ++seg) {
+      seg_time = total > 0.0 ? duration * lengths[seg] / total : duration / static_cast<double>(lengths.size());
+      if (t <= start + seg_time || seg + 1 == lengths.size()) break;
+      start += seg_time;
+    }
+    const double u = seg_time > 0.0 ? std::clamp((t - start) / seg_time, 0.0, 1.0) : 1.0;
+    const double s = u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
+    demo.row(k) = (points[seg] + s * (points[seg + 1] - points[seg])).transpose();
+  }
+  return demo;
+}
+
+Eigen::Vector3d reference_point(const Shape& shape) {
+  if (const auto* s = std::get_if<Sphere>(&shape)) return s->p_WC;
+  if (const auto* c = std::get_if<Capsule>(&shape)) return 0.5 * (c->p_WP + c->p_WQ);
+  if (const auto* b = std::get_if<Box>(&shape)) return b->X_WB.translation();
+  return Eigen::Vector3d::Zero();
+}
+
+Shape translated_by(const Shape& shape, const Eigen::Vector3d& offset) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = offset;
+  return transformed(X, shape);
+}
+
+// The nearest link at or above `link` that has collision geometry.
+int collision_link_at_or_above(const RobotModel& model, int link) {
+  for (int l = link; l >= 0;) {
+    if (!model.links()[static_cast<std::size_t>(l)].collisions.empty()) return l;
+    const int j = model.links()[static_cast<std::size_t>(l)].parent_joint;
+    l = j < 0 ? -1 : model.joints()[static_cast<std::size_t>(j)].parent_link;
+  }
+  return -1;
+}
+
+double micros_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+struct Simulator::Arm {
+  const ArmGoalSpec* spec = nullptr;
+  std::unique_ptr<ArmController> controller;
+  std::unique_ptr<Dmp> dmp;
+  int tip_link = -1;  // the link whose pairs feed the obstacle term
+  Eigen::Vector3d coupling = Eigen::Vector3d::Zero();
+  Eigen::Vector3d last_ee_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ee_velocity_W = Eigen::Vector3d::Zero();
+  bool reached = false;
+  double error = 0.0;
+};
+
+struct Simulator::MovingObstacle {
+  ObstacleHandle handle;
+  const ObstacleSpec* spec = nullptr;
+  std::vector<Eigen::Vector3d> points;  // reference point at t = 0, then the waypoints (and back, if looping)
+  std::vector<double> cumulative;       // path length at each point (m)
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
+Simulator::Simulator(const Scenario& scenario) : scenario_(scenario) {
+  const Scenario& sc = scenario_;
+  RobotModel model = load_urdf(sc.urdf, UrdfOptions{sc.package_paths});
+  if (!sc.srdf.empty()) model = apply_srdf(model, sc.srdf);
+  try {
+    monitor_ = std::make_unique<Monitor>(std::move(model), sc.monitor);
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError(sc.file + ": robot.arms: " + e.what());
+  }
+  const RobotModel& m = monitor_->model();
+
+  q_ = Eigen::VectorXd::Zero(m.num_positions());
+  qdot_ = Eigen::VectorXd::Zero(m.num_positions());
+  for (const auto& [name, value] : sc.start_joints) {
+    const int j = m.find_joint(name);
+    if (j < 0 || m.joints()[static_cast<std::size_t>(j)].q_index < 0) {
+      throw ScenarioError(sc.file + ": start.joints." + name + ": the robot has no movable joint of that name");
+    }
+    q_[m.joints()[static_cast<std::size_t>(j)].q_index] = value;
+  }
+  base_ = sc.start_base;
+
+  for (const ObstacleSpec& o : sc.obstacles) {
+    const ObstacleHandle h = monitor_->add_obstacle(o.shape_W);
+    if (o.path.empty()) continue;
+    MovingObstacle mo;
+    mo.handle = h;
+    mo.spec = &o;
+    mo.points.push_back(reference_point(o.shape_W));
+    for (const auto& p : o.path) mo.points.push_back(p);
+    if (o.loop) mo.points.push_back(mo.points.front());
+    mo.cumulative.push_back(0.0);
+    for (std::size_t i = 1; i < mo.points.size(); ++i) {
+      mo.cumulative.push_back(mo.cumulative.back() + (mo.points[i] - mo.points[i - 1]).norm());
+    }
+    mo.position = mo.points.front();
+    moving_.push_back(std::move(mo));
+  }
+
+  monitor_->update_checked(q_, base_);
+  near_range_ = 0.0;
+  for (std::size_t i = 0; i < sc.arms.size(); ++i) {
+    const ArmGoalSpec& spec = sc.arms[i];
+    const std::string where = sc.file + ": arms[" + std::to_string(i) + "]";
+    auto arm = std::make_unique<Arm>();
+    arm->spec = &spec;
+    try {
+      arm->controller = std::make_unique<ArmController>(*monitor_, spec.arm, spec.end_effector_link, spec.controller);
+    } catch (const std::invalid_argument& e) {
+      throw ScenarioError(where + ": " + e.what());
+    }
+    arm->tip_link = collision_link_at_or_above(m, arm->controller->end_effector_link());
+    arm->last_ee_W = arm->controller->end_effector_position(*monitor_);
+    if (!spec.hold) {
+      const Eigen::Isometry3d X_FW = spec.goal_in_base_frame ? planar(base_).inverse() : Eigen::Isometry3d::Identity();
+      std::vector<Eigen::Vector3d> points = {X_FW * arm->last_ee_W};
+      for (const auto& v : spec.via) points.push_back(v);
+      points.push_back(spec.goal);
+      try {
+        arm->dmp = std::make_unique<Dmp>(3, spec.dmp);
+        arm->dmp->learn(minimum_jerk_demonstration(points, spec.duration), kDemonstrationDt);
+        arm->dmp->reset(points.front(), spec.goal);
+      } catch (const std::invalid_argument& e) {
+        throw ScenarioError(where + ".dmp: " + e.what());
+      }
+      near_range_ = std::max(near_range_, spec.obstacle_term.influence_distance);
+    }
+    near_range_ = std::max(near_range_, spec.controller.repulsion_distance);
+    arms_.push_back(std::move(arm));
+  }
+  if (sc.base.enabled) {
+    try {
+      base_controller_ = std::make_unique<BaseController>(sc.base.controller);
+    } catch (const std::invalid_argument& e) {
+      throw ScenarioError(sc.file + ": base.controller: " + e.what());
+    }
+    near_range_ = std::max(near_range_, sc.base.controller.influence_distance);
+  }
+  near_.reserve(kNearPairCapacity);
+  repulsions_.reserve(kNearPairCapacity);
+
+  columns_ = {"t", "base_x", "base_y", "base_yaw", "base_v", "base_omega"};
+  for (const auto& arm : arms_) {
+    const std::string a = arm->spec->arm + "_";
+    for (const char* c : {"ee_x", "ee_y", "ee_z", "target_x", "target_y", "target_z", "ee_vx", "ee_vy", "ee_vz",
+                          "potential", "repulsion"}) {
+      columns_.push_back(a + c);
+    }
+  }
+  for (int c = 0; c < kNumPairClasses; ++c) {
+    columns_.push_back(std::string("clearance_") + pair_class_name(static_cast<PairClass>(c)));
+  }
+  columns_.push_back("clearance_min");
+  for (std::size_t i = 0; i < moving_.size(); ++i) {
+    for (const char* c : {"_x", "_y", "_z"}) columns_.push_back("obstacle" + std::to_string(i) + c);
+  }
+  for (int i = 0; i < m.num_positions(); ++i) {
+    columns_.push_back("q_" + m.joints()[static_cast<std::size_t>(m.joint_of_position(i))].name);
+  }
+  log_capacity_rows_ = static_cast<std::size_t>(std::ceil(sc.duration / sc.dt)) + 2;
+  log_.reserve(log_capacity_rows_ * columns_.size());
+
+  summary_.scenario = sc.name;
+  summary_.min_clearance_m = kInf;
+  summary_.min_clearance_by_class.fill(kInf);
+  current_ = monitor_->closest_by_class();
+  record();
+}
+
+Simulator::~Simulator() = default;
+
+const Monitor& Simulator::monitor() const noexcept { return *monitor_; }
+
+int Simulator::rows() const noexcept { return static_cast<int>(log_.size() / std::max<std::size_t>(1, columns_.size())); }
+
+bool Simulator::goals_reached() noexcept {
+  bool all = true;
+  const Eigen::Isometry3d X_W0 = planar(base_);
+  for (auto& arm : arms_) {
+    if (arm->spec->hold) continue;
+    const Eigen::Vector3d goal_W = arm->spec->goal_in_base_frame ? X_W0 * arm->spec->goal : arm->spec->goal;
+    arm->error = (arm->controller->end_effector_position(*monitor_) - goal_W).norm();
+    arm->reached = arm->error <= scenario_.arm_tolerance;
+    all = all && arm->reached;
+  }
+  if (base_controller_) {
+    const BasePose& g = scenario_.base.goal;
+    summary_.base_position_error_m = std::hypot(base_.x - g.x, base_.y - g.y);
+    summary_.base_angle_error_rad = std::abs(wrap_angle(base_.yaw - g.yaw));
+    all = all && summary_.base_position_error_m <= scenario_.base_position_tolerance &&
+          summary_.base_angle_error_rad <= scenario_.base_angle_tolerance;
+  }
+  return all;
+}
+
+bool Simulator::step() noexcept {
+  if (finished_) return false;
+  const Scenario& sc = scenario_;
+  const double dt = sc.dt;
+
+  // Monitor: obstacles to their place at t, the robot, then the queries.
+  auto monitor_start = std::chrono::steady_clock::now();
+  for (MovingObstacle& mo : moving_) {
+    const double length = mo.cumulative.back();
+    double s = mo.spec->speed * t_;
+    s = mo.spec->loop && length > 0.0 ? std::fmod(s, length) : std::min(s, length);
+    std::size_t i = 1;
+    while (i + 1 < mo.points.size() && mo.cumulative[i] < s) ++i;
+    const double seg = mo.cumulative[i] - mo.cumulative[i - 1];
+    const double u = seg > 0.0 ? std::clamp((s - mo.cumulative[i - 1]) / seg, 0.0, 1.0) : 1.0;
+    mo.position = mo.points[i - 1] + u * (mo.points[i] - mo.points[i - 1]);
+    monitor_->move_obstacle(mo.handle, translated_by(mo.spec->shape_W, mo.position - mo.points.front()));
+  }
+  monitor_->update(q_, base_);
+  current_ = monitor_->closest_by_class();
+  monitor_->pairs_within(near_range_, near_);
+  const double monitor_us = micros_since(monitor_start);
+
+  double overall = kInf;
+  const MonitorPair* closest = nullptr;
+  for (int c = 0; c < kNumPairClasses; ++c) {
+    const MonitorPair& p = current_[static_cast<std::size_t>(c)];
+    summary_.min_clearance_by_class[static_cast<std::size_t>(c)] =
+        std::min(summary_.min_clearance_by_class[static_cast<std::size_t>(c)], p.distance());
+    if (p.distance() < overall) {
+      overall = p.distance();
+      closest = &p;
+    }
+  }
+  summary_.min_clearance_m = std::min(summary_.min_clearance_m, overall);
+  if (overall < 0.0 && !summary_.collided) {
+    summary_.collided = true;
+    summary_.collision_time_s = t_;
+    // Formatting allocates, once, when the run is decided.
+    summary_.collision_pair = monitor_->body_name(closest->a) + " - " + monitor_->body_name(closest->b);
+    if (sc.stop_on_collision) {
+      finished_ = true;
+      goals_reached();
+      return false;
+    }
+  }
+
+  // Controllers: base first, so the arms know what it carries them by.
+  auto controller_start = std::chrono::steady_clock::now();
+  const Eigen::Isometry3d X_W0 = planar(base_);
+  if (base_controller_) {
+    repulsions_.clear();
+    for (const MonitorPair& p : near_) {
+      if (p.pair_class != PairClass::kBaseObstacle) continue;
+      repulsions_.push_back({p.distance(), p.result.p_WA, p.result.p_WB, p.result.n_AB_W});
+    }
+    base_command_ = base_controller_->step(base_, sc.base.goal, repulsions_.data(),
+                                           static_cast<int>(repulsions_.size()), dt);
+  }
+  const Eigen::Vector3d v_base_W(base_command_.linear * std::cos(base_.yaw),
+                                 base_command_.linear * std::sin(base_.yaw), 0.0);
+  qdot_.setZero();
+  for (auto& arm_ptr : arms_) {
+    Arm& arm = *arm_ptr;
+    if (arm.spec->hold) continue;
+    const ArmGoalSpec& spec = *arm.spec;
+    const Eigen::Vector3d p_ee_W = arm.controller->end_effector_position(*monitor_);
+    const Eigen::Vector3d v_carried = v_base_W + Eigen::Vector3d(0, 0, base_command_.angular).cross(p_ee_W - X_W0.translation());
+    const Eigen::Isometry3d X_WF = spec.goal_in_base_frame ? X_W0 : Eigen::Isometry3d::Identity();
+    const Eigen::Isometry3d X_FW = X_WF.inverse();
+    const Eigen::Vector3d x_F = X_FW * p_ee_W;
+
+    // Hoffmann's term from every body near the end effector's link that is
+    // not part of this arm.
+    arm.coupling.setZero();
+    for (const MonitorPair& p : near_) {
+      const bool a_tip = p.a.kind == BodyKind::kLink && p.a.link == arm.tip_link;
+      const bool b_tip = p.b.kind == BodyKind::kLink && p.b.link == arm.tip_link;
+      if (a_tip == b_tip) continue;
+      const Body& other = a_tip ? p.b : p.a;
+      if (other.kind == BodyKind::kLink && monitor_->arm_of_link(other.link) == arm.controller->arm()) continue;
+      const Eigen::Vector3d o_F = X_FW * (a_tip ? p.result.p_WB : p.result.p_WA);
+      arm.coupling += obstacle_term(x_F, arm.dmp->scaled_velocity(), o_F, p.distance(), spec.obstacle_term);
+    }
+    arm.dmp->step(dt, arm.coupling);
+    const Eigen::Vector3d v_F = arm.dmp->velocity() + spec.tracking_gain * (arm.dmp->position() - x_F);
+    const Eigen::Vector3d v_W = X_WF.linear() * v_F + (spec.goal_in_base_frame ? v_carried : Eigen::Vector3d::Zero());
+    arm.controller->step(*monitor_, q_, v_W, v_carried, near_, dt, qdot_);
+  }
+  const double controller_us = micros_since(controller_start);
+
+  // Integrate.
+  q_ += dt * qdot_;
+  if (base_controller_) base_ = integrate_unicycle(base_, base_command_, dt);
+  t_ += dt;
+  ++steps_;
+  monitor_us_sum_ += monitor_us;
+  controller_us_sum_ += controller_us;
+  summary_.monitor_us_max = std::max(summary_.monitor_us_max, monitor_us);
+  summary_.controller_us_max = std::max(summary_.controller_us_max, controller_us);
+
+  // The log and the goals see the state after the step.
+  monitor_->update(q_, base_);
+  for (auto& arm : arms_) {
+    const Eigen::Vector3d p = arm->controller->end_effector_position(*monitor_);
+    arm->ee_velocity_W = (p - arm->last_ee_W) / dt;
+    arm->last_ee_W = p;
+  }
+  current_ = monitor_->closest_by_class();
+  record();
+  settled_s_ = goals_reached() ? settled_s_ + dt : 0.0;
+  if (settled_s_ >= sc.settle_time || t_ >= sc.duration - 0.5 * dt) finished_ = true;
+  return !finished_;
+}
+
+void Simulator::record() noexcept {
+  if (log_.size() + columns_.size() > log_capacity_rows_ * columns_.size()) return;  // full: never reallocate
+  const Eigen::Isometry3d X_W0 = planar(base_);
+  log_.push_back(t_);
+  log_.push_back(base_.x);
+  log_.push_back(base_.y);
+  log_.push_back(base_.yaw);
+  log_.push_back(base_command_.linear);
+  log_.push_back(base_command_.angular);
+  for (const auto& arm : arms_) {
+    const Eigen::Vector3d ee = arm->controller->end_effector_position(*monitor_);
+    Eigen::Vector3d target = ee;
+    if (arm->dmp) {
+      const Eigen::Vector3d x_F = arm->dmp->position();
+      target = arm->spec->goal_in_base_frame ? Eigen::Vector3d(X_W0 * x_F) : x_F;
+    }
+    for (int k = 0; k < 3; ++k) log_.push_back(ee[k]);
+    for (int k = 0; k < 3; ++k) log_.push_back(target[k]);
+    for (int k = 0; k < 3; ++k) log_.push_back(arm->ee_velocity_W[k]);
+    log_.push_back(arm->coupling.norm());
+    log_.push_back(arm->controller->last_repulsion_speed());
+  }
+  double overall = kInf;
+  for (const MonitorPair& p : current_) {
+    log_.push_back(p.distance());
+    overall = std::min(overall, p.distance());
+  }
+  log_.push_back(overall);
+  for (const MovingObstacle& mo : moving_) {
+    for (int k = 0; k < 3; ++k) log_.push_back(mo.position[k]);
+  }
+  for (int i = 0; i < q_.size(); ++i) log_.push_back(q_[i]);
+}
+
+SimulationSummary Simulator::run(void (*progress)(double, double, void*), void* context) {
+  double next_report = 0.0;
+  while (step()) {
+    if (progress && t_ >= next_report) {
+      progress(t_, summary_.min_clearance_m, context);
+      next_report += 0.1;
+    }
+  }
+  if (progress) progress(t_, summary_.min_clearance_m, context);
+  return summary();
+}
+
+SimulationSummary Simulator::summary() const {
+  SimulationSummary s = summary_;
+  s.steps = steps_;
+  s.simulated_s = t_;
+  s.monitor_us_mean = steps_ > 0 ? monitor_us_sum_ / steps_ : 0.0;
+  s.controller_us_mean = steps_ > 0 ? controller_us_sum_ / steps_ : 0.0;
+  s.final_error_m = 0.0;
+  bool all = true;
+  for (const auto& arm : arms_) {
+    ArmOutcome o{arm->spec->arm, arm->spec->hold, arm->spec->hold || arm->reached, arm->error};
+    if (!arm->spec->hold) s.final_error_m = std::max(s.final_error_m, arm->error);
+    all = all && o.reached;
+    s.arms.push_back(o);
+  }
+  if (base_controller_) {
+    all = all && s.base_position_error_m <= scenario_.base_position_tolerance &&
+          s.base_angle_error_rad <= scenario_.base_angle_tolerance;
+  }
+  s.reached_goal = all && !s.collided;
+  return s;
+}
+
+}  // namespace clearance
