@@ -15,6 +15,13 @@ option(CLEARANCE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 option(CLEARANCE_AVX2 "Compile with -mavx2 -mfma (never -march=native: libfcl is built without AVX)" OFF)
 option(CLEARANCE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(CLEARANCE_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
+# An ASan-instrumented extension cannot load into an uninstrumented Python.
+if(CLEARANCE_SANITIZE)
+  set(CLEARANCE_PYTHON_DEFAULT OFF)
+else()
+  set(CLEARANCE_PYTHON_DEFAULT ON)
+endif()
+option(CLEARANCE_BUILD_PYTHON "Build the Python module (pybind11)" ${CLEARANCE_PYTHON_DEFAULT})
 
 # The one place that sets code generation for every target. Debian's libfcl is
 # built for the default x86-64 target; Eigen objects shared with it must keep
@@ -48,4 +55,7 @@ endif()
 if(CLEARANCE_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(benchmarks)
+endif()
+if(CLEARANCE_BUILD_PYTHON AND EXISTS ${PROJECT_SOURCE_DIR}/python/CMakeLists.txt)
+  add_subdirectory(python)
 endif()
