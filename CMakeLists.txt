@@ -26,11 +26,18 @@ option(CLEARANCE_BUILD_PYTHON "Build the Python module (pybind11)" ${CLEARANCE_P
 # The one place that sets code generation for every target. Debian's libfcl is
 # built for the default x86-64 target; Eigen objects shared with it must keep
 # 16-byte static alignment, so a wider instruction set pins that alignment.
+# The same two lists become INTERFACE requirements of clearance::core
+# (lib/CMakeLists.txt), so every target here and every consumer of the
+# installed package (CMake and pkg-config) compiles with the same layout.
 add_compile_options(-Wall -Wextra -Wpedantic)
+set(CLEARANCE_CODEGEN_OPTIONS "")
+set(CLEARANCE_CODEGEN_DEFINITIONS "")
 if(CLEARANCE_AVX2)
-  add_compile_options(-mavx2 -mfma)
-  add_compile_definitions(EIGEN_MAX_STATIC_ALIGN_BYTES=16)
+  set(CLEARANCE_CODEGEN_OPTIONS -mavx2 -mfma)
+  set(CLEARANCE_CODEGEN_DEFINITIONS EIGEN_MAX_STATIC_ALIGN_BYTES=16)
 endif()
+add_compile_options(${CLEARANCE_CODEGEN_OPTIONS})
+add_compile_definitions(${CLEARANCE_CODEGEN_DEFINITIONS})
 if(CLEARANCE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
@@ -42,6 +49,7 @@ find_package(ccd REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 
+include(GNUInstallDirs)
 add_subdirectory(lib)
 add_subdirectory(adapters)
 add_subdirectory(validation)
@@ -55,7 +63,13 @@ endif()
 if(CLEARANCE_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(benchmarks)
+  # `clearance bench` runs these from its own folder.
+  install(TARGETS kernel_bench monitor_bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 if(CLEARANCE_BUILD_PYTHON AND EXISTS ${PROJECT_SOURCE_DIR}/python/CMakeLists.txt)
   add_subdirectory(python)
 endif()
+
+# Install and export: find_package(clearance), clearance.pc, the API reference.
+include(cmake/packaging.cmake)
+include(cmake/docs.cmake)

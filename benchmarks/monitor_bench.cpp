@@ -21,7 +21,6 @@
 // base, none within kKeepOut of its centre, the same for both engines.
 
 #include <benchmark/benchmark.h>
-
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision_object.h>
@@ -153,7 +152,8 @@ void BM_SeedAddObstacle(benchmark::State& state, bool fcl) {
     }
     const Eigen::Vector3d p = kSeedSphere.p_WC + Eigen::Vector3d(0.01 * added, 0, 0);
     if (fcl) {
-      objects.push_back(std::make_unique<fcl::CollisionObjectd>(sphere_geometry, fcl::Transform3d(Eigen::Translation3d(p))));
+      objects.push_back(
+          std::make_unique<fcl::CollisionObjectd>(sphere_geometry, fcl::Transform3d(Eigen::Translation3d(p))));
       objects.back()->computeAABB();
       manager.registerObject(objects.back().get());
     } else {
@@ -174,7 +174,7 @@ void BM_SeedDistanceToObstacles(benchmark::State& state, bool fcl) {
   update(s, 0, true);
   for (auto _ : state) {
     const double d = fcl ? s.fcl->closest(PairClass::kArmObstacle).distance()
-                                   : s.monitor.closest(PairClass::kArmObstacle).distance();
+                         : s.monitor.closest(PairClass::kArmObstacle).distance();
     benchmark::DoNotOptimize(std::as_const(d));
   }
 }
@@ -270,9 +270,10 @@ void register_all() {
   // Engines interleaved, so that a change in machine load hits both.
   for (const int obstacles : {1, 10, 100, 1000, 10000}) {
     for (const bool fcl : {false, true}) {
-      const std::string name = "MonitorLoop/" + std::string(fcl ? "fcl" : "clearance") + "/" + std::to_string(obstacles);
-      benchmark::RegisterBenchmark(name.c_str(),
-                                   [fcl, obstacles](benchmark::State& state) { BM_MonitorLoop(state, fcl, obstacles); });
+      const std::string name =
+          "MonitorLoop/" + std::string(fcl ? "fcl" : "clearance") + "/" + std::to_string(obstacles);
+      benchmark::RegisterBenchmark(
+          name.c_str(), [fcl, obstacles](benchmark::State& state) { BM_MonitorLoop(state, fcl, obstacles); });
     }
   }
 }

@@ -8,7 +8,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
   liburdfdom-dev libassimp-dev libtinyxml2-dev liborocos-kdl-dev libyaml-cpp-dev
-  python3 python3-matplotlib python3-dev python3-numpy python3-pytest pybind11-dev doxygen
+  python3 python3-matplotlib python3-dev python3-numpy python3-pytest pybind11-dev doxygen pkgconf
 )
 
 missing=()

@@ -25,14 +25,15 @@
 #include <regex>
 #include <sstream>
 #include <stdexcept>
-#include <tuple>
 #include <string>
+#include <tuple>
 #include <vector>
 
-#include "clearance/validation/generators.h"
 #include "bench_support.h"
-#include "monitor_report.h"
+#include "clearance/validation/generators.h"
 #include "commands.h"
+#include "data_paths.h"
+#include "monitor_report.h"
 
 extern char** environ;
 
@@ -42,10 +43,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-#ifndef CLEARANCE_SOURCE_DIR
-#define CLEARANCE_SOURCE_DIR ""
-#endif
-
 struct BenchArgs {
   std::string json_path;
   std::string markdown_path;
@@ -53,7 +50,7 @@ struct BenchArgs {
   double min_time_s = 0.0;  // 0: kernel_bench's default
   std::string filter;
   int repetitions = 3;
-  std::string kernel_bench;  // empty: next to this executable
+  std::string kernel_bench;   // empty: next to this executable
   std::string monitor_bench;  // empty: next to this executable
   std::string monitor_filter;
   bool skip_monitor = false;
@@ -62,8 +59,8 @@ struct BenchArgs {
 };
 
 /// Engines in table order; engine names are kernel_bench's.
-const std::array<const char*, 7> kEngineOrder = {"clearance", "clearance_variant", "fcl_libccd", "fcl_indep",
-                                                 "fcl_collide", "ccd",       "ccd_mpr"};
+const std::array<const char*, 7> kEngineOrder = {
+    "clearance", "clearance_variant", "fcl_libccd", "fcl_indep", "fcl_collide", "ccd", "ccd_mpr"};
 const char* const kStates[] = {"separated", "penetrating"};
 
 /// A speed goal of the issue: clearance at least `ratio` times faster than
@@ -82,7 +79,8 @@ std::vector<Goal> goals_for(const std::string& pair, const std::string& state) {
   if (is_halfspace_pair(pair)) {
     // FCL's distance is unusable on half-spaces (see fcl_adapter.h): its
     // collide() is the stand-in for the "5x FCL unsigned distance" goal.
-    goals.push_back({"fcl_collide", 5.0, "every pair >= 5x FCL (collide stands in: FCL distance unusable on half-spaces)"});
+    goals.push_back(
+        {"fcl_collide", 5.0, "every pair >= 5x FCL (collide stands in: FCL distance unusable on half-spaces)"});
   } else {
     goals.push_back({"fcl_indep", hard_pair ? 30.0 : 5.0,
                      hard_pair ? "capsule-box and box-box >= 30x FCL unsigned distance"
@@ -115,7 +113,9 @@ struct Parsed {
   std::vector<std::string> errors;  // "name: message"
 };
 
-double counter(const json& j, const char* key) { return j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN; }
+double counter(const json& j, const char* key) {
+  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN;
+}
 
 Parsed parse_benchmarks(const json& raw) {
   struct Samples {
@@ -171,8 +171,7 @@ std::vector<CaseKey> ordered_cases(const Parsed& parsed) {
       if (parsed.cases.count(k)) order.push_back(k);
     }
   for (const auto& [k, _] : parsed.cases)
-    if (std::find_if(order.begin(), order.end(), [&](const CaseKey& o) { return !(o < k) && !(k < o); }) ==
-        order.end())
+    if (std::find_if(order.begin(), order.end(), [&](const CaseKey& o) { return !(o < k) && !(k < o); }) == order.end())
       order.push_back(k);
   return order;
 }
@@ -283,11 +282,10 @@ std::string markdown(const Parsed& parsed, const std::vector<GoalResult>& goals,
      << (ctx.value("cpu_scaling_enabled", false) ? "enabled" : "disabled") << ", load average";
   for (const auto& l : ctx.value("load_avg", json::array())) md << " " << fmt(l.get<double>(), 2);
   md << "\n- date: " << ctx.value("date", "?") << "; clearance build: " << ctx.value("clearance_build_type", "?")
-     << " (asserts " << ctx.value("clearance_asserts", "?") << "); Debian's libbenchmark build: "
-     << ctx.value("library_build_type", "?") << "\n";
+     << " (asserts " << ctx.value("clearance_asserts", "?")
+     << "); Debian's libbenchmark build: " << ctx.value("library_build_type", "?") << "\n";
   md << "- pose pools: generate_pair seed " << ctx.value("pool_seed", "?") << ", up to " << ctx.value("pool_size", "?")
-     << " non-degenerate pairs per row, FCL screen limit " << ctx.value("fcl_screen_timeout_s", "?")
-     << " s per pair\n";
+     << " non-degenerate pairs per row, FCL screen limit " << ctx.value("fcl_screen_timeout_s", "?") << " s per pair\n";
   md << "- statistic: median over " << args.repetitions
      << " repetitions of CPU time per query (ns); every engine of a row is timed on the same pose pool, "
         "pairs on which FCL crashed or stalled dropped for all engines\n";
@@ -360,20 +358,22 @@ constexpr const char* kMonitorPlot = "monitor_loop.png";
 /// Runs monitor_bench and summarises it; nothing (reason on stderr) if it
 /// cannot run.
 std::optional<MonitorReport> run_monitor_bench(const BenchArgs& args) {
-  const fs::path program = args.monitor_bench.empty() ? sibling_executable("monitor_bench") : fs::path(args.monitor_bench);
+  const fs::path program =
+      args.monitor_bench.empty() ? sibling_executable("monitor_bench") : fs::path(args.monitor_bench);
   if (!fs::is_regular_file(program) || access(program.c_str(), X_OK) != 0) {
     std::cerr << "clearance bench: monitor_bench not found (or not executable) at " << program.string()
               << "\n  build the target monitor_bench, pass --monitor-bench PATH, or --skip-monitor\n";
     return std::nullopt;
   }
-  const std::optional<json> raw = run_google_benchmark(program.string(), args.repetitions, args.min_time_s,
-                                                       args.monitor_filter);
+  const std::optional<json> raw =
+      run_google_benchmark(program.string(), args.repetitions, args.min_time_s, args.monitor_filter);
   if (!raw) return std::nullopt;
   return monitor_report(*raw, kMonitorPlot);
 }
 
 int run(const BenchArgs& args) {
-  const fs::path kernel_bench = args.kernel_bench.empty() ? sibling_executable("kernel_bench") : fs::path(args.kernel_bench);
+  const fs::path kernel_bench =
+      args.kernel_bench.empty() ? sibling_executable("kernel_bench") : fs::path(args.kernel_bench);
   if (!fs::is_regular_file(kernel_bench) || access(kernel_bench.c_str(), X_OK) != 0) {
     std::cerr << "clearance bench: kernel_bench not found (or not executable) at " << kernel_bench.string()
               << "\n  build it: configure with -DCLEARANCE_BUILD_BENCHMARKS=ON and build the target kernel_bench,"
@@ -420,7 +420,7 @@ int run(const BenchArgs& args) {
   std::error_code ec;
   fs::create_directories(args.plots_dir, ec);
   if (ec) throw std::runtime_error("cannot create " + args.plots_dir + ": " + ec.message());
-  const fs::path script = fs::path(CLEARANCE_SOURCE_DIR) / "tools" / "plot_bench.py";
+  const fs::path script = tool_script("plot_bench.py");
   const fs::path png = fs::path(args.plots_dir) / "kernel_bench.png";
   const fs::path speedup_png = fs::path(args.plots_dir) / "kernel_bench_speedup.png";
   bool plotted = false;
@@ -435,11 +435,12 @@ int run(const BenchArgs& args) {
     plotted = true;
   }
 
-  const fs::path monitor_script = fs::path(CLEARANCE_SOURCE_DIR) / "tools" / "plot_monitor.py";
+  const fs::path monitor_script = tool_script("plot_monitor.py");
   const fs::path monitor_png = fs::path(args.plots_dir) / kMonitorPlot;
   bool monitor_plotted = false;
   if (monitor) {
-    if (const auto failure = run_program({args.python, monitor_script.string(), args.json_path, monitor_png.string()})) {
+    if (const auto failure =
+            run_program({args.python, monitor_script.string(), args.json_path, monitor_png.string()})) {
       std::cerr << "clearance bench: monitor plot failed: " << *failure << "\n";
       status = 1;
     } else {

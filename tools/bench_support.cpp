@@ -63,8 +63,9 @@ std::optional<std::string> run_program(const std::vector<std::string>& args) {
   }
   if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return std::nullopt;
   if (WIFEXITED(status)) return args[0] + " exited with status " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) return args[0] + " was killed by signal " + std::to_string(WTERMSIG(status)) + " (" +
-                                  strsignal(WTERMSIG(status)) + ")";
+  if (WIFSIGNALED(status))
+    return args[0] + " was killed by signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) +
+           ")";
   return args[0] + " ended abnormally";
 }
 

@@ -123,11 +123,13 @@ MonitorReport monitor_report(const json& raw, const std::string& plot_file) {
     report.all_goals_met = report.all_goals_met && met;
     md << "| " << g.what << " | " << fmt(g.measured) << " | " << (g.at_most ? "≤ " : "≥ ") << fmt(g.limit) << " | "
        << (met ? "yes" : "**no**") << " |\n";
-    goal_json.push_back(
-        {{"goal", g.what}, {"measured", number_or_null(g.measured)}, {"limit", g.limit}, {"met", met}});
+    goal_json.push_back({{"goal", g.what}, {"measured", number_or_null(g.measured)}, {"limit", g.limit}, {"met", met}});
   }
-  report.summary = {{"seed_table", seed}, {"loop", loop}, {"goals", goal_json},
-                    {"all_goals_met", report.all_goals_met}, {"context", raw.value("context", json::object())}};
+  report.summary = {{"seed_table", seed},
+                    {"loop", loop},
+                    {"goals", goal_json},
+                    {"all_goals_met", report.all_goals_met},
+                    {"context", raw.value("context", json::object())}};
   report.markdown = md.str();
   return report;
 }

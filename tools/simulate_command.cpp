@@ -13,16 +13,13 @@
 #include "bench_support.h"
 #include "clearance/simulation/simulator.h"
 #include "commands.h"
+#include "data_paths.h"
 
 namespace clearance::tools {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-#ifndef CLEARANCE_SOURCE_DIR
-#define CLEARANCE_SOURCE_DIR ""
-#endif
 
 struct SimulateArgs {
   std::string scenario;
@@ -61,7 +58,8 @@ json summary_json(const Simulator& sim, const SimulationSummary& s) {
   const Scenario& sc = sim.scenario();
   json by_class = json::object();
   for (int c = 0; c < kNumPairClasses; ++c) {
-    by_class[pair_class_name(static_cast<PairClass>(c))] = number_or_null(s.min_clearance_by_class[static_cast<std::size_t>(c)]);
+    by_class[pair_class_name(static_cast<PairClass>(c))] =
+        number_or_null(s.min_clearance_by_class[static_cast<std::size_t>(c)]);
   }
   json arms = json::array();
   for (std::size_t i = 0; i < s.arms.size(); ++i) {
@@ -148,12 +146,11 @@ int run(const SimulateArgs& args) {
   write_file(summary, summary_json(sim, s).dump(2) + "\n");
 
   std::cout << "scenario " << s.scenario << ": " << (s.reached_goal ? "reached its goals" : "did not reach its goals")
-            << ", " << (s.collided ? "collided (" + s.collision_pair + ")" : "no collision")
-            << ", min clearance " << s.min_clearance_m << " m, final error " << s.final_error_m << " m, " << s.steps
-            << " steps\n";
+            << ", " << (s.collided ? "collided (" + s.collision_pair + ")" : "no collision") << ", min clearance "
+            << s.min_clearance_m << " m, final error " << s.final_error_m << " m, " << s.steps << " steps\n";
   int status = 0;
   if (!args.no_plots) {
-    const fs::path script = fs::path(CLEARANCE_SOURCE_DIR) / "tools" / "plot_simulation.py";
+    const fs::path script = tool_script("plot_simulation.py");
     if (const auto failure = run_program({args.python, script.string(), summary, csv, args.out_dir})) {
       std::cerr << "clearance simulate: plotting failed: " << *failure << " (needs matplotlib for " << args.python
                 << ")\n";

@@ -23,9 +23,7 @@ Aabb random_box(std::mt19937_64& rng, double spread) {
 }
 
 // Height of a balanced tree with n leaves plus the slack the tree allows.
-int height_bound(int n) {
-  return static_cast<int>(std::ceil(std::log2(std::max(n, 2)))) + AabbTree::kHeightSlack;
-}
+int height_bound(int n) { return static_cast<int>(std::ceil(std::log2(std::max(n, 2)))) + AabbTree::kHeightSlack; }
 
 TEST(AabbTree, QueriesMatchBruteForceThroughEdits) {
   std::mt19937_64 rng(3);

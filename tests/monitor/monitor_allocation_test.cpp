@@ -14,6 +14,25 @@
 namespace clearance {
 namespace {
 
+// The counter is not blind: it sees operator new and, where malloc is
+// counted, an Eigen heap vector and a resized distance matrix.
+TEST(MonitorAllocation, CounterSeesAllocations) {
+  const Eigen::VectorXd source = Eigen::VectorXd::Ones(16);
+  testing::g_allocations = 0;
+  testing::g_counting = true;
+  { std::vector<int> v(10); }
+  testing::g_counting = false;
+  EXPECT_EQ(testing::g_allocations.load(), 1);
+  testing::g_allocations = 0;
+  testing::g_counting = true;
+  {
+    const Eigen::VectorXd copy = source;
+    EXPECT_EQ(copy[3], 1.0);
+  }
+  testing::g_counting = false;
+  EXPECT_EQ(testing::g_allocations.load(), CLEARANCE_COUNTS_MALLOC ? 1 : 0);
+}
+
 TEST(MonitorAllocation, UpdateAndQueriesAllocateNothing) {
   Monitor m(load_urdf(std::string(CLEARANCE_PROJECT_DIR) + "/robots/mobile_manipulator.urdf"));
   std::mt19937_64 rng(5);

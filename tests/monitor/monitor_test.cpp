@@ -220,14 +220,22 @@ TEST(Monitor, ExplicitArms) {
 
 TEST(Monitor, BadInputIsNamed) {
   using Err = std::invalid_argument;
-  expect_throw_naming<Err>([] { Monitor(two_arm_model(), MonitorOptions{{{"x", "no_such_link"}}}); },
-                           {"arm 'x'", "no_such_link"});
+  expect_throw_naming<Err>(
+      [] {
+        Monitor(two_arm_model(), MonitorOptions{{{"x", "no_such_link"}}});
+      },
+      {"arm 'x'", "no_such_link"});
   expect_throw_naming<Err>([] { Monitor(two_arm_model(), MonitorOptions{{{"x", "base"}}}); }, {"root"});
   expect_throw_naming<Err>(
-      [] { Monitor(two_arm_model(), MonitorOptions{{{"x", "a_link1"}, {"y", "a_link2"}}}); },
+      [] {
+        Monitor(two_arm_model(), MonitorOptions{{{"x", "a_link1"}, {"y", "a_link2"}}});
+      },
       {"arm 'y'", "a_link2", "also in arm 'x'"});
-  expect_throw_naming<Err>([] { Monitor(two_arm_model(), MonitorOptions{{{"x", "a_link1"}, {"x", "b_link1"}}}); },
-                           {"arm 'x'", "twice"});
+  expect_throw_naming<Err>(
+      [] {
+        Monitor(two_arm_model(), MonitorOptions{{{"x", "a_link1"}, {"x", "b_link1"}}});
+      },
+      {"arm 'x'", "twice"});
 
   Monitor m(two_arm_model());
   const Eigen::Vector3d good(0.1, 0.2, 0.3);
@@ -354,10 +362,11 @@ TEST(Monitor, ConcurrentQueries) {
         for (std::size_t l = 0; l < links.size(); ++l) mismatches[t] += links[l].distance() != want_links[l].distance();
         shared.pairs_within(0.1, near);
         mismatches[t] += near.size() != want_near.size();
-        mismatches[t] += shared.closest().distance() != want[static_cast<std::size_t>(PairClass::kSelf)].distance() &&
-                         shared.closest().distance() != std::min_element(want.begin(), want.end(), [](auto& a, auto& b) {
-                                                          return a.distance() < b.distance();
-                                                        })->distance();
+        mismatches[t] +=
+            shared.closest().distance() != want[static_cast<std::size_t>(PairClass::kSelf)].distance() &&
+            shared.closest().distance() != std::min_element(want.begin(), want.end(), [](auto& a, auto& b) {
+                                             return a.distance() < b.distance();
+                                           })->distance();
       }
     });
   }

@@ -55,8 +55,7 @@ TEST(ArmController, RealisesEndEffectorVelocity) {
   const Vector3d v(0.05, -0.02, 0.03);
   Eigen::VectorXd qdot = Eigen::VectorXd::Zero(q.size());
   EXPECT_EQ(left.step(m, q, v, Vector3d::Zero(), {}, 0.01, qdot), ArmStatus::kOk);
-  const Vector3d realised =
-      point_velocity_fd(m, q, qdot, left.end_effector_link(), left.end_effector_position(m));
+  const Vector3d realised = point_velocity_fd(m, q, qdot, left.end_effector_link(), left.end_effector_position(m));
   EXPECT_LT((realised - v).norm(), 1e-6 * v.norm()) << realised.transpose();
   // The right arm's joints are untouched.
   for (int i = 7; i < 14; ++i) EXPECT_EQ(qdot[i], 0.0);
@@ -102,8 +101,7 @@ TEST(ArmController, RepulsionStaysInTheNullSpace) {
   EXPECT_LT((point_velocity_fd(m, q, with, ee, p_ee) - v).norm(), 1e-6);
   // ...and the forearm point moves away from the obstacle faster than without.
   const double away_with = -point_velocity_fd(m, q, with, forearm, near.result.p_WA).dot(near.result.n_AB_W);
-  const double away_without =
-      -point_velocity_fd(m, q, without, forearm, near.result.p_WA).dot(near.result.n_AB_W);
+  const double away_without = -point_velocity_fd(m, q, without, forearm, near.result.p_WA).dot(near.result.n_AB_W);
   EXPECT_GT(away_with, away_without);
 
   // A pair beyond the repulsion distance does nothing.

@@ -16,49 +16,6 @@
 #include "support/allocation_counter.h"  // this executable's one inclusion
 #include "support/expect_throw_naming.h"
 
-// Eigen's dynamic matrices allocate with std::malloc (Eigen/src/Core/util/
-// Memory.h, aligned_malloc), not operator new, so allocation_counter.h does
-// not see them. This executable therefore also counts malloc, calloc and
-// realloc, forwarding to glibc's own (same heap, so free stays glibc's). Not
-// under AddressSanitizer, whose runtime owns malloc.
-#if defined(__SANITIZE_ADDRESS__)
-#define CLEARANCE_COUNTS_MALLOC 0
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define CLEARANCE_COUNTS_MALLOC 0
-#endif
-#endif
-#if !defined(CLEARANCE_COUNTS_MALLOC) && defined(__GLIBC__)
-#define CLEARANCE_COUNTS_MALLOC 1
-#endif
-#if !defined(CLEARANCE_COUNTS_MALLOC)
-#define CLEARANCE_COUNTS_MALLOC 0
-#endif
-
-namespace clearance::testing {
-inline std::atomic<long> g_mallocs{0};
-}  // namespace clearance::testing
-
-#if CLEARANCE_COUNTS_MALLOC
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* p, std::size_t size);
-void* malloc(std::size_t size) noexcept {
-  if (clearance::testing::g_counting.load(std::memory_order_relaxed)) clearance::testing::g_mallocs.fetch_add(1);
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  if (clearance::testing::g_counting.load(std::memory_order_relaxed)) clearance::testing::g_mallocs.fetch_add(1);
-  return __libc_calloc(count, size);
-}
-void* realloc(void* p, std::size_t size) noexcept {
-  if (clearance::testing::g_counting.load(std::memory_order_relaxed)) clearance::testing::g_mallocs.fetch_add(1);
-  return __libc_realloc(p, size);
-}
-}
-#endif
-
 namespace clearance {
 namespace {
 
@@ -492,8 +449,8 @@ TEST(Dmp, RealTimePathDoesNotAllocate) {
   bool ok = true;
   double sink = 0.0;
 
-  // Positive control: the malloc counter sees an Eigen heap vector.
-  testing::g_mallocs = 0;
+  // Positive control: the counter sees an Eigen heap vector.
+  testing::g_allocations = 0;
   testing::g_counting = true;
   {
     const Eigen::VectorXd probe = goal;
@@ -501,11 +458,10 @@ TEST(Dmp, RealTimePathDoesNotAllocate) {
   }
   testing::g_counting = false;
   if (CLEARANCE_COUNTS_MALLOC) {
-    EXPECT_EQ(testing::g_mallocs.load(), 1);
+    EXPECT_EQ(testing::g_allocations.load(), 1);
   }
 
   testing::g_allocations = 0;
-  testing::g_mallocs = 0;
   testing::g_counting = true;
   for (int k = 0; k < 200; ++k) {
     ok &= dmp.step(dt, coupling);
@@ -520,7 +476,6 @@ TEST(Dmp, RealTimePathDoesNotAllocate) {
   EXPECT_TRUE(ok);
   EXPECT_TRUE(std::isfinite(sink));
   EXPECT_EQ(testing::g_allocations.load(), 0);
-  EXPECT_EQ(testing::g_mallocs.load(), 0);
   if (!CLEARANCE_COUNTS_MALLOC) std::printf("malloc not counted under AddressSanitizer\n");
 }
 

@@ -1,29 +1,75 @@
 #pragma once
-// Replaces global operator new/delete with versions that count allocations
-// while g_counting is set, so a test can assert that a path allocates nothing.
+// Replaces the global allocation functions with versions that count
+// allocations while g_counting is set, so a test can assert that a path
+// allocates nothing.
 //
-// This header DEFINES the replaced global operators: include it in exactly one
-// translation unit per test executable (each tests/<area>/<unit>_test.cpp is
-// its own executable), or the link fails with duplicate definitions.
+// Eigen's dynamic matrices allocate with std::malloc (Eigen/src/Core/util/
+// Memory.h, aligned_malloc), not operator new, so on glibc malloc, calloc and
+// realloc are counted too, forwarding to glibc's own (the same heap, so free
+// stays glibc's), and operator new goes straight to glibc so that nothing is
+// counted twice. Under AddressSanitizer, whose runtime owns malloc, only
+// operator new is counted (CLEARANCE_COUNTS_MALLOC is 0 there).
+//
+// This header DEFINES the replaced global functions: include it in exactly
+// one translation unit per test executable (each tests/<area>/<unit>_test.cpp
+// is its own executable), or the link fails with duplicate definitions.
 
 #include <atomic>
 #include <cstdlib>
 #include <new>
 
+#if defined(__SANITIZE_ADDRESS__)
+#define CLEARANCE_COUNTS_MALLOC 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CLEARANCE_COUNTS_MALLOC 0
+#endif
+#endif
+#if !defined(CLEARANCE_COUNTS_MALLOC) && defined(__GLIBC__)
+#define CLEARANCE_COUNTS_MALLOC 1
+#endif
+#if !defined(CLEARANCE_COUNTS_MALLOC)
+#define CLEARANCE_COUNTS_MALLOC 0
+#endif
+
 namespace clearance::testing {
 inline std::atomic<long> g_allocations{0};
 inline std::atomic<bool> g_counting{false};
+inline void count_allocation() noexcept {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+}
 }  // namespace clearance::testing
+
+#if CLEARANCE_COUNTS_MALLOC
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* p, std::size_t size);
+void* malloc(std::size_t size) noexcept {
+  clearance::testing::count_allocation();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) noexcept {
+  clearance::testing::count_allocation();
+  return __libc_calloc(count, size);
+}
+void* realloc(void* p, std::size_t size) noexcept {
+  clearance::testing::count_allocation();
+  return __libc_realloc(p, size);
+}
+}
+#define CLEARANCE_RAW_MALLOC __libc_malloc
+#else
+#define CLEARANCE_RAW_MALLOC std::malloc
+#endif
 
 // GCC pairs the inlined malloc/free of these replacements with new/delete
 // expressions and warns; the pairing is the intended one.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void* operator new(std::size_t size) {
-  if (clearance::testing::g_counting.load(std::memory_order_relaxed)) {
-    clearance::testing::g_allocations.fetch_add(1, std::memory_order_relaxed);
-  }
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  clearance::testing::count_allocation();
+  if (void* p = CLEARANCE_RAW_MALLOC(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
 void operator delete(void* p) noexcept { std::free(p); }

@@ -62,8 +62,7 @@ inline std::array<double, kNumPairClasses> brute_force_minimums(const Monitor& m
     }
   }
   for (int l = 0; l < m.model().num_links(); ++l) {
-    const auto c =
-        static_cast<std::size_t>(m.arm_of_link(l) >= 0 ? PairClass::kArmObstacle : PairClass::kBaseObstacle);
+    const auto c = static_cast<std::size_t>(m.arm_of_link(l) >= 0 ? PairClass::kArmObstacle : PairClass::kBaseObstacle);
     for (std::size_t e = 0; e < links[static_cast<std::size_t>(l)].collisions.size(); ++e) {
       for (ObstacleHandle h : m.obstacle_handles()) {
         best[c] = std::min(best[c], signed_distance(m.element_shape(l, static_cast<int>(e)), m.obstacle(h)).distance);

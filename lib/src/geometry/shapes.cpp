@@ -36,9 +36,7 @@ void require_size(const char* shape, const char* field, double value) {
 
 }  // namespace
 
-Sphere::Sphere(const Eigen::Vector3d& centre, double radius_in) : p_WC(centre), radius(radius_in) {
-  validate(*this);
-}
+Sphere::Sphere(const Eigen::Vector3d& centre, double radius_in) : p_WC(centre), radius(radius_in) { validate(*this); }
 
 Capsule::Capsule(const Eigen::Vector3d& p, const Eigen::Vector3d& q, double radius_in)
     : p_WP(p), p_WQ(q), radius(radius_in) {

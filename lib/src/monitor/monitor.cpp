@@ -346,8 +346,8 @@ void Monitor::update_checked(const Eigen::Ref<const Eigen::VectorXd>& q, const B
   } else if (status == KinematicsStatus::kNonFiniteJoint) {
     int i = 0;
     while (i < q.size() && std::isfinite(q[i])) ++i;
-    message << "q[" << i << "] (joint "
-            << model_.joints()[static_cast<std::size_t>(model_.joint_of_position(i))].name << ") is not finite";
+    message << "q[" << i << "] (joint " << model_.joints()[static_cast<std::size_t>(model_.joint_of_position(i))].name
+            << ") is not finite";
   } else {
     message << "base pose (x " << base.x << ", y " << base.y << ", yaw " << base.yaw << ") is not finite";
   }

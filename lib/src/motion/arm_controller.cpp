@@ -42,7 +42,8 @@ ArmController::ArmController(const Monitor& monitor, const std::string& arm, con
   }
   // Movable joints from the root to the end effector, root first.
   for (int l = ee_link_; l > 0;) {
-    const Joint& joint = model.joints()[static_cast<std::size_t>(model.links()[static_cast<std::size_t>(l)].parent_joint)];
+    const Joint& joint =
+        model.joints()[static_cast<std::size_t>(model.links()[static_cast<std::size_t>(l)].parent_joint)];
     if (joint.q_index >= 0) q_indices_.insert(q_indices_.begin(), joint.q_index);
     l = joint.parent_link;
   }
@@ -129,7 +130,8 @@ ArmStatus ArmController::step(const Monitor& monitor, const Eigen::Ref<const Eig
   // joint slowed so that it stops at its limit margin within dt.
   double scale = 1.0;
   for (Eigen::Index k = 0; k < n; ++k) {
-    const Joint& joint = model.joints()[static_cast<std::size_t>(model.joint_of_position(q_indices_[static_cast<std::size_t>(k)]))];
+    const Joint& joint =
+        model.joints()[static_cast<std::size_t>(model.joint_of_position(q_indices_[static_cast<std::size_t>(k)]))];
     const double vmax = joint.limits.velocity;
     if (std::isfinite(vmax) && std::abs(qdot_arm[k]) > vmax) scale = std::min(scale, vmax / std::abs(qdot_arm[k]));
   }

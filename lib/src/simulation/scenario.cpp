@@ -17,7 +17,8 @@ constexpr double kPi = 3.14159265358979323846;
 // A YAML node with the path that led to it, so every error names its field.
 class Field {
  public:
-  Field(YAML::Node node, std::string path, const std::string* file) : node_(node), path_(std::move(path)), file_(file) {}
+  Field(YAML::Node node, std::string path, const std::string* file)
+      : node_(node), path_(std::move(path)), file_(file) {}
 
   [[noreturn]] void fail(const std::string& what) const {
     std::ostringstream s;
@@ -26,9 +27,7 @@ class Field {
     s << ": " << (path_.empty() ? "document" : path_) << ": " << what;
     throw ScenarioError(s.str());
   }
-  bool has(const char* key) const {
-    return node_.IsDefined() && node_.IsMap() && node_[key] && !node_[key].IsNull();
-  }
+  bool has(const char* key) const { return node_.IsDefined() && node_.IsMap() && node_[key] && !node_[key].IsNull(); }
   Field operator[](const char* key) const {
     // A missing key gives an undefined (yet valid) node: yaml-cpp's own
     // lookup result for it throws on any later use.
@@ -89,9 +88,7 @@ class Field {
     if (!node_.IsScalar()) fail("must be a string");
     return node_.Scalar();
   }
-  std::string text_or(const std::string& fallback) const {
-    return given() ? text() : fallback;
-  }
+  std::string text_or(const std::string& fallback) const { return given() ? text() : fallback; }
   Eigen::Vector3d vector3() const {
     if (!node_.IsDefined()) fail("is missing");
     if (!node_.IsSequence() || node_.size() != 3) fail("must be a list of 3 numbers");
@@ -114,10 +111,10 @@ Eigen::Isometry3d pose_from(const Field& f) {
   X.translation() = f["center"].vector3();
   if (f.has("rpy")) {
     const Eigen::Vector3d rpy = f["rpy"].vector3();
-    X.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-                  Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                  Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-                     .toRotationMatrix();
+    X.linear() =
+        (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
   }
   return X;
 }
@@ -187,8 +184,8 @@ void read_obstacle_term(const Field& f, ObstacleTermParameters& p) {
 }
 
 void read_arm_controller(const Field& f, ArmControllerParameters& p, double& tracking_gain) {
-  f.expect_map({"damping", "repulsion_damping", "repulsion_distance", "repulsion_speed", "joint_limit_margin",
-                "tracking_gain"});
+  f.expect_map(
+      {"damping", "repulsion_damping", "repulsion_distance", "repulsion_speed", "joint_limit_margin", "tracking_gain"});
   p.damping = f["damping"].positive_or(p.damping);
   p.repulsion_damping = f["repulsion_damping"].positive_or(p.repulsion_damping);
   p.repulsion_distance = f["repulsion_distance"].positive_or(p.repulsion_distance);

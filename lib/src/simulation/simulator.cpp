@@ -213,7 +213,9 @@ Simulator::~Simulator() = default;
 
 const Monitor& Simulator::monitor() const noexcept { return *monitor_; }
 
-int Simulator::rows() const noexcept { return static_cast<int>(log_.size() / std::max<std::size_t>(1, columns_.size())); }
+int Simulator::rows() const noexcept {
+  return static_cast<int>(log_.size() / std::max<std::size_t>(1, columns_.size()));
+}
 
 bool Simulator::goals_reached() noexcept {
   bool all = true;
@@ -291,18 +293,19 @@ bool Simulator::step() noexcept {
       if (p.pair_class != PairClass::kBaseObstacle) continue;
       repulsions_.push_back({p.distance(), p.result.p_WA, p.result.p_WB, p.result.n_AB_W});
     }
-    base_command_ = base_controller_->step(base_, sc.base.goal, repulsions_.data(),
-                                           static_cast<int>(repulsions_.size()), dt);
+    base_command_ =
+        base_controller_->step(base_, sc.base.goal, repulsions_.data(), static_cast<int>(repulsions_.size()), dt);
   }
-  const Eigen::Vector3d v_base_W(base_command_.linear * std::cos(base_.yaw),
-                                 base_command_.linear * std::sin(base_.yaw), 0.0);
+  const Eigen::Vector3d v_base_W(base_command_.linear * std::cos(base_.yaw), base_command_.linear * std::sin(base_.yaw),
+                                 0.0);
   qdot_.setZero();
   for (auto& arm_ptr : arms_) {
     Arm& arm = *arm_ptr;
     if (arm.spec->hold) continue;
     const ArmGoalSpec& spec = *arm.spec;
     const Eigen::Vector3d p_ee_W = arm.controller->end_effector_position(*monitor_);
-    const Eigen::Vector3d v_carried = v_base_W + Eigen::Vector3d(0, 0, base_command_.angular).cross(p_ee_W - X_W0.translation());
+    const Eigen::Vector3d v_carried =
+        v_base_W + Eigen::Vector3d(0, 0, base_command_.angular).cross(p_ee_W - X_W0.translation());
     const Eigen::Isometry3d X_WF = spec.goal_in_base_frame ? X_W0 : Eigen::Isometry3d::Identity();
     const Eigen::Isometry3d X_FW = X_WF.inverse();
     const Eigen::Vector3d x_F = X_FW * p_ee_W;

@@ -67,8 +67,8 @@ enum class BodyKind { kNone, kLink, kObstacle };
 /// One side of a pair: a collision element of a link, or an obstacle.
 struct Body {
   BodyKind kind = BodyKind::kNone;
-  int link = -1;     ///< RobotModel link index, for kLink
-  int element = -1;  ///< index into that link's collisions, for kLink
+  int link = -1;            ///< RobotModel link index, for kLink
+  int element = -1;         ///< index into that link's collisions, for kLink
   ObstacleHandle obstacle;  ///< for kObstacle
 };
 
@@ -249,7 +249,7 @@ class Monitor {
   std::vector<Shape> element_shapes_W_;
   std::vector<Aabb> element_boxes_;
   std::vector<BoundingSphere> element_spheres_;
-  std::vector<RobotPair> robot_pairs_;              // sorted by class
+  std::vector<RobotPair> robot_pairs_;                  // sorted by class
   std::array<int, kNumPairClasses + 1> class_begin_{};  // robot_pairs_ of class c: [begin[c], begin[c + 1])
   std::vector<ElementGroup> arm_groups_;
   std::vector<ElementGroup> base_groups_;

@@ -58,9 +58,9 @@ class ArmController {
   /// @param v_W_carried   end-effector velocity the base motion already gives (m/s, W)
   /// @param near          pairs within repulsion_distance (Monitor::pairs_within)
   /// @param dt            control period (s), for the joint limits
-  ArmStatus step(const Monitor& monitor, const Eigen::Ref<const Eigen::VectorXd>& q,
-                 const Eigen::Vector3d& v_W_desired, const Eigen::Vector3d& v_W_carried,
-                 const std::vector<MonitorPair>& near, double dt, Eigen::Ref<Eigen::VectorXd> qdot) noexcept;
+  ArmStatus step(const Monitor& monitor, const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Vector3d& v_W_desired,
+                 const Eigen::Vector3d& v_W_carried, const std::vector<MonitorPair>& near, double dt,
+                 Eigen::Ref<Eigen::VectorXd> qdot) noexcept;
 
   /// End-effector point (m, W) at the monitor's last update.
   Eigen::Vector3d end_effector_position(const Monitor& monitor) const noexcept;

@@ -35,7 +35,7 @@ struct Joint {
   JointType type = JointType::kFixed;
   int parent_link = -1;  ///< index into RobotModel::links()
   int child_link = -1;   ///< index into RobotModel::links()
-  /// Pose of the joint frame J in the parent link frame P (the URDF <origin>).
+  /// Pose of the joint frame J in the parent link frame P (the URDF `<origin>`).
   Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();
   /// Unit axis in J (rotation axis through J's origin, or translation
   /// direction). Unused for fixed joints.
@@ -51,11 +51,11 @@ enum class GeometrySource { kSphere, kBox, kCylinder, kMesh, kDirect };
 /// One collision element of a link: a primitive expressed in the link frame L
 /// (read the shape's "W" as L: Box::X_WB is X_LB, Capsule::p_WP is p_LP).
 struct CollisionElement {
-  std::string name;  ///< the URDF <collision name>, or "<link>/collision_<i>"
+  std::string name;  ///< the URDF `<collision name>`, or `"<link>/collision_<i>"`
   Shape shape_L;
   GeometrySource source = GeometrySource::kDirect;
   std::string mesh_file;  ///< resolved path, for kMesh
-  /// The URDF <mesh scale>, for kMesh: load_mesh(mesh_file, mesh_scale) gives
+  /// The URDF `<mesh scale>`, for kMesh: load_mesh(mesh_file, mesh_scale) gives
   /// the vertices in the mesh frame; the fit encloses them placed at the
   /// collision origin.
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();

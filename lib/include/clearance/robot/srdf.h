@@ -23,7 +23,7 @@ class SrdfError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-/// One <disable_collisions> element, as written in the file.
+/// One `<disable_collisions>` element, as written in the file.
 struct DisabledCollision {
   std::string link1;
   std::string link2;
@@ -32,9 +32,9 @@ struct DisabledCollision {
   int line = 0;        ///< line of the element in `file`
 };
 
-/// Reads every <disable_collisions> of the SRDF at `path`, in file order.
+/// Reads every `<disable_collisions>` of the SRDF at `path`, in file order.
 /// @throws SrdfError naming the file: cannot open, malformed XML (with
-///         tinyxml2's message and line), root not <robot>, an element without
+///         tinyxml2's message and line), root not `<robot>`, an element without
 ///         link1 or link2 or with an empty one, or with link1 == link2.
 std::vector<DisabledCollision> read_srdf_disabled_collisions(const std::string& path);
 

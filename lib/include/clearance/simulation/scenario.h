@@ -41,15 +41,15 @@ struct ObstacleSpec {
 };
 
 struct ArmGoalSpec {
-  std::string arm;                ///< the monitor's arm name
-  std::string end_effector_link;  ///< its end effector
-  bool hold = false;              ///< keep the start configuration (no goal)
+  std::string arm;                                 ///< the monitor's arm name
+  std::string end_effector_link;                   ///< its end effector
+  bool hold = false;                               ///< keep the start configuration (no goal)
   Eigen::Vector3d goal = Eigen::Vector3d::Zero();  ///< end-effector goal (m)
   /// Goal and via points in the robot root frame, which moves with the base
   /// (the DMP then runs in that frame); else in W.
   bool goal_in_base_frame = false;
-  std::vector<Eigen::Vector3d> via;                ///< demonstration via points (m), same frame
-  double duration = 4.0;                           ///< demonstration length, the DMP's tau (s)
+  std::vector<Eigen::Vector3d> via;  ///< demonstration via points (m), same frame
+  double duration = 4.0;             ///< demonstration length, the DMP's tau (s)
   DmpParameters dmp;
   ObstacleTermParameters obstacle_term;
   ArmControllerParameters controller;
@@ -71,9 +71,9 @@ struct Scenario {
   std::vector<std::string> package_paths;
   MonitorOptions monitor;
 
-  double dt = 0.002;        ///< s, fixed step
-  double duration = 10.0;   ///< s, longest run
-  double settle_time = 0.2; ///< s: goals held this long end the run
+  double dt = 0.002;         ///< s, fixed step
+  double duration = 10.0;    ///< s, longest run
+  double settle_time = 0.2;  ///< s: goals held this long end the run
   bool stop_on_collision = true;
 
   BasePose start_base;
@@ -83,9 +83,9 @@ struct Scenario {
   std::vector<ArmGoalSpec> arms;
   BaseGoalSpec base;
 
-  double arm_tolerance = 0.01;             ///< m
-  double base_position_tolerance = 0.02;   ///< m
-  double base_angle_tolerance = 0.0349066; ///< rad (2 deg)
+  double arm_tolerance = 0.01;              ///< m
+  double base_position_tolerance = 0.02;    ///< m
+  double base_angle_tolerance = 0.0349066;  ///< rad (2 deg)
 };
 
 /// @throws ScenarioError naming the file and field: unreadable file, YAML

@@ -39,7 +39,7 @@ struct SimulationSummary {
   double final_error_m = 0.0;  ///< the largest arm end-effector error (m)
   double base_position_error_m = 0.0;
   double base_angle_error_rad = 0.0;
-  double min_clearance_m = 0.0;  ///< over the run, every class
+  double min_clearance_m = 0.0;                                  ///< over the run, every class
   std::array<double, kNumPairClasses> min_clearance_by_class{};  ///< +inf where a class has no pair
   int steps = 0;
   double simulated_s = 0.0;

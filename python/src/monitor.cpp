@@ -1,0 +1,390 @@
+// Monitor, its results (MonitorPair, Body) and BasePose.
+//
+// Results are converted to small Python objects that carry names (link name,
+// obstacle handle), so they stay meaningful after the monitor moves on.
+// A Monitor is not thread-safe from Python: do not call update or change
+// obstacles from one thread while another queries the same monitor
+// (class_minimums_batch runs without the GIL).
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "bindings.h"
+
+namespace clearance::python {
+namespace {
+
+PyBody to_py(const Monitor& monitor, const Body& body) {
+  PyBody out{body, {}};
+  if (body.kind == BodyKind::kLink) out.link_name = monitor.model().links()[static_cast<std::size_t>(body.link)].name;
+  return out;
+}
+
+PyMonitorPair to_py(const Monitor& monitor, const MonitorPair& pair) {
+  PyMonitorPair out;
+  out.pair_class = pair.pair_class;
+  out.a = to_py(monitor, pair.a);
+  out.b = to_py(monitor, pair.b);
+  out.result = pair.result;
+  out.found = pair.found();
+  return out;
+}
+
+const char* body_kind_name(BodyKind kind) {
+  switch (kind) {
+    case BodyKind::kNone: return "none";
+    case BodyKind::kLink: return "link";
+    case BodyKind::kObstacle: return "obstacle";
+  }
+  return "?";
+}
+
+PairClass parse_pair_class(const std::string& name) {
+  for (int c = 0; c < kNumPairClasses; ++c) {
+    if (name == pair_class_name(static_cast<PairClass>(c))) return static_cast<PairClass>(c);
+  }
+  throw std::invalid_argument("pair_class is '" + name +
+                              "', expected 'self', 'arm_arm', 'arm_base', 'arm_obstacle' or 'base_obstacle'");
+}
+
+int link_of(const Monitor& monitor, const py::handle& link) {
+  const RobotModel& model = monitor.model();
+  if (py::isinstance<py::str>(link)) return model.link_index(link.cast<std::string>());
+  const int index = link.cast<int>();
+  if (index < 0 || index >= model.num_links()) {
+    throw std::invalid_argument("monitor: link index " + std::to_string(index) + " is out of range [0, " +
+                                std::to_string(model.num_links()) + ")");
+  }
+  return index;
+}
+
+py::object optional_int(bool present, int value) {
+  return present ? py::object(py::int_(value)) : py::object(py::none());
+}
+
+MonitorOptions parse_arms(const py::object& arms) {
+  MonitorOptions options;
+  if (arms.is_none()) return options;
+  if (py::isinstance<py::dict>(arms)) {
+    for (const auto& item : arms.cast<py::dict>()) {
+      options.arms.push_back(ArmSpec{item.first.cast<std::string>(), item.second.cast<std::string>()});
+    }
+    return options;
+  }
+  for (const auto& item : arms) {
+    const auto pair = item.cast<std::pair<std::string, std::string>>();
+    options.arms.push_back(ArmSpec{pair.first, pair.second});
+  }
+  return options;
+}
+
+// N x 5 class minima for N configurations (see bind_monitor's docstring).
+py::array_t<double> class_minimums_batch(Monitor& monitor, const py::object& Q_object, const py::object& bases_object) {
+  const RobotModel& model = monitor.model();
+  const py::ssize_t n_q = model.num_positions();
+  const auto Q = as_float_array(Q_object, "class_minimums_batch: Q");  // C-contiguous: row i at i * n_q
+  if (Q.ndim() != 2 || Q.shape(1) != n_q) {
+    throw std::invalid_argument("class_minimums_batch: Q: expected shape (N, " + std::to_string(n_q) + "), got " +
+                                shape_text(Q));
+  }
+  const py::ssize_t n = Q.shape(0);
+  std::vector<BasePose> bases(static_cast<std::size_t>(n));
+  if (!bases_object.is_none()) {
+    const auto array = as_float_array(bases_object, "class_minimums_batch: bases");
+    if (array.ndim() == 1) {
+      const BasePose one = to_base_pose(bases_object, "class_minimums_batch: bases");
+      std::fill(bases.begin(), bases.end(), one);
+    } else {
+      if (array.ndim() != 2 || array.shape(0) != n || array.shape(1) != 3) {
+        throw std::invalid_argument("class_minimums_batch: bases: expected shape (" + std::to_string(n) +
+                                    ", 3), got " + shape_text(array));
+      }
+      const auto view = array.unchecked<2>();
+      for (py::ssize_t i = 0; i < n; ++i) bases[static_cast<std::size_t>(i)] = BasePose{view(i, 0), view(i, 1), view(i, 2)};
+    }
+  }
+  // Every row is checked before the monitor moves, so a bad row changes nothing.
+  const double* q_data = Q.data();
+  for (py::ssize_t i = 0; i < n; ++i) {
+    for (py::ssize_t j = 0; j < n_q; ++j) {
+      if (!std::isfinite(q_data[i * n_q + j])) {
+        throw std::invalid_argument(
+            "class_minimums_batch: Q[" + std::to_string(i) + ", " + std::to_string(j) + "] (joint " +
+            model.joints()[static_cast<std::size_t>(model.joint_of_position(static_cast<int>(j)))].name +
+            ") is not finite");
+      }
+    }
+    const BasePose& b = bases[static_cast<std::size_t>(i)];
+    if (!std::isfinite(b.x) || !std::isfinite(b.y) || !std::isfinite(b.yaw)) {
+      throw std::invalid_argument("class_minimums_batch: bases[" + std::to_string(i) + "] (x, y, yaw) is not finite");
+    }
+  }
+  py::array_t<double> out({n, static_cast<py::ssize_t>(kNumPairClasses)});
+  double* data = out.mutable_data();
+  py::ssize_t failed = -1;
+  {
+    py::gil_scoped_release release;
+    for (py::ssize_t i = 0; i < n; ++i) {
+      const Eigen::Map<const Eigen::VectorXd> q(q_data + i * n_q, n_q);
+      if (monitor.update(q, bases[static_cast<std::size_t>(i)]) != KinematicsStatus::kOk) {
+        failed = i;
+        break;
+      }
+      const ClassMinimums minima = monitor.closest_by_class();
+      for (int c = 0; c < kNumPairClasses; ++c) {
+        data[i * kNumPairClasses + c] = minima[static_cast<std::size_t>(c)].distance();
+      }
+    }
+  }
+  if (failed >= 0) {
+    throw std::invalid_argument("class_minimums_batch: row " + std::to_string(failed) + " was refused by the monitor");
+  }
+  return out;
+}
+
+}  // namespace
+
+void bind_monitor(py::module_& m) {
+  py::class_<BasePose>(m, "BasePose", "Planar base pose in W: x (m), y (m), yaw (rad, about +z).")
+      .def(py::init<>())
+      .def(py::init([](double x, double y, double yaw) { return BasePose{x, y, yaw}; }), py::arg("x"), py::arg("y"),
+           py::arg("yaw"))
+      .def_readwrite("x", &BasePose::x)
+      .def_readwrite("y", &BasePose::y)
+      .def_readwrite("yaw", &BasePose::yaw)
+      .def("matrix", [](const BasePose& p) { return Eigen::Matrix4d(p.to_isometry().matrix()); },
+           "The root pose X_W0 as a 4x4 matrix.")
+      .def("__iter__", [](const BasePose& p) { return py::iter(py::make_tuple(p.x, p.y, p.yaw)); })
+      .def("__repr__", [](const BasePose& p) {
+        std::ostringstream text;
+        text.precision(17);
+        text << "BasePose(x=" << p.x << ", y=" << p.y << ", yaw=" << p.yaw << ")";
+        return text.str();
+      });
+
+  py::class_<PyBody>(m, "Body", "One side of a monitor pair: a link's collision element, or an obstacle.")
+      .def_property_readonly("kind", [](const PyBody& b) { return body_kind_name(b.body.kind); },
+                             "'link', 'obstacle' or 'none'")
+      .def_property_readonly("link",
+                             [](const PyBody& b) {
+                               return b.body.kind == BodyKind::kLink ? py::object(py::str(b.link_name))
+                                                                     : py::object(py::none());
+                             },
+                             "Link name, or None.")
+      .def_property_readonly("link_index",
+                             [](const PyBody& b) { return optional_int(b.body.kind == BodyKind::kLink, b.body.link); })
+      .def_property_readonly(
+          "element", [](const PyBody& b) { return optional_int(b.body.kind == BodyKind::kLink, b.body.element); },
+          "Index into the link's collision elements, or None.")
+      .def_property_readonly(
+          "obstacle",
+          [](const PyBody& b) { return optional_int(b.body.kind == BodyKind::kObstacle, b.body.obstacle.id); },
+          "Obstacle handle, or None.")
+      .def("__repr__", [](const PyBody& b) {
+        if (b.body.kind == BodyKind::kLink) {
+          return "Body(link='" + b.link_name + "', element=" + std::to_string(b.body.element) + ")";
+        }
+        if (b.body.kind == BodyKind::kObstacle) return "Body(obstacle=" + std::to_string(b.body.obstacle.id) + ")";
+        return std::string("Body(none)");
+      });
+
+  py::class_<PyMonitorPair>(m, "MonitorPair",
+                            "A pair and its signed distance, from a (always a link) to b, world frame. When no "
+                            "pair exists, found is False, both bodies are 'none' and distance is +inf.")
+      .def_property_readonly("pair_class", [](const PyMonitorPair& p) { return pair_class_name(p.pair_class); })
+      .def_readonly("a", &PyMonitorPair::a)
+      .def_readonly("b", &PyMonitorPair::b)
+      .def_readonly("found", &PyMonitorPair::found)
+      .def_readonly("result", &PyMonitorPair::result)
+      .def_property_readonly("distance", [](const PyMonitorPair& p) { return p.result.distance; }, "m")
+      .def_property_readonly("p_WA", [](const PyMonitorPair& p) { return Eigen::Vector3d(p.result.p_WA); })
+      .def_property_readonly("p_WB", [](const PyMonitorPair& p) { return Eigen::Vector3d(p.result.p_WB); })
+      .def_property_readonly("n_AB_W", [](const PyMonitorPair& p) { return Eigen::Vector3d(p.result.n_AB_W); })
+      .def("__repr__", [](const PyMonitorPair& p) {
+        std::ostringstream text;
+        text.precision(17);
+        text << "MonitorPair(" << pair_class_name(p.pair_class) << ", distance=" << p.result.distance << ")";
+        return text.str();
+      });
+
+  py::class_<Monitor>(m, "Monitor",
+                      "Collision monitor: a robot (arms on a planar base) among obstacles, world frame, metres "
+                      "and radians. Pair classes: 'self', 'arm_arm', 'arm_base', 'arm_obstacle', "
+                      "'base_obstacle'. Not thread-safe from Python.")
+      .def(py::init([](const RobotModel& model, const py::object& arms) {
+             return Monitor(model, parse_arms(arms));
+           }),
+           py::arg("model"), py::arg("arms") = py::none(),
+           "arms: None (found from the URDF tree), a dict {name: root_link}, or (name, root_link) pairs. The "
+           "robot starts at q = 0, base (0, 0, 0). Raises ValueError naming the arm or link.")
+      .def(
+          "add_obstacle", [](Monitor& monitor, const Shape& shape) { return monitor.add_obstacle(shape).id; },
+          py::arg("shape"), "Adds an obstacle (shape in W); returns its handle (an int, never reused).")
+      .def(
+          "move_obstacle",
+          [](Monitor& monitor, int handle, const Shape& shape) { monitor.move_obstacle(ObstacleHandle{handle}, shape); },
+          py::arg("handle"), py::arg("shape"), "Replaces the obstacle's shape. ValueError for an unknown handle.")
+      .def(
+          "remove_obstacle", [](Monitor& monitor, int handle) { monitor.remove_obstacle(ObstacleHandle{handle}); },
+          py::arg("handle"), "ValueError for an unknown handle.")
+      .def("clear_obstacles", &Monitor::clear_obstacles)
+      .def(
+          "contains", [](const Monitor& monitor, int handle) { return monitor.contains(ObstacleHandle{handle}); },
+          py::arg("handle"))
+      .def(
+          "obstacle", [](const Monitor& monitor, int handle) { return monitor.obstacle(ObstacleHandle{handle}); },
+          py::arg("handle"), "The obstacle's shape (W).")
+      .def_property_readonly("num_obstacles", &Monitor::num_obstacles)
+      .def_property_readonly(
+          "obstacle_handles",
+          [](const Monitor& monitor) {
+            std::vector<int> ids;
+            for (const ObstacleHandle h : monitor.obstacle_handles()) ids.push_back(h.id);
+            return ids;
+          },
+          "Current handles, in the order of the distance matrices' columns.")
+      .def(
+          "update",
+          [](Monitor& monitor, const py::object& q, const py::object& base) {
+            monitor.update_checked(to_vector(q, "q"), to_base_pose(base, "base"));
+          },
+          py::arg("q"), py::arg("base") = py::make_tuple(0.0, 0.0, 0.0),
+          "Places the robot: q (num_positions values, rad or m), base (x m, y m, yaw rad) or a BasePose. Raises "
+          "ValueError naming q, q[i] (joint NAME) or the base pose; nothing changes then.")
+      .def(
+          "closest",
+          [](const Monitor& monitor, const py::object& pair_class) {
+            if (pair_class.is_none()) return to_py(monitor, monitor.closest());
+            return to_py(monitor, monitor.closest(parse_pair_class(pair_class.cast<std::string>())));
+          },
+          py::arg("pair_class") = py::none(), "The closest pair over every class, or of one class (by name).")
+      .def(
+          "closest_by_class",
+          [](const Monitor& monitor) {
+            const ClassMinimums minima = monitor.closest_by_class();
+            py::dict out;
+            for (int c = 0; c < kNumPairClasses; ++c) {
+              out[pair_class_name(static_cast<PairClass>(c))] = to_py(monitor, minima[static_cast<std::size_t>(c)]);
+            }
+            return out;
+          },
+          "{class name: MonitorPair} for the five classes.")
+      .def(
+          "closest_per_link",
+          [](const Monitor& monitor) {
+            std::vector<MonitorPair> pairs;
+            monitor.closest_per_link(pairs);
+            std::vector<PyMonitorPair> out;
+            out.reserve(pairs.size());
+            for (const MonitorPair& p : pairs) out.push_back(to_py(monitor, p));
+            return out;
+          },
+          "One MonitorPair per link (model order): the closest pair with that link as body a, over every "
+          "class; found is False for links without geometry or partners.")
+      .def(
+          "pairs_within",
+          [](const Monitor& monitor, double max_distance) {
+            std::vector<MonitorPair> pairs;
+            monitor.pairs_within(max_distance, pairs);
+            std::vector<PyMonitorPair> out;
+            out.reserve(pairs.size());
+            for (const MonitorPair& p : pairs) out.push_back(to_py(monitor, p));
+            return out;
+          },
+          py::arg("max_distance"), "Every checked pair at signed distance <= max_distance (m), in no order.")
+      .def(
+          "distance_matrices",
+          [](const Monitor& monitor) {
+            DistanceMatrices matrices;
+            monitor.distance_matrices(matrices);
+            py::dict out;
+            out["link_obstacle"] = matrices.link_obstacle;
+            out["link_link"] = matrices.link_link;
+            out["base_obstacle"] = matrices.base_obstacle;
+            return out;
+          },
+          "Signed distances (m) as arrays: 'link_obstacle' (num_links x num_obstacles, columns in "
+          "obstacle_handles order), 'link_link' (num_links x num_links, symmetric, +inf on the diagonal and for "
+          "skipped pairs), 'base_obstacle' (base_links x num_obstacles).")
+      .def_property_readonly("model", &Monitor::model, py::return_value_policy::reference_internal)
+      .def(
+          "link_poses",
+          [](const Monitor& monitor) {
+            const auto& X = monitor.state().X_WL;
+            py::array_t<double> poses({static_cast<py::ssize_t>(X.size()), py::ssize_t{4}, py::ssize_t{4}});
+            auto view = poses.mutable_unchecked<3>();
+            for (std::size_t l = 0; l < X.size(); ++l) {
+              const Eigen::Matrix4d M = X[l].matrix();
+              for (int i = 0; i < 4; ++i) {
+                for (int j = 0; j < 4; ++j) view(static_cast<py::ssize_t>(l), i, j) = M(i, j);
+              }
+            }
+            return poses;
+          },
+          "Link poses X_WL of the last update, (num_links, 4, 4).")
+      .def_property_readonly("arm_names", &Monitor::arm_names)
+      .def(
+          "arm_of_link",
+          [](const Monitor& monitor, const py::object& link) {
+            const int arm = monitor.arm_of_link(link_of(monitor, link));
+            return arm < 0 ? py::object(py::none())
+                           : py::object(py::str(monitor.arm_names()[static_cast<std::size_t>(arm)]));
+          },
+          py::arg("link"), "The arm's name, or None for a base link (link by name or index).")
+      .def_property_readonly(
+          "base_links",
+          [](const Monitor& monitor) {
+            std::vector<std::string> names;
+            for (const int l : monitor.base_links()) names.push_back(monitor.model().links()[static_cast<std::size_t>(l)].name);
+            return names;
+          },
+          "Names of the base's links, model order (the rows of 'base_obstacle').")
+      .def_property_readonly("num_robot_pairs", &Monitor::num_robot_pairs)
+      .def(
+          "checked_link_pairs",
+          [](const Monitor& monitor) {
+            std::vector<std::pair<std::string, std::string>> out;
+            const auto& links = monitor.model().links();
+            for (const auto& [i, j] : monitor.checked_link_pairs()) {
+              out.emplace_back(links[static_cast<std::size_t>(i)].name, links[static_cast<std::size_t>(j)].name);
+            }
+            return out;
+          },
+          "Link name pairs (model order) with at least one element pair checked.")
+      .def(
+          "element_shape",
+          [](const Monitor& monitor, const py::object& link, int element) {
+            const int l = link_of(monitor, link);
+            const int count = static_cast<int>(monitor.model().links()[static_cast<std::size_t>(l)].collisions.size());
+            if (element < 0 || element >= count) {
+              throw std::invalid_argument("monitor: element " + std::to_string(element) + " of link '" +
+                                          monitor.model().links()[static_cast<std::size_t>(l)].name +
+                                          "' is out of range [0, " + std::to_string(count) + ")");
+            }
+            return monitor.element_shape(l, element);
+          },
+          py::arg("link"), py::arg("element"),
+          "World-frame shape of a link's collision element (link by name or index) at the last update.")
+      .def(
+          "body_name", [](const Monitor& monitor, const PyBody& body) { return monitor.body_name(body.body); },
+          py::arg("body"), "'link NAME', 'obstacle ID' or 'none'.")
+      .def("class_minimums_batch", &class_minimums_batch, py::arg("Q"), py::arg("bases") = py::none(),
+           R"doc(Class minima for N configurations, in one call.
+
+Q: N x num_positions joint values (rad or m); bases: N x 3 rows (x m, y m, yaw rad), one row (x, y, yaw)
+for all, or None for (0, 0, 0). Returns an N x 5 array: row i holds the signed distances (m) of
+closest_by_class() after update(Q[i], bases[i]), columns in the order self, arm_arm, arm_base,
+arm_obstacle, base_obstacle; +inf where a class has no pair. The loop runs in C++ without the GIL.
+Every row is checked first (ValueError naming Q[i, j] and its joint, or bases[i]); afterwards the
+monitor stays at the last row.)doc");
+
+  py::tuple classes(kNumPairClasses);
+  for (int c = 0; c < kNumPairClasses; ++c) classes[static_cast<std::size_t>(c)] = pair_class_name(static_cast<PairClass>(c));
+  m.attr("PAIR_CLASSES") = classes;
+}
+
+}  // namespace clearance::python
