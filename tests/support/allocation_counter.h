@@ -67,11 +67,34 @@ void* realloc(void* p, std::size_t size) noexcept {
 // expressions and warns; the pairing is the intended one.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+// Every unaligned form is replaced, so that nothing the replaced deletes free
+// comes from the runtime's own operator new (AddressSanitizer reports such a
+// mix, e.g. std::stable_sort's nothrow temporary buffer). The aligned forms
+// stay the runtime's, new and delete alike.
+namespace clearance::testing {
+inline void* counted_allocation(std::size_t size) noexcept {
+  count_allocation();
+  return CLEARANCE_RAW_MALLOC(size == 0 ? 1 : size);
+}
+}  // namespace clearance::testing
 void* operator new(std::size_t size) {
-  clearance::testing::count_allocation();
-  if (void* p = CLEARANCE_RAW_MALLOC(size == 0 ? 1 : size)) return p;
+  if (void* p = clearance::testing::counted_allocation(size)) return p;
   throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) {
+  if (void* p = clearance::testing::counted_allocation(size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  return clearance::testing::counted_allocation(size);
+}
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
+  return clearance::testing::counted_allocation(size);
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 #pragma GCC diagnostic pop
