@@ -16,7 +16,8 @@ namespace fs = std::filesystem;
 fs::path tool_script(const std::string& name) {
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  const fs::path installed = ec ? fs::path() : (self.parent_path() / CLEARANCE_TOOLS_FROM_BIN / name).lexically_normal();
+  const fs::path installed =
+      ec ? fs::path() : (self.parent_path() / CLEARANCE_TOOLS_FROM_BIN / name).lexically_normal();
   if (!installed.empty() && fs::is_regular_file(installed, ec)) return installed;
   const std::string source_dir = CLEARANCE_SOURCE_DIR;
   if (!source_dir.empty()) {

@@ -8,14 +8,13 @@
 //
 // Exit status 0 when every update succeeded and the monitor found pairs.
 
+#include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <exception>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "clearance/monitor/monitor.h"
 #include "clearance/robot/urdf_loader.h"
@@ -53,8 +52,8 @@ void print_pair(const clearance::Monitor& monitor, const std::vector<NamedObstac
   }
   const auto& r = pair.result;
   std::printf("  %-14s %s -- %s: %+.6f m, p_WA (%.4f, %.4f, %.4f) m, p_WB (%.4f, %.4f, %.4f) m\n", label,
-              body_name(monitor, obstacles, pair.a).c_str(), body_name(monitor, obstacles, pair.b).c_str(),
-              r.distance, r.p_WA.x(), r.p_WA.y(), r.p_WA.z(), r.p_WB.x(), r.p_WB.y(), r.p_WB.z());
+              body_name(monitor, obstacles, pair.a).c_str(), body_name(monitor, obstacles, pair.b).c_str(), r.distance,
+              r.p_WA.x(), r.p_WA.y(), r.p_WA.z(), r.p_WB.x(), r.p_WB.y(), r.p_WB.z());
 }
 
 // Joint values at step k: each joint swings about the middle of its limits

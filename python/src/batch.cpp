@@ -33,20 +33,28 @@ Kind parse_kind(const std::string& name, const char* field) {
 
 py::ssize_t row_length(Kind kind) {
   switch (kind) {
-    case Kind::kSphere: return 4;
-    case Kind::kCapsule: return 7;
-    case Kind::kBox: return 15;
-    case Kind::kHalfspace: return 4;
+    case Kind::kSphere:
+      return 4;
+    case Kind::kCapsule:
+      return 7;
+    case Kind::kBox:
+      return 15;
+    case Kind::kHalfspace:
+      return 4;
   }
   return 0;
 }
 
 const char* kind_name(Kind kind) {
   switch (kind) {
-    case Kind::kSphere: return "sphere";
-    case Kind::kCapsule: return "capsule";
-    case Kind::kBox: return "box";
-    case Kind::kHalfspace: return "halfspace";
+    case Kind::kSphere:
+      return "sphere";
+    case Kind::kCapsule:
+      return "capsule";
+    case Kind::kBox:
+      return "box";
+    case Kind::kHalfspace:
+      return "halfspace";
   }
   return "?";
 }
@@ -130,9 +138,15 @@ template <class A>
 void run_b(Kind kind_b, const double* rows_a, py::ssize_t stride_a, const double* rows_b, py::ssize_t stride_b,
            py::ssize_t n, const Outputs& out, RowError& error) noexcept {
   switch (kind_b) {
-    case Kind::kSphere: run<A, Sphere>(rows_a, stride_a, rows_b, stride_b, n, out, error); break;
-    case Kind::kCapsule: run<A, Capsule>(rows_a, stride_a, rows_b, stride_b, n, out, error); break;
-    case Kind::kBox: run<A, Box>(rows_a, stride_a, rows_b, stride_b, n, out, error); break;
+    case Kind::kSphere:
+      run<A, Sphere>(rows_a, stride_a, rows_b, stride_b, n, out, error);
+      break;
+    case Kind::kCapsule:
+      run<A, Capsule>(rows_a, stride_a, rows_b, stride_b, n, out, error);
+      break;
+    case Kind::kBox:
+      run<A, Box>(rows_a, stride_a, rows_b, stride_b, n, out, error);
+      break;
     case Kind::kHalfspace:
       if constexpr (!std::is_same_v<A, Halfspace>) run<A, Halfspace>(rows_a, stride_a, rows_b, stride_b, n, out, error);
       break;
@@ -149,9 +163,8 @@ py::array_t<double, py::array::c_style | py::array::forcecast> side_rows(const p
     array = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(array.reshape({py::ssize_t{1}, k}));
   }
   if (array.ndim() != 2 || array.shape(1) != k) {
-    throw std::invalid_argument(std::string("signed_distance_batch: ") + field + " must be N x " +
-                                std::to_string(k) + " for kind '" + kind_name(kind) + "', got shape " +
-                                shape_text(array));
+    throw std::invalid_argument(std::string("signed_distance_batch: ") + field + " must be N x " + std::to_string(k) +
+                                " for kind '" + kind_name(kind) + "', got shape " + shape_text(array));
   }
   return array;
 }
@@ -186,10 +199,18 @@ py::dict signed_distance_batch(const std::string& kind_a_name, const py::object&
   {
     py::gil_scoped_release release;
     switch (kind_a) {
-      case Kind::kSphere: run_b<Sphere>(kind_b, a, stride_a, b, stride_b, n, out, error); break;
-      case Kind::kCapsule: run_b<Capsule>(kind_b, a, stride_a, b, stride_b, n, out, error); break;
-      case Kind::kBox: run_b<Box>(kind_b, a, stride_a, b, stride_b, n, out, error); break;
-      case Kind::kHalfspace: run_b<Halfspace>(kind_b, a, stride_a, b, stride_b, n, out, error); break;
+      case Kind::kSphere:
+        run_b<Sphere>(kind_b, a, stride_a, b, stride_b, n, out, error);
+        break;
+      case Kind::kCapsule:
+        run_b<Capsule>(kind_b, a, stride_a, b, stride_b, n, out, error);
+        break;
+      case Kind::kBox:
+        run_b<Box>(kind_b, a, stride_a, b, stride_b, n, out, error);
+        break;
+      case Kind::kHalfspace:
+        run_b<Halfspace>(kind_b, a, stride_a, b, stride_b, n, out, error);
+        break;
     }
   }
   if (error.failed) {

@@ -36,9 +36,12 @@ PyMonitorPair to_py(const Monitor& monitor, const MonitorPair& pair) {
 
 const char* body_kind_name(BodyKind kind) {
   switch (kind) {
-    case BodyKind::kNone: return "none";
-    case BodyKind::kLink: return "link";
-    case BodyKind::kObstacle: return "obstacle";
+    case BodyKind::kNone:
+      return "none";
+    case BodyKind::kLink:
+      return "link";
+    case BodyKind::kObstacle:
+      return "obstacle";
   }
   return "?";
 }
@@ -100,11 +103,12 @@ py::array_t<double> class_minimums_batch(Monitor& monitor, const py::object& Q_o
       std::fill(bases.begin(), bases.end(), one);
     } else {
       if (array.ndim() != 2 || array.shape(0) != n || array.shape(1) != 3) {
-        throw std::invalid_argument("class_minimums_batch: bases: expected shape (" + std::to_string(n) +
-                                    ", 3), got " + shape_text(array));
+        throw std::invalid_argument("class_minimums_batch: bases: expected shape (" + std::to_string(n) + ", 3), got " +
+                                    shape_text(array));
       }
       const auto view = array.unchecked<2>();
-      for (py::ssize_t i = 0; i < n; ++i) bases[static_cast<std::size_t>(i)] = BasePose{view(i, 0), view(i, 1), view(i, 2)};
+      for (py::ssize_t i = 0; i < n; ++i)
+        bases[static_cast<std::size_t>(i)] = BasePose{view(i, 0), view(i, 1), view(i, 2)};
     }
   }
   // Every row is checked before the monitor moves, so a bad row changes nothing.
@@ -151,13 +155,16 @@ py::array_t<double> class_minimums_batch(Monitor& monitor, const py::object& Q_o
 void bind_monitor(py::module_& m) {
   py::class_<BasePose>(m, "BasePose", "Planar base pose in W: x (m), y (m), yaw (rad, about +z).")
       .def(py::init<>())
-      .def(py::init([](double x, double y, double yaw) { return BasePose{x, y, yaw}; }), py::arg("x"), py::arg("y"),
-           py::arg("yaw"))
+      .def(py::init([](double x, double y, double yaw) {
+             return BasePose{x, y, yaw};
+           }),
+           py::arg("x"), py::arg("y"), py::arg("yaw"))
       .def_readwrite("x", &BasePose::x)
       .def_readwrite("y", &BasePose::y)
       .def_readwrite("yaw", &BasePose::yaw)
-      .def("matrix", [](const BasePose& p) { return Eigen::Matrix4d(p.to_isometry().matrix()); },
-           "The root pose X_W0 as a 4x4 matrix.")
+      .def(
+          "matrix", [](const BasePose& p) { return Eigen::Matrix4d(p.to_isometry().matrix()); },
+          "The root pose X_W0 as a 4x4 matrix.")
       .def("__iter__", [](const BasePose& p) { return py::iter(py::make_tuple(p.x, p.y, p.yaw)); })
       .def("__repr__", [](const BasePose& p) {
         std::ostringstream text;
@@ -167,14 +174,14 @@ void bind_monitor(py::module_& m) {
       });
 
   py::class_<PyBody>(m, "Body", "One side of a monitor pair: a link's collision element, or an obstacle.")
-      .def_property_readonly("kind", [](const PyBody& b) { return body_kind_name(b.body.kind); },
-                             "'link', 'obstacle' or 'none'")
-      .def_property_readonly("link",
-                             [](const PyBody& b) {
-                               return b.body.kind == BodyKind::kLink ? py::object(py::str(b.link_name))
-                                                                     : py::object(py::none());
-                             },
-                             "Link name, or None.")
+      .def_property_readonly(
+          "kind", [](const PyBody& b) { return body_kind_name(b.body.kind); }, "'link', 'obstacle' or 'none'")
+      .def_property_readonly(
+          "link",
+          [](const PyBody& b) {
+            return b.body.kind == BodyKind::kLink ? py::object(py::str(b.link_name)) : py::object(py::none());
+          },
+          "Link name, or None.")
       .def_property_readonly("link_index",
                              [](const PyBody& b) { return optional_int(b.body.kind == BodyKind::kLink, b.body.link); })
       .def_property_readonly(
@@ -200,7 +207,8 @@ void bind_monitor(py::module_& m) {
       .def_readonly("b", &PyMonitorPair::b)
       .def_readonly("found", &PyMonitorPair::found)
       .def_readonly("result", &PyMonitorPair::result)
-      .def_property_readonly("distance", [](const PyMonitorPair& p) { return p.result.distance; }, "m")
+      .def_property_readonly(
+          "distance", [](const PyMonitorPair& p) { return p.result.distance; }, "m")
       .def_property_readonly("p_WA", [](const PyMonitorPair& p) { return Eigen::Vector3d(p.result.p_WA); })
       .def_property_readonly("p_WB", [](const PyMonitorPair& p) { return Eigen::Vector3d(p.result.p_WB); })
       .def_property_readonly("n_AB_W", [](const PyMonitorPair& p) { return Eigen::Vector3d(p.result.n_AB_W); })
@@ -215,9 +223,7 @@ void bind_monitor(py::module_& m) {
                       "Collision monitor: a robot (arms on a planar base) among obstacles, world frame, metres "
                       "and radians. Pair classes: 'self', 'arm_arm', 'arm_base', 'arm_obstacle', "
                       "'base_obstacle'. Not thread-safe from Python.")
-      .def(py::init([](const RobotModel& model, const py::object& arms) {
-             return Monitor(model, parse_arms(arms));
-           }),
+      .def(py::init([](const RobotModel& model, const py::object& arms) { return Monitor(model, parse_arms(arms)); }),
            py::arg("model"), py::arg("arms") = py::none(),
            "arms: None (found from the URDF tree), a dict {name: root_link}, or (name, root_link) pairs. The "
            "robot starts at q = 0, base (0, 0, 0). Raises ValueError naming the arm or link.")
@@ -226,7 +232,9 @@ void bind_monitor(py::module_& m) {
           py::arg("shape"), "Adds an obstacle (shape in W); returns its handle (an int, never reused).")
       .def(
           "move_obstacle",
-          [](Monitor& monitor, int handle, const Shape& shape) { monitor.move_obstacle(ObstacleHandle{handle}, shape); },
+          [](Monitor& monitor, int handle, const Shape& shape) {
+            monitor.move_obstacle(ObstacleHandle{handle}, shape);
+          },
           py::arg("handle"), py::arg("shape"), "Replaces the obstacle's shape. ValueError for an unknown handle.")
       .def(
           "remove_obstacle", [](Monitor& monitor, int handle) { monitor.remove_obstacle(ObstacleHandle{handle}); },
@@ -339,7 +347,8 @@ void bind_monitor(py::module_& m) {
           "base_links",
           [](const Monitor& monitor) {
             std::vector<std::string> names;
-            for (const int l : monitor.base_links()) names.push_back(monitor.model().links()[static_cast<std::size_t>(l)].name);
+            for (const int l : monitor.base_links())
+              names.push_back(monitor.model().links()[static_cast<std::size_t>(l)].name);
             return names;
           },
           "Names of the base's links, model order (the rows of 'base_obstacle').")
@@ -383,7 +392,8 @@ Every row is checked first (ValueError naming Q[i, j] and its joint, or bases[i]
 monitor stays at the last row.)doc");
 
   py::tuple classes(kNumPairClasses);
-  for (int c = 0; c < kNumPairClasses; ++c) classes[static_cast<std::size_t>(c)] = pair_class_name(static_cast<PairClass>(c));
+  for (int c = 0; c < kNumPairClasses; ++c)
+    classes[static_cast<std::size_t>(c)] = pair_class_name(static_cast<PairClass>(c));
   m.attr("PAIR_CLASSES") = classes;
 }
 

@@ -20,10 +20,14 @@ namespace {
 
 const char* base_status_name(BaseControllerStatus status) {
   switch (status) {
-    case BaseControllerStatus::kDriving: return "driving";
-    case BaseControllerStatus::kTurning: return "turning";
-    case BaseControllerStatus::kReached: return "reached";
-    case BaseControllerStatus::kInvalidInput: return "invalid_input";
+    case BaseControllerStatus::kDriving:
+      return "driving";
+    case BaseControllerStatus::kTurning:
+      return "turning";
+    case BaseControllerStatus::kReached:
+      return "reached";
+    case BaseControllerStatus::kInvalidInput:
+      return "invalid_input";
   }
   return "?";
 }
@@ -137,28 +141,31 @@ void bind_motion(py::module_& m) {
           [](Dmp& dmp, double dt, const py::object& coupling) {
             const bool ok = coupling.is_none() ? dmp.step(dt) : dmp.step(dt, to_vector(coupling, "coupling"));
             if (!ok) {
-              throw std::invalid_argument(
-                  "Dmp.step: refused (dt must be > 0 and finite, coupling finite with " +
-                  std::to_string(dmp.dimensions()) + " values, and the step must not overflow); state unchanged");
+              throw std::invalid_argument("Dmp.step: refused (dt must be > 0 and finite, coupling finite with " +
+                                          std::to_string(dmp.dimensions()) +
+                                          " values, and the step must not overflow); state unchanged");
             }
           },
           py::arg("dt"), py::arg("coupling") = py::none(),
           "One step of dt (s) with coupling p (unit of K (g - x); None = 0). ValueError for refused input.")
-      .def_property_readonly("position", [](const Dmp& d) { return Eigen::VectorXd(d.position()); }, "x")
-      .def_property_readonly("velocity", [](const Dmp& d) { return Eigen::VectorXd(d.velocity()); },
-                             "x' = v / tau (unit of x per s)")
-      .def_property_readonly("scaled_velocity", [](const Dmp& d) { return Eigen::VectorXd(d.scaled_velocity()); },
-                             "v = tau x' (unit of x)")
+      .def_property_readonly(
+          "position", [](const Dmp& d) { return Eigen::VectorXd(d.position()); }, "x")
+      .def_property_readonly(
+          "velocity", [](const Dmp& d) { return Eigen::VectorXd(d.velocity()); }, "x' = v / tau (unit of x per s)")
+      .def_property_readonly(
+          "scaled_velocity", [](const Dmp& d) { return Eigen::VectorXd(d.scaled_velocity()); },
+          "v = tau x' (unit of x)")
       .def_property_readonly("phase", &Dmp::phase, "s in (0, 1]")
       .def_property_readonly("goal", [](const Dmp& d) { return Eigen::VectorXd(d.goal()); })
       .def_property_readonly("start", [](const Dmp& d) { return Eigen::VectorXd(d.start()); })
       .def_property("tau", &Dmp::tau, &Dmp::set_tau, "Temporal scale (s); setting it keeps x'.")
-      .def_property_readonly("weights", [](const Dmp& d) { return Eigen::MatrixXd(d.weights()); },
-                             "basis_functions x dimensions")
+      .def_property_readonly(
+          "weights", [](const Dmp& d) { return Eigen::MatrixXd(d.weights()); }, "basis_functions x dimensions")
       .def_property_readonly("centres", [](const Dmp& d) { return Eigen::VectorXd(d.centres()); })
       .def_property_readonly("widths", [](const Dmp& d) { return Eigen::VectorXd(d.widths()); })
       .def_property_readonly("dimensions", &Dmp::dimensions)
-      .def("forcing", [](const Dmp& d, double s) { return d.forcing(s); }, py::arg("s"), "f(s), one per dimension.")
+      .def(
+          "forcing", [](const Dmp& d, double s) { return d.forcing(s); }, py::arg("s"), "f(s), one per dimension.")
       .def("converged", &Dmp::converged, py::arg("tolerance"), "|g - x| <= tolerance and |v| <= tolerance.");
 
   m.def(
@@ -183,7 +190,9 @@ void bind_motion(py::module_& m) {
 
   // --- Base.
   py::class_<BaseCommand>(m, "BaseCommand", "Unicycle command: linear (m/s along the base's +x), angular (rad/s).")
-      .def(py::init([](double linear, double angular) { return BaseCommand{linear, angular}; }),
+      .def(py::init([](double linear, double angular) {
+             return BaseCommand{linear, angular};
+           }),
            py::arg("linear") = 0.0, py::arg("angular") = 0.0)
       .def_readwrite("linear", &BaseCommand::linear)
       .def_readwrite("angular", &BaseCommand::angular)
@@ -193,15 +202,15 @@ void bind_motion(py::module_& m) {
       });
 
   py::class_<BaseRepulsion>(m, "BaseRepulsion", "A base-obstacle pair as the base controller reads it (m, W).")
-      .def(py::init([](double distance, const py::object& p_W_base, const py::object& p_W_obstacle,
-                       const py::object& n) {
-             BaseRepulsion r;
-             r.distance = distance;
-             r.p_W_base = to_vector3(p_W_base, "p_W_base");
-             r.p_W_obstacle = to_vector3(p_W_obstacle, "p_W_obstacle");
-             r.n_W_base_to_obstacle = to_vector3(n, "n_W_base_to_obstacle");
-             return r;
-           }),
+      .def(py::init(
+               [](double distance, const py::object& p_W_base, const py::object& p_W_obstacle, const py::object& n) {
+                 BaseRepulsion r;
+                 r.distance = distance;
+                 r.p_W_base = to_vector3(p_W_base, "p_W_base");
+                 r.p_W_obstacle = to_vector3(p_W_obstacle, "p_W_obstacle");
+                 r.n_W_base_to_obstacle = to_vector3(n, "n_W_base_to_obstacle");
+                 return r;
+               }),
            py::arg("distance"), py::arg("p_W_base"), py::arg("p_W_obstacle"), py::arg("n_W_base_to_obstacle"))
       .def_readonly("distance", &BaseRepulsion::distance)
       .def_property_readonly("p_W_base", [](const BaseRepulsion& r) { return Eigen::Vector3d(r.p_W_base); })
@@ -262,10 +271,12 @@ void bind_motion(py::module_& m) {
             return c.reached(to_base_pose(pose, "pose"), to_base_pose(goal, "goal"));
           },
           py::arg("pose"), py::arg("goal"))
-      .def_property_readonly("status", [](const BaseController& c) { return base_status_name(c.status()); },
-                             "'driving', 'turning', 'reached' or 'invalid_input'")
-      .def_property_readonly("last_field", [](const BaseController& c) { return Eigen::Vector2d(c.last_field()); },
-                             "Desired planar velocity u (m/s, W) of the last step.")
+      .def_property_readonly(
+          "status", [](const BaseController& c) { return base_status_name(c.status()); },
+          "'driving', 'turning', 'reached' or 'invalid_input'")
+      .def_property_readonly(
+          "last_field", [](const BaseController& c) { return Eigen::Vector2d(c.last_field()); },
+          "Desired planar velocity u (m/s, W) of the last step.")
       .def_property_readonly("driving_backwards", &BaseController::driving_backwards)
       .def_property_readonly("last_command", &BaseController::last_command)
       .def_property_readonly("parameters", &BaseController::parameters);
@@ -288,26 +299,24 @@ void bind_motion(py::module_& m) {
       .def_readwrite("dt", &Scenario::dt, "s")
       .def_readwrite("duration", &Scenario::duration, "s")
       .def_readwrite("stop_on_collision", &Scenario::stop_on_collision)
-      .def_property_readonly(
-          "arms",
-          [](const Scenario& s) {
-            std::vector<std::string> names;
-            for (const ArmGoalSpec& arm : s.arms) names.push_back(arm.arm);
-            return names;
-          })
-      .def_property_readonly(
-          "obstacles",
-          [](const Scenario& s) {
-            py::list out;
-            for (const ObstacleSpec& o : s.obstacles) {
-              py::dict d;
-              d["name"] = o.name;
-              d["shape"] = o.shape_W;
-              d["moving"] = !o.path.empty();
-              out.append(d);
-            }
-            return out;
-          })
+      .def_property_readonly("arms",
+                             [](const Scenario& s) {
+                               std::vector<std::string> names;
+                               for (const ArmGoalSpec& arm : s.arms) names.push_back(arm.arm);
+                               return names;
+                             })
+      .def_property_readonly("obstacles",
+                             [](const Scenario& s) {
+                               py::list out;
+                               for (const ObstacleSpec& o : s.obstacles) {
+                                 py::dict d;
+                                 d["name"] = o.name;
+                                 d["shape"] = o.shape_W;
+                                 d["moving"] = !o.path.empty();
+                                 out.append(d);
+                               }
+                               return out;
+                             })
       .def("__repr__", [](const Scenario& s) { return "Scenario('" + s.name + "')"; });
   m.def("load_scenario", &load_scenario, py::arg("path"),
         "Reads a scenario YAML file. Raises ValueError naming the file and field.");
@@ -316,7 +325,8 @@ void bind_motion(py::module_& m) {
                         "Fixed-step kinematic simulation of a scenario (monitor, base controller, DMPs and arm "
                         "controllers). A distance below zero is a collision.")
       .def(py::init([](const py::object& scenario) {
-             if (py::isinstance<py::str>(scenario)) return std::make_unique<Simulator>(load_scenario(scenario.cast<std::string>()));
+             if (py::isinstance<py::str>(scenario))
+               return std::make_unique<Simulator>(load_scenario(scenario.cast<std::string>()));
              return std::make_unique<Simulator>(scenario.cast<const Scenario&>());
            }),
            py::arg("scenario"), "scenario: a Scenario or a path to its YAML file.")

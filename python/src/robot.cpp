@@ -13,11 +13,16 @@ namespace {
 
 const char* source_name(GeometrySource source) {
   switch (source) {
-    case GeometrySource::kSphere: return "sphere";
-    case GeometrySource::kBox: return "box";
-    case GeometrySource::kCylinder: return "cylinder";
-    case GeometrySource::kMesh: return "mesh";
-    case GeometrySource::kDirect: return "direct";
+    case GeometrySource::kSphere:
+      return "sphere";
+    case GeometrySource::kBox:
+      return "box";
+    case GeometrySource::kCylinder:
+      return "cylinder";
+    case GeometrySource::kMesh:
+      return "mesh";
+    case GeometrySource::kDirect:
+      return "direct";
   }
   return "?";
 }
@@ -210,8 +215,7 @@ void bind_robot(py::module_& m) {
       [](const RobotModel& model, const py::object& q, const py::object& link, const py::object& p_WQ,
          const py::object& base) {
         const RobotState state = placed_state(model, q, base);
-        return Eigen::MatrixXd(
-            point_jacobian_checked(model, state, link_of(model, link), to_vector3(p_WQ, "p_WQ")));
+        return Eigen::MatrixXd(point_jacobian_checked(model, state, link_of(model, link), to_vector3(p_WQ, "p_WQ")));
       },
       py::arg("model"), py::arg("q"), py::arg("link"), py::arg("p_WQ"), py::arg("base") = py::none(),
       "6 x num_positions geometric Jacobian of the point p_WQ (m, W) fixed to `link` (name or index): rows 0-2 "

@@ -64,10 +64,13 @@ void bind_shapes(py::module_& m) {
            }),
            py::arg("center"), py::arg("radius"),
            "Raises ValueError (naming the field) for a non-finite centre or a negative or non-finite radius.")
-      .def_property_readonly("center", [](const Sphere& s) { return Eigen::Vector3d(s.p_WC); }, "(3,) m, W")
-      .def_property_readonly("radius", [](const Sphere& s) { return s.radius; }, "m")
+      .def_property_readonly(
+          "center", [](const Sphere& s) { return Eigen::Vector3d(s.p_WC); }, "(3,) m, W")
+      .def_property_readonly(
+          "radius", [](const Sphere& s) { return s.radius; }, "m")
       .def_property_readonly("kind", [](const Sphere&) { return "sphere"; })
-      .def("row", [](const Sphere& s) { return row_of(s); }, "The signed_distance_batch row [x y z r].")
+      .def(
+          "row", [](const Sphere& s) { return row_of(s); }, "The signed_distance_batch row [x y z r].")
       .def("__repr__", [](const Sphere& s) {
         std::ostringstream text;
         text.precision(17);
@@ -83,17 +86,19 @@ void bind_shapes(py::module_& m) {
            }),
            py::arg("p"), py::arg("q"), py::arg("radius"),
            "Raises ValueError (naming the field) for non-finite endpoints or a negative or non-finite radius.")
-      .def_property_readonly("p", [](const Capsule& c) { return Eigen::Vector3d(c.p_WP); }, "(3,) m, W")
-      .def_property_readonly("q", [](const Capsule& c) { return Eigen::Vector3d(c.p_WQ); }, "(3,) m, W")
-      .def_property_readonly("radius", [](const Capsule& c) { return c.radius; }, "m")
+      .def_property_readonly(
+          "p", [](const Capsule& c) { return Eigen::Vector3d(c.p_WP); }, "(3,) m, W")
+      .def_property_readonly(
+          "q", [](const Capsule& c) { return Eigen::Vector3d(c.p_WQ); }, "(3,) m, W")
+      .def_property_readonly(
+          "radius", [](const Capsule& c) { return c.radius; }, "m")
       .def_property_readonly("kind", [](const Capsule&) { return "capsule"; })
-      .def("row", [](const Capsule& c) { return row_of(c); },
-           "The signed_distance_batch row [px py pz qx qy qz r].")
+      .def(
+          "row", [](const Capsule& c) { return row_of(c); }, "The signed_distance_batch row [px py pz qx qy qz r].")
       .def("__repr__", [](const Capsule& c) {
         std::ostringstream text;
         text.precision(17);
-        text << "Capsule(p=" << vector_text(c.p_WP) << ", q=" << vector_text(c.p_WQ) << ", radius=" << c.radius
-             << ")";
+        text << "Capsule(p=" << vector_text(c.p_WP) << ", q=" << vector_text(c.p_WQ) << ", radius=" << c.radius << ")";
         return text.str();
       });
 
@@ -113,15 +118,19 @@ void bind_shapes(py::module_& m) {
              return Box(X, to_vector3(half_extents, "Box.half_extents"));
            }),
            py::arg("rotation"), py::arg("translation"), py::arg("half_extents"))
-      .def_property_readonly("pose", [](const Box& b) { return Eigen::Matrix4d(b.X_WB.matrix()); }, "(4, 4) X_WB")
-      .def_property_readonly("rotation", [](const Box& b) { return Eigen::Matrix3d(b.X_WB.linear()); },
-                             "(3, 3) R_WB")
-      .def_property_readonly("center", [](const Box& b) { return Eigen::Vector3d(b.X_WB.translation()); },
-                             "(3,) m, W: the box centre (the pose's translation)")
-      .def_property_readonly("half_extents", [](const Box& b) { return Eigen::Vector3d(b.half_extents); }, "(3,) m")
+      .def_property_readonly(
+          "pose", [](const Box& b) { return Eigen::Matrix4d(b.X_WB.matrix()); }, "(4, 4) X_WB")
+      .def_property_readonly(
+          "rotation", [](const Box& b) { return Eigen::Matrix3d(b.X_WB.linear()); }, "(3, 3) R_WB")
+      .def_property_readonly(
+          "center", [](const Box& b) { return Eigen::Vector3d(b.X_WB.translation()); },
+          "(3,) m, W: the box centre (the pose's translation)")
+      .def_property_readonly(
+          "half_extents", [](const Box& b) { return Eigen::Vector3d(b.half_extents); }, "(3,) m")
       .def_property_readonly("kind", [](const Box&) { return "box"; })
-      .def("row", [](const Box& b) { return row_of(b); },
-           "The signed_distance_batch row [cx cy cz, R row-major (9), hx hy hz].")
+      .def(
+          "row", [](const Box& b) { return row_of(b); },
+          "The signed_distance_batch row [cx cy cz, R row-major (9), hx hy hz].")
       .def("__repr__", [](const Box& b) {
         std::ostringstream text;
         text.precision(17);
@@ -138,10 +147,13 @@ void bind_shapes(py::module_& m) {
            }),
            py::arg("normal"), py::arg("offset"),
            "Raises ValueError for a zero or non-finite normal or a non-finite offset.")
-      .def_property_readonly("normal", [](const Halfspace& h) { return Eigen::Vector3d(h.n_W); }, "(3,) unit, W")
-      .def_property_readonly("offset", [](const Halfspace& h) { return h.offset; }, "m")
+      .def_property_readonly(
+          "normal", [](const Halfspace& h) { return Eigen::Vector3d(h.n_W); }, "(3,) unit, W")
+      .def_property_readonly(
+          "offset", [](const Halfspace& h) { return h.offset; }, "m")
       .def_property_readonly("kind", [](const Halfspace&) { return "halfspace"; })
-      .def("row", [](const Halfspace& h) { return row_of(h); }, "The signed_distance_batch row [nx ny nz offset].")
+      .def(
+          "row", [](const Halfspace& h) { return row_of(h); }, "The signed_distance_batch row [nx ny nz offset].")
       .def("__repr__", [](const Halfspace& h) {
         std::ostringstream text;
         text.precision(17);
@@ -176,8 +188,8 @@ void bind_shapes(py::module_& m) {
       py::arg("a"), py::arg("b"),
       "Exact signed distance from shape a to shape b (any pair but two half-spaces, which raises ValueError).");
   m.def(
-      "overlaps", [](const Shape& a, const Shape& b, double margin) { return overlaps(a, b, margin); },
-      py::arg("a"), py::arg("b"), py::arg("margin") = 0.0,
+      "overlaps", [](const Shape& a, const Shape& b, double margin) { return overlaps(a, b, margin); }, py::arg("a"),
+      py::arg("b"), py::arg("margin") = 0.0,
       "True when the signed distance is < margin (m). Touching shapes do not overlap with margin 0. Two "
       "half-spaces overlap unless their boundaries are parallel, facing away, at least margin apart.");
   m.def(
