@@ -1,7 +1,8 @@
 # The mobile base (differential drive) drives 3 m past two pillars and a
 # crate, with both arms held upright inside its footprint, and stops at its
-# goal pose. The straight line to the goal passes within 3 cm of the first
-# pillar's face, closer than the base's half width.
+# goal pose. Driving straight at the goal, the base would graze the first
+# pillar: its centre line passes 0.29 m from the pillar's face, and the base
+# is 0.30 m half wide.
 name: base_through_obstacles
 description: the base drives to its goal between obstacles
 robot:
