@@ -133,7 +133,7 @@ def plot_potential(summary, cols, out):
     fig, ax = plt.subplots(figsize=(7, 4))
     for arm in arms_in(cols):
         ax.plot(cols["t"], cols[arm + "_potential"], label=arm + ": |p| obstacle term (DMP units)")
-        ax.plot(cols["t"], cols[arm + "_repulsion"], linestyle="--", label=arm + ": whole-arm repulsion (m/s)")
+        ax.plot(cols["t"], cols[arm + "_repulsion"], linestyle="--", label=arm + ": strongest whole-arm push (m/s)")
     ax.set_xlabel("t (s)")
     ax.set_title("Potential field during the motion")
     ax.legend(fontsize=8)

@@ -104,7 +104,6 @@ ArmStatus ArmController::step(const Monitor& monitor, const Eigen::Ref<const Eig
   // Repulsion: every near pair touching one of this arm's links pushes
   // that link's witness point away from the other body.
   ArmVector qdot_repulsion = ArmVector::Zero(n);
-  Eigen::Vector3d total = Eigen::Vector3d::Zero();
   ArmJacobian J_point;
   for (const MonitorPair& pair : near) {
     for (int side = 0; side < 2; ++side) {
@@ -120,10 +119,9 @@ ArmStatus ArmController::step(const Monitor& monitor, const Eigen::Ref<const Eig
       const Eigen::Vector3d v_push = params_.repulsion_speed * closeness * closeness * away;
       if (!arm_jacobian(monitor, body.link, point, J_point)) continue;
       qdot_repulsion += damped_inverse_times(J_point, v_push, params_.repulsion_damping);
-      total += v_push;
+      last_repulsion_speed_ = std::max(last_repulsion_speed_, v_push.norm());
     }
   }
-  last_repulsion_speed_ = total.norm();
   qdot_arm.noalias() += N * qdot_repulsion;
 
   // Velocity limits by one common factor (keeps the direction), then each

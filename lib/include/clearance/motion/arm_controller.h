@@ -68,7 +68,8 @@ class ArmController {
   int arm() const noexcept { return arm_; }
   /// Indices into q of this arm's joints, root to tip.
   const std::vector<int>& q_indices() const noexcept { return q_indices_; }
-  /// Magnitude (m/s) of the summed repulsion of the last step, for plots.
+  /// Speed (m/s) of the strongest single push of the last step, for plots
+  /// (the two pushes of a pair inside one arm would cancel in a sum).
   double last_repulsion_speed() const noexcept { return last_repulsion_speed_; }
 
  private:
