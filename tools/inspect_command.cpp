@@ -23,22 +23,6 @@ struct InspectArgs {
   std::vector<std::string> package_paths;
 };
 
-const char* source_name(GeometrySource source) {
-  switch (source) {
-    case GeometrySource::kSphere:
-      return "sphere";
-    case GeometrySource::kBox:
-      return "box";
-    case GeometrySource::kCylinder:
-      return "cylinder";
-    case GeometrySource::kMesh:
-      return "mesh";
-    case GeometrySource::kDirect:
-      return "direct";
-  }
-  return "unknown";
-}
-
 std::string vec(const Eigen::Vector3d& v) {
   char text[96];
   std::snprintf(text, sizeof text, "(%.6g, %.6g, %.6g)", v.x(), v.y(), v.z());
@@ -120,7 +104,7 @@ void print_model(const RobotModel& model, const InspectArgs& args) {
   for (const Link& link : links) {
     for (const CollisionElement& c : link.collisions) {
       ++shapes;
-      std::printf("  %-24s %-34s %-8s %s\n", link.name.c_str(), c.name.c_str(), source_name(c.source),
+      std::printf("  %-24s %-34s %-8s %s\n", link.name.c_str(), c.name.c_str(), geometry_source_name(c.source),
                   describe(c.shape_L).c_str());
       if (c.source == GeometrySource::kMesh) {
         std::printf(

@@ -68,8 +68,7 @@ struct FclMonitor::Impl {
   std::vector<ObjectPtr> element_objects;
   std::vector<int> arm_elements;
   std::vector<int> base_elements;
-  std::vector<RobotPair> robot_pairs;                  // sorted by class
-  std::array<int, kNumPairClasses + 1> class_begin{};  // robot_pairs of class c: [begin[c], begin[c + 1])
+  std::vector<RobotPair> robot_pairs;  // the monitor's, sorted by class
 
   std::vector<ObjectPtr> obstacle_objects;
   // Handle of obstacle_objects[i]; each object's user data points at its
@@ -111,6 +110,7 @@ struct FclMonitor::Impl {
 
   void closest_robot_pair(PairClass pair_class, MonitorPair& best) const;
   void closest_obstacle(int e, PairClass pair_class, MonitorPair& best) const;
+  void closest_of_class(PairClass pair_class, MonitorPair& best) const;
 
   // The standard FCL distance callbacks: the tree calls them with (tree
   // object, query object, data); `dist` is the bound the tree prunes
@@ -183,34 +183,12 @@ FclMonitor::Impl::Impl(const Monitor& monitor) {
   }
   first_element[static_cast<std::size_t>(num_links)] = static_cast<int>(elements.size());
 
-  // Every element pair of a checked link pair is checked: the monitor skips
-  // whole link pairs (adjacent, disabled, rigidly joined), never single elements.
-  for (const auto& [la, lb] : monitor.checked_link_pairs()) {
-    const int arm_a = monitor.arm_of_link(la);
-    const int arm_b = monitor.arm_of_link(lb);
-    PairClass pair_class = PairClass::kSelf;
-    bool swap = false;
-    if (arm_a >= 0 && arm_b >= 0 && arm_a != arm_b) {
-      pair_class = PairClass::kArmArm;
-    } else if ((arm_a < 0) != (arm_b < 0)) {
-      pair_class = PairClass::kArmBase;
-      swap = arm_a < 0;  // the arm's element first
-    }
-    for (int ea = first_element[static_cast<std::size_t>(la)]; ea < first_element[static_cast<std::size_t>(la) + 1];
-         ++ea) {
-      for (int eb = first_element[static_cast<std::size_t>(lb)]; eb < first_element[static_cast<std::size_t>(lb) + 1];
-           ++eb) {
-        robot_pairs.push_back(swap ? RobotPair{eb, ea, pair_class} : RobotPair{ea, eb, pair_class});
-      }
-    }
-  }
-  std::stable_sort(robot_pairs.begin(), robot_pairs.end(),
-                   [](const RobotPair& x, const RobotPair& y) { return x.pair_class < y.pair_class; });
-  for (int c = 0; c <= kNumPairClasses; ++c) {
-    class_begin[static_cast<std::size_t>(c)] = static_cast<int>(
-        std::lower_bound(robot_pairs.begin(), robot_pairs.end(), c,
-                         [](const RobotPair& p, int cls) { return static_cast<int>(p.pair_class) < cls; }) -
-        robot_pairs.begin());
+  // Exactly the monitor's robot pairs, in its class order and orientation.
+  auto element_index = [&](const Body& body) {
+    return first_element[static_cast<std::size_t>(body.link)] + body.element;
+  };
+  for (const RobotElementPair& p : monitor.robot_element_pairs()) {
+    robot_pairs.push_back({element_index(p.a), element_index(p.b), p.pair_class});
   }
 
   request.gjk_solver_type = fcl::GST_INDEP;
@@ -253,15 +231,27 @@ void FclMonitor::Impl::rebuild_obstacles(const Monitor& monitor) {
 }
 
 void FclMonitor::Impl::closest_robot_pair(PairClass pair_class, MonitorPair& best) const {
-  const int c = static_cast<int>(pair_class);
-  for (int i = class_begin[static_cast<std::size_t>(c)]; i < class_begin[static_cast<std::size_t>(c) + 1]; ++i) {
-    const RobotPair& p = robot_pairs[static_cast<std::size_t>(i)];
+  for (const RobotPair& p : robot_pairs) {
+    if (p.pair_class != pair_class) continue;
     const fcl::CollisionObjectd* a = object(p.a);
     const fcl::CollisionObjectd* b = object(p.b);
     // The AABB gap never exceeds the distance: a pair no closer than best is skipped.
     if (!(a->getAABB().distance(b->getAABB()) < prune_bound(best.result.distance))) continue;
     const SignedDistanceResult r = distance(a, b);
     if (r.distance < best.result.distance) best = robot_pair_result(p, r);
+  }
+}
+
+void FclMonitor::Impl::closest_of_class(PairClass pair_class, MonitorPair& best) const {
+  switch (pair_class) {
+    case PairClass::kArmObstacle:
+      for (int e : arm_elements) closest_obstacle(e, pair_class, best);
+      break;
+    case PairClass::kBaseObstacle:
+      for (int e : base_elements) closest_obstacle(e, pair_class, best);
+      break;
+    default:
+      closest_robot_pair(pair_class, best);
   }
 }
 
@@ -288,16 +278,9 @@ void FclMonitor::sync(const Monitor& monitor) {
 void FclMonitor::sync_obstacles(const Monitor& monitor) { impl_->rebuild_obstacles(monitor); }
 
 MonitorPair FclMonitor::closest(PairClass pair_class) const {
-  const Impl& m = *impl_;
   MonitorPair best;
   best.pair_class = pair_class;
-  if (pair_class == PairClass::kArmObstacle) {
-    for (int e : m.arm_elements) m.closest_obstacle(e, pair_class, best);
-  } else if (pair_class == PairClass::kBaseObstacle) {
-    for (int e : m.base_elements) m.closest_obstacle(e, pair_class, best);
-  } else {
-    m.closest_robot_pair(pair_class, best);
-  }
+  impl_->closest_of_class(pair_class, best);
   return best;
 }
 
@@ -309,18 +292,8 @@ ClassMinimums FclMonitor::closest_by_class() const {
 
 MonitorPair FclMonitor::closest() const {
   // One bound shared by every class, as the monitor does.
-  const Impl& m = *impl_;
   MonitorPair best;
-  for (int c = 0; c < kNumPairClasses; ++c) {
-    const auto pair_class = static_cast<PairClass>(c);
-    if (pair_class == PairClass::kArmObstacle) {
-      for (int e : m.arm_elements) m.closest_obstacle(e, pair_class, best);
-    } else if (pair_class == PairClass::kBaseObstacle) {
-      for (int e : m.base_elements) m.closest_obstacle(e, pair_class, best);
-    } else {
-      m.closest_robot_pair(pair_class, best);
-    }
-  }
+  for (int c = 0; c < kNumPairClasses; ++c) impl_->closest_of_class(static_cast<PairClass>(c), best);
   return best;
 }
 

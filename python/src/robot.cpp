@@ -11,22 +11,6 @@
 namespace clearance::python {
 namespace {
 
-const char* source_name(GeometrySource source) {
-  switch (source) {
-    case GeometrySource::kSphere:
-      return "sphere";
-    case GeometrySource::kBox:
-      return "box";
-    case GeometrySource::kCylinder:
-      return "cylinder";
-    case GeometrySource::kMesh:
-      return "mesh";
-    case GeometrySource::kDirect:
-      return "direct";
-  }
-  return "?";
-}
-
 // A link given by name or index.
 int link_of(const RobotModel& model, const py::handle& link) {
   if (py::isinstance<py::str>(link)) return model.link_index(link.cast<std::string>());
@@ -157,7 +141,7 @@ void bind_robot(py::module_& m) {
               py::dict d;
               d["name"] = element.name;
               d["shape"] = element.shape_L;
-              d["source"] = source_name(element.source);
+              d["source"] = geometry_source_name(element.source);
               d["mesh_file"] = element.mesh_file;
               out.append(d);
             }

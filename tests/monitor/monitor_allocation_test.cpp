@@ -73,7 +73,7 @@ TEST(MonitorAllocation, UpdateAndQueriesAllocateNothing) {
   testing::g_counting = false;
   EXPECT_EQ(testing::g_allocations.load(), 0);
   EXPECT_TRUE(std::isfinite(sink));
-  EXPECT_LT(near.size(), near.capacity() + 1);
+  EXPECT_FALSE(near.empty());  // the range query did fill the buffer (the base is 1 cm from the floor)
 }
 
 }  // namespace

@@ -157,7 +157,7 @@ TEST(Monitor, HandModelDistancesAtZero) {
   EXPECT_NEAR(mat.link_obstacle(2, 0), 0.06, kHandTol);
   EXPECT_NEAR(mat.link_obstacle(1, 1), 0.2, kHandTol);
   EXPECT_NEAR(mat.link_link(1, 3), 0.5, kHandTol);
-  EXPECT_NEAR(mat.link_link(3, 2), std::hypot(0.6, 0.0) - 0.09, kHandTol);
+  EXPECT_NEAR(mat.link_link(3, 2), 0.6 - 0.09, kHandTol);                   // core ends side by side at z = 0.6
   EXPECT_EQ(mat.link_link(0, 1), std::numeric_limits<double>::infinity());  // adjacent: skipped
   ASSERT_EQ(mat.base_obstacle.rows(), 1);
   EXPECT_NEAR(mat.base_obstacle(0, 1), 0.05, kHandTol);
@@ -345,6 +345,10 @@ TEST(Monitor, ConcurrentQueries) {
   shared.closest_per_link(want_links);
   std::vector<MonitorPair> want_near;
   shared.pairs_within(0.1, want_near);
+  const double want_overall = shared.closest().distance();
+  double least_class = std::numeric_limits<double>::infinity();
+  for (const MonitorPair& p : want) least_class = std::min(least_class, p.distance());
+  EXPECT_EQ(want_overall, least_class);  // the overall minimum is the least class minimum
 
   constexpr int kThreads = 4;
   std::vector<int> mismatches(kThreads, 0);
@@ -362,11 +366,7 @@ TEST(Monitor, ConcurrentQueries) {
         for (std::size_t l = 0; l < links.size(); ++l) mismatches[t] += links[l].distance() != want_links[l].distance();
         shared.pairs_within(0.1, near);
         mismatches[t] += near.size() != want_near.size();
-        mismatches[t] +=
-            shared.closest().distance() != want[static_cast<std::size_t>(PairClass::kSelf)].distance() &&
-            shared.closest().distance() != std::min_element(want.begin(), want.end(), [](auto& a, auto& b) {
-                                             return a.distance() < b.distance();
-                                           })->distance();
+        mismatches[t] += shared.closest().distance() != want_overall;
       }
     });
   }

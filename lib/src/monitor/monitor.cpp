@@ -488,22 +488,23 @@ void Monitor::closest_obstacle(const std::vector<ElementGroup>& groups, PairClas
                          [&](double g2) { return !gap_may_be_closer_than(g2, best.result.distance); }, consider);
 }
 
-void Monitor::closest_obstacle_of_class(PairClass pair_class, MonitorPair& best) const noexcept {
-  if (pair_class == PairClass::kArmObstacle) {
-    closest_obstacle(arm_groups_, pair_class, best);
-  } else {
-    closest_obstacle(base_groups_, pair_class, best);
+void Monitor::closest_of_class(PairClass pair_class, MonitorPair& best) const noexcept {
+  switch (pair_class) {
+    case PairClass::kArmObstacle:
+      closest_obstacle(arm_groups_, pair_class, best);
+      break;
+    case PairClass::kBaseObstacle:
+      closest_obstacle(base_groups_, pair_class, best);
+      break;
+    default:
+      closest_robot_pair(pair_class, best);
   }
 }
 
 MonitorPair Monitor::closest(PairClass pair_class) const noexcept {
   MonitorPair best;
   best.pair_class = pair_class;
-  if (pair_class == PairClass::kArmObstacle || pair_class == PairClass::kBaseObstacle) {
-    closest_obstacle_of_class(pair_class, best);
-  } else {
-    closest_robot_pair(pair_class, best);
-  }
+  closest_of_class(pair_class, best);
   return best;
 }
 
@@ -516,14 +517,7 @@ ClassMinimums Monitor::closest_by_class() const noexcept {
 MonitorPair Monitor::closest() const noexcept {
   // One bound shared by every class prunes more than five separate minima.
   MonitorPair best;
-  for (int c = 0; c < kNumPairClasses; ++c) {
-    const auto pair_class = static_cast<PairClass>(c);
-    if (pair_class == PairClass::kArmObstacle || pair_class == PairClass::kBaseObstacle) {
-      closest_obstacle_of_class(pair_class, best);
-    } else {
-      closest_robot_pair(pair_class, best);
-    }
-  }
+  for (int c = 0; c < kNumPairClasses; ++c) closest_of_class(static_cast<PairClass>(c), best);
   return best;
 }
 
@@ -603,6 +597,12 @@ void Monitor::distance_matrices(DistanceMatrices& out) const {
 }
 
 // --- What the monitor holds.
+
+std::vector<RobotElementPair> Monitor::robot_element_pairs() const {
+  std::vector<RobotElementPair> pairs;
+  for (const RobotPair& p : robot_pairs_) pairs.push_back({element_body(p.a), element_body(p.b), p.pair_class});
+  return pairs;
+}
 
 std::vector<std::pair<int, int>> Monitor::checked_link_pairs() const {
   std::vector<std::pair<int, int>> pairs;

@@ -93,13 +93,14 @@ ArmStatus ArmController::step(const Monitor& monitor, const Eigen::Ref<const Eig
   // Task: the end effector's velocity relative to what the base gives it.
   ArmJacobian J_ee;
   if (!arm_jacobian(monitor, ee_link_, end_effector_position(monitor), J_ee)) return ArmStatus::kBadInput;
-  ArmVector qdot_arm = damped_inverse_times(J_ee, v_W_desired - v_W_carried, params_.damping);
-
-  // Null space of the task, N = I - J^+ J with J^+ the damped inverse.
+  // J^+ = J^T (J J^T + lambda^2 I)^-1, factored once for the task and its
+  // null space N = I - J^+ J.
   Eigen::Matrix3d A = J_ee * J_ee.transpose();
   A.diagonal().array() += params_.damping * params_.damping;
+  const Eigen::LDLT<Eigen::Matrix3d> A_ldlt(A);
+  ArmVector qdot_arm = J_ee.transpose() * A_ldlt.solve(v_W_desired - v_W_carried);
   ArmMatrix N = ArmMatrix::Identity(n, n);
-  N.noalias() -= J_ee.transpose() * A.ldlt().solve(J_ee);
+  N.noalias() -= J_ee.transpose() * A_ldlt.solve(J_ee);
 
   // Repulsion: every near pair touching one of this arm's links pushes
   // that link's witness point away from the other body.

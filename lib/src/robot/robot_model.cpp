@@ -38,6 +38,22 @@ const char* joint_type_name(JointType type) noexcept {
   return "unknown";
 }
 
+const char* geometry_source_name(GeometrySource source) noexcept {
+  switch (source) {
+    case GeometrySource::kSphere:
+      return "sphere";
+    case GeometrySource::kBox:
+      return "box";
+    case GeometrySource::kCylinder:
+      return "cylinder";
+    case GeometrySource::kMesh:
+      return "mesh";
+    case GeometrySource::kDirect:
+      return "direct";
+  }
+  return "unknown";
+}
+
 double shape_volume(const Shape& shape) noexcept {
   constexpr double kPi = 3.14159265358979323846;
   struct Visitor {

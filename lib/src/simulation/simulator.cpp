@@ -19,8 +19,6 @@ constexpr double kDemonstrationDt = 0.01;
 // Capacity of the near-pair buffer; more pairs in range only allocate.
 constexpr std::size_t kNearPairCapacity = 4096;
 
-Eigen::Isometry3d planar(const BasePose& base) { return base.to_isometry(); }
-
 // Minimum-jerk segments through the waypoints (rest at each), one sample
 // every kDemonstrationDt over `duration` s, segment times proportional to
 // their lengths (Flash and Hogan 1985).
@@ -154,7 +152,8 @@ Simulator::Simulator(const Scenario& scenario) : scenario_(scenario) {
     arm->tip_link = collision_link_at_or_above(m, arm->controller->end_effector_link());
     arm->last_ee_W = arm->controller->end_effector_position(*monitor_);
     if (!spec.hold) {
-      const Eigen::Isometry3d X_FW = spec.goal_in_base_frame ? planar(base_).inverse() : Eigen::Isometry3d::Identity();
+      const Eigen::Isometry3d X_FW =
+          spec.goal_in_base_frame ? base_.to_isometry().inverse() : Eigen::Isometry3d::Identity();
       std::vector<Eigen::Vector3d> points = {X_FW * arm->last_ee_W};
       for (const auto& v : spec.via) points.push_back(v);
       points.push_back(spec.goal);
@@ -219,7 +218,7 @@ int Simulator::rows() const noexcept {
 
 bool Simulator::goals_reached() noexcept {
   bool all = true;
-  const Eigen::Isometry3d X_W0 = planar(base_);
+  const Eigen::Isometry3d X_W0 = base_.to_isometry();
   for (auto& arm : arms_) {
     if (arm->spec->hold) continue;
     const Eigen::Vector3d goal_W = arm->spec->goal_in_base_frame ? X_W0 * arm->spec->goal : arm->spec->goal;
@@ -237,13 +236,7 @@ bool Simulator::goals_reached() noexcept {
   return all;
 }
 
-bool Simulator::step() noexcept {
-  if (finished_) return false;
-  const Scenario& sc = scenario_;
-  const double dt = sc.dt;
-
-  // Monitor: obstacles to their place at t, the robot, then the queries.
-  auto monitor_start = std::chrono::steady_clock::now();
+void Simulator::place_moving_obstacles() noexcept {
   for (MovingObstacle& mo : moving_) {
     const double length = mo.cumulative.back();
     double s = mo.spec->speed * t_;
@@ -255,10 +248,18 @@ bool Simulator::step() noexcept {
     mo.position = mo.points[i - 1] + u * (mo.points[i] - mo.points[i - 1]);
     monitor_->move_obstacle(mo.handle, translated_by(mo.spec->shape_W, mo.position - mo.points.front()));
   }
-  monitor_->update(q_, base_);
-  current_ = monitor_->closest_by_class();
+}
+
+bool Simulator::step() noexcept {
+  if (finished_) return false;
+  const Scenario& sc = scenario_;
+  const double dt = sc.dt;
+
+  // The monitor already holds this state (placed at the end of the last
+  // step, or by the constructor): the controllers' range query remains.
+  const auto range_start = std::chrono::steady_clock::now();
   monitor_->pairs_within(near_range_, near_);
-  const double monitor_us = micros_since(monitor_start);
+  double monitor_us = micros_since(range_start);
 
   double overall = kInf;
   const MonitorPair* closest = nullptr;
@@ -286,12 +287,12 @@ bool Simulator::step() noexcept {
 
   // Controllers: base first, so the arms know what it carries them by.
   auto controller_start = std::chrono::steady_clock::now();
-  const Eigen::Isometry3d X_W0 = planar(base_);
+  const Eigen::Isometry3d X_W0 = base_.to_isometry();
   if (base_controller_) {
     repulsions_.clear();
     for (const MonitorPair& p : near_) {
       if (p.pair_class != PairClass::kBaseObstacle) continue;
-      repulsions_.push_back({p.distance(), p.result.p_WA, p.result.p_WB, p.result.n_AB_W});
+      repulsions_.push_back(base_repulsion(p));
     }
     base_command_ =
         base_controller_->step(base_, sc.base.goal, repulsions_.data(), static_cast<int>(repulsions_.size()), dt);
@@ -334,19 +335,24 @@ bool Simulator::step() noexcept {
   if (base_controller_) base_ = integrate_unicycle(base_, base_command_, dt);
   t_ += dt;
   ++steps_;
-  monitor_us_sum_ += monitor_us;
   controller_us_sum_ += controller_us;
-  summary_.monitor_us_max = std::max(summary_.monitor_us_max, monitor_us);
   summary_.controller_us_max = std::max(summary_.controller_us_max, controller_us);
 
-  // The log and the goals see the state after the step.
+  // The next state: obstacles to their place at the new t, the robot, the
+  // class minima (logged now, checked for collision by the next step).
+  const auto monitor_start = std::chrono::steady_clock::now();
+  place_moving_obstacles();
   monitor_->update(q_, base_);
+  current_ = monitor_->closest_by_class();
+  monitor_us += micros_since(monitor_start);
+  monitor_us_sum_ += monitor_us;
+  summary_.monitor_us_max = std::max(summary_.monitor_us_max, monitor_us);
+
   for (auto& arm : arms_) {
     const Eigen::Vector3d p = arm->controller->end_effector_position(*monitor_);
     arm->ee_velocity_W = (p - arm->last_ee_W) / dt;
     arm->last_ee_W = p;
   }
-  current_ = monitor_->closest_by_class();
   record();
   settled_s_ = goals_reached() ? settled_s_ + dt : 0.0;
   if (settled_s_ >= sc.settle_time || t_ >= sc.duration - 0.5 * dt) finished_ = true;
@@ -355,7 +361,7 @@ bool Simulator::step() noexcept {
 
 void Simulator::record() noexcept {
   if (log_.size() + columns_.size() > log_capacity_rows_ * columns_.size()) return;  // full: never reallocate
-  const Eigen::Isometry3d X_W0 = planar(base_);
+  const Eigen::Isometry3d X_W0 = base_.to_isometry();
   log_.push_back(t_);
   log_.push_back(base_.x);
   log_.push_back(base_.y);

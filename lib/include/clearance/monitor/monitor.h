@@ -92,6 +92,14 @@ struct MonitorPair {
   }
 };
 
+/// A robot-internal pair the monitor checks: two collision elements (for
+/// kArmBase, a is the arm's) and their class.
+struct RobotElementPair {
+  Body a;
+  Body b;
+  PairClass pair_class = PairClass::kSelf;
+};
+
 /// The minimum of each pair class, indexed by static_cast<int>(PairClass).
 using ClassMinimums = std::array<MonitorPair, kNumPairClasses>;
 
@@ -196,6 +204,9 @@ class Monitor {
   const std::vector<int>& base_links() const noexcept { return base_links_; }
   /// Robot-internal element pairs checked, with their class.
   int num_robot_pairs() const noexcept { return static_cast<int>(robot_pairs_.size()); }
+  /// Every robot-internal element pair checked, sorted by class. Allocates:
+  /// for setup, such as mirroring the scene into another engine.
+  std::vector<RobotElementPair> robot_element_pairs() const;
   /// Link pairs (i < j) with at least one element pair checked, sorted.
   std::vector<std::pair<int, int>> checked_link_pairs() const;
   /// World-frame shape of a link's collision element at the last update.
@@ -236,7 +247,8 @@ class Monitor {
   // being its nearest group box; elements are tested at the leaves.
   void closest_obstacle(const std::vector<ElementGroup>& groups, PairClass pair_class,
                         MonitorPair& best) const noexcept;
-  void closest_obstacle_of_class(PairClass pair_class, MonitorPair& best) const noexcept;
+  // The closest pair of one class, if strictly closer than best.distance.
+  void closest_of_class(PairClass pair_class, MonitorPair& best) const noexcept;
   void closest_robot_pair(PairClass pair_class, MonitorPair& best) const noexcept;
 
   RobotModel model_;

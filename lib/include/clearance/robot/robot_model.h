@@ -48,6 +48,9 @@ struct Joint {
 /// Where a collision shape came from, and how tight its fit is.
 enum class GeometrySource { kSphere, kBox, kCylinder, kMesh, kDirect };
 
+/// "sphere", "box", "cylinder", "mesh", "direct".
+const char* geometry_source_name(GeometrySource source) noexcept;
+
 /// One collision element of a link: a primitive expressed in the link frame L
 /// (read the shape's "W" as L: Box::X_WB is X_LB, Capsule::p_WP is p_LP).
 struct CollisionElement {

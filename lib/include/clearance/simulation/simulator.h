@@ -77,6 +77,7 @@ class Simulator {
   struct Arm;
   struct MovingObstacle;
   void record() noexcept;
+  void place_moving_obstacles() noexcept;
   bool goals_reached() noexcept;
 
   Scenario scenario_;

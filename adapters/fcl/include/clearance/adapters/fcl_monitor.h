@@ -9,11 +9,10 @@
 //     X_WL * make_pose(shape_L) by sync();
 //   - every obstacle but the half-spaces in an
 //     fcl::DynamicAABBTreeCollisionManagerd, rebuilt by sync_obstacles().
-// Pairs: exactly the monitor's (monitor.h): the robot-internal pairs are all
-// element pairs of Monitor::checked_link_pairs(), classed as the monitor
-// does (same arm or both base: kSelf; two arms: kArmArm; arm and base:
-// kArmBase, the arm's element as body a); every element against every
-// obstacle (kArmObstacle or kBaseObstacle). Body a is always the element.
+// Pairs: exactly the monitor's (monitor.h): the robot-internal pairs are
+// Monitor::robot_element_pairs(), with their classes and orientation; every
+// element against every obstacle (kArmObstacle or kBaseObstacle). Body a is
+// always the element.
 //
 // Distances are FCL's, unchanged: fcl::distance with GST_INDEP, unsigned
 // (enable_signed_distance off), nearest points on, distance_tolerance 1e-9.
