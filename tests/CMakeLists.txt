@@ -12,25 +12,25 @@ foreach(source ${CLEARANCE_TEST_SOURCES})
 endforeach()
 
 # Robot tests: clearance::urdf, KDL as the forward-kinematics oracle, and the
-# shared robot descriptions as data.
+# published robot descriptions (robots/published) as data.
 foreach(robot_test kinematics_test urdf_loader_test srdf_test robot_descriptions_test fcl_mesh_test convex_hull_test)
   if(TARGET ${robot_test})
     target_link_libraries(${robot_test} PRIVATE clearance::urdf urdfdom::urdfdom_model orocos-kdl)
-    target_compile_definitions(${robot_test} PRIVATE CLEARANCE_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+    target_compile_definitions(${robot_test} PRIVATE CLEARANCE_PUBLISHED_ROBOTS="${PROJECT_SOURCE_DIR}/robots/published")
   endif()
 endforeach()
 
 # `clearance inspect` on real and our own robot descriptions: exit status 0
 # and the expected text (a regex) in the output; sh keeps the status through &&.
-set(CLEARANCE_SHARED_ROBOTS ${PROJECT_SOURCE_DIR}/../shared/robots)
+set(CLEARANCE_PUBLISHED_ROBOTS ${PROJECT_SOURCE_DIR}/robots/published)
 function(clearance_inspect_test name expect)
   add_test(NAME inspect_${name}
     COMMAND sh -c "out=$(\"$@\") && printf '%s\\n' \"$out\" | grep -Eq -- \"$0\"" "${expect}"
-            $<TARGET_FILE:clearance> inspect ${ARGN} --package-path ${CLEARANCE_SHARED_ROBOTS})
+            $<TARGET_FILE:clearance> inspect ${ARGN} --package-path ${CLEARANCE_PUBLISHED_ROBOTS})
 endfunction()
-set(CLEARANCE_PANDA ${CLEARANCE_SHARED_ROBOTS}/example-robot-data/robots/panda_description)
+set(CLEARANCE_PANDA ${CLEARANCE_PUBLISHED_ROBOTS}/example-robot-data/robots/panda_description)
 clearance_inspect_test(gen3 "half_arm_1_link"
-  ${CLEARANCE_SHARED_ROBOTS}/kortex_description/arms/gen3/7dof/urdf/GEN3-7DOF-NOVISION_FOR_URDF_ARM_V12.urdf)
+  ${CLEARANCE_PUBLISHED_ROBOTS}/kortex_description/arms/gen3/7dof/urdf/GEN3-7DOF-NOVISION_FOR_URDF_ARM_V12.urdf)
 clearance_inspect_test(panda_srdf "self-collision pairs checked: 20 "
   ${CLEARANCE_PANDA}/urdf/panda.urdf --srdf ${CLEARANCE_PANDA}/srdf/panda.srdf)
 clearance_inspect_test(panda_collision "panda_link7 .*cylinder +capsule" ${CLEARANCE_PANDA}/urdf/panda_collision.urdf)

@@ -41,7 +41,7 @@ using clearance::testing::read_binary_stl;
 using clearance::testing::transformed;
 using Eigen::Vector3d;
 
-const std::string kRobots = std::string(CLEARANCE_SHARED_DIR) + "/robots";
+const std::string kRobots = std::string(CLEARANCE_PUBLISHED_ROBOTS);
 const std::string kGen3Urdf = kRobots + "/kortex_description/arms/gen3/7dof/urdf/GEN3-7DOF-NOVISION_FOR_URDF_ARM_V12.urdf";
 const std::string kGen3Meshes = kRobots + "/kortex_description/arms/gen3/7dof/meshes";
 

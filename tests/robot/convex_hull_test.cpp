@@ -1,6 +1,6 @@
 // convex_hull_volume against hand-derived volumes (cube, regular
 // tetrahedron, inscribed sphere polytopes), its degenerate answers, and on
-// every real STL under shared/robots the bounds it must sit between: the
+// every real STL under robots/published the bounds it must sit between: the
 // volume the mesh encloses <= hull <= any convex primitive holding the mesh
 // (the fitted one) and <= the mesh's AABB.
 #include "clearance/robot/convex_hull.h"
@@ -31,7 +31,7 @@ constexpr double kPi = 3.14159265358979323846;
 // Hull volumes are sums of O(n) tetrahedra of O(1) size: rounding ~1e-15.
 constexpr double kVolumeTolerance = 1e-12;
 
-const std::string kRobots = std::string(CLEARANCE_SHARED_DIR) + "/robots";
+const std::string kRobots = std::string(CLEARANCE_PUBLISHED_ROBOTS);
 
 Points cube_corners(double side) {
   Points p;

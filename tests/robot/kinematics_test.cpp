@@ -32,7 +32,7 @@ using testing::random_q;
 using testing::rotation_angle;
 constexpr auto expect_throw_naming = testing::expect_throw_naming<std::invalid_argument>;
 
-const std::string kRobots = std::string(CLEARANCE_SHARED_DIR) + "/robots";
+const std::string kRobots = std::string(CLEARANCE_PUBLISHED_ROBOTS);
 const std::string kGen3 = kRobots + "/kortex_description/arms/gen3/7dof/urdf/GEN3-7DOF-NOVISION_FOR_URDF_ARM_V12.urdf";
 const std::string kPanda = kRobots + "/example-robot-data/robots/panda_description/urdf/panda.urdf";
 

@@ -30,7 +30,7 @@ namespace clearance {
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kRobots = std::string(CLEARANCE_SHARED_DIR) + "/robots";
+const std::string kRobots = std::string(CLEARANCE_PUBLISHED_ROBOTS);
 const std::string kRealGen3 =
     kRobots + "/kortex_description/arms/gen3/7dof/urdf/GEN3-7DOF-NOVISION_FOR_URDF_ARM_V12.urdf";
 // The project root, from this file's path (CMake compiles it by absolute path).

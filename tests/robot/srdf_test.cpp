@@ -22,7 +22,7 @@ namespace clearance {
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kRobots = std::string(CLEARANCE_SHARED_DIR) + "/robots";
+const std::string kRobots = std::string(CLEARANCE_PUBLISHED_ROBOTS);
 const std::string kPandaDir = kRobots + "/example-robot-data/robots/panda_description";
 const std::string kPanda = kPandaDir + "/urdf/panda.urdf";
 const std::string kPandaCollision = kPandaDir + "/urdf/panda_collision.urdf";

@@ -1,5 +1,5 @@
 // URDF loading: primitives mapped as documented, meshes fitted conservatively
-// (every vertex of every mesh in ../shared/robots inside its primitive, read
+// (every vertex of every mesh in robots/published inside its primitive, read
 // back by an STL reader written here, independent of assimp), package and
 // path resolution, and one test per bad input checking the message names the
 // culprit.
@@ -27,7 +27,7 @@ namespace clearance {
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kRobots = std::string(CLEARANCE_SHARED_DIR) + "/robots";
+const std::string kRobots = std::string(CLEARANCE_PUBLISHED_ROBOTS);
 const std::string kGen3 = kRobots + "/kortex_description/arms/gen3/7dof/urdf/GEN3-7DOF-NOVISION_FOR_URDF_ARM_V12.urdf";
 const std::string kPandaDir = kRobots + "/example-robot-data/robots/panda_description";
 const std::string kPanda = kPandaDir + "/urdf/panda.urdf";
@@ -152,7 +152,7 @@ TEST(UrdfLoader, PandaMeshesAndPrimitives) {
   std::printf("panda_collision.urdf: %d cylinders -> capsules, %d spheres\n", capsules, spheres);
 }
 
-// Every STL under ../shared/robots, loaded through a URDF written here with a
+// Every STL under robots/published, loaded through a URDF written here with a
 // rotated, offset origin and a non-uniform scale.
 TEST(UrdfLoader, EveryMeshVertexInsideItsFit) {
   TempDir dir;
