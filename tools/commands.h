@@ -16,5 +16,9 @@ void add_bench_command(CLI::App& app, int& exit_code);
 void add_simulate_command(CLI::App& app, int& exit_code);
 /// `clearance inspect`: links, joints, fitted collision shapes and checked pairs of a URDF.
 void add_inspect_command(CLI::App& app, int& exit_code);
+/// `clearance collision-matrix`: samples configurations and writes an SRDF of disabled pairs.
+void add_collision_matrix_command(CLI::App& app, int& exit_code);
+/// `clearance check-fit`: the fitted primitives against the real meshes in FCL on random configurations.
+void add_check_fit_command(CLI::App& app, int& exit_code);
 
 }  // namespace clearance::tools
