@@ -316,8 +316,9 @@ TEST(UrdfLoaderErrors, BadDimensions) {
       {"zero cylinder length", "<cylinder radius=\"0.1\" length=\"0\"/>", {"cylinder length"}},
       {"negative cylinder radius", "<cylinder radius=\"-0.1\" length=\"1\"/>", {"cylinder radius"}},
       {"NaN cylinder length", "<cylinder radius=\"0.1\" length=\"nan\"/>", {"length", "probe_link"}},
-      {"zero mesh scale", "<mesh filename=\"" + stl + "\" scale=\"1 0 1\"/>", {"mesh scale y"}},
-      {"negative mesh scale", "<mesh filename=\"" + stl + "\" scale=\"-1 1 1\"/>", {"mesh scale x"}},
+      // A negative scale mirrors (mesh_loader_test); zero has no meaning.
+      {"zero mesh scale", "<mesh filename=\"" + stl + "\" scale=\"1 0 1\"/>", {"mesh scale y is zero", "finger.stl"}},
+      {"infinite mesh scale", "<mesh filename=\"" + stl + "\" scale=\"-1 1 inf\"/>", {"Mesh scale", "[inf]"}},
       {"NaN mesh scale", "<mesh filename=\"" + stl + "\" scale=\"1 1 nan\"/>", {"probe_link"}},
   };
   for (const Case& c : cases) {

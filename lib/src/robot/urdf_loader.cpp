@@ -155,6 +155,20 @@ class Loader {
     }
   }
 
+  // A negative component mirrors the mesh; zero or non-finite has no meaning.
+  void check_mesh_scale(const urdf::Mesh& m, const std::string& where) const {
+    const double scale[3] = {m.scale.x, m.scale.y, m.scale.z};
+    for (int k = 0; k < 3; ++k) {
+      const char* problem = !std::isfinite(scale[k]) ? "not finite" : scale[k] == 0.0 ? "zero" : nullptr;
+      if (problem == nullptr) continue;
+      const char axis = "xyz"[k];
+      std::ostringstream text;
+      text << where << ": mesh scale " << axis << " is " << problem << " (scale " << scale[0] << " " << scale[1] << " "
+           << scale[2] << ", mesh '" << m.filename << "')";
+      fail(text.str());
+    }
+  }
+
   CollisionElement collision(const urdf::Link& link, const urdf::Collision& c, const std::string& fallback) const {
     CollisionElement out;
     out.name = c.name.empty() ? fallback : c.name;
@@ -194,9 +208,7 @@ class Loader {
       }
       case urdf::Geometry::MESH: {
         const auto& m = static_cast<const urdf::Mesh&>(*c.geometry);
-        check_dimension(m.scale.x, "mesh scale x", where, on_error);
-        check_dimension(m.scale.y, "mesh scale y", where, on_error);
-        check_dimension(m.scale.z, "mesh scale z", where, on_error);
+        check_mesh_scale(m, where);
         mesh(m, X_LC, where, out);
         break;
       }

@@ -6,7 +6,9 @@
 //   cylinder -> the enclosing Capsule: same radius r, core segment from -L/2
 //               to +L/2 along the cylinder's z axis (the segment reaches the
 //               cap centres, so every rim point is within r of it)
-//   mesh     -> loaded with assimp, <mesh scale> applied, and fitted (see
+//   mesh     -> loaded with load_mesh (mesh_loader.h: COLLADA as written
+//               times its unit, whatever its up axis), <mesh scale> applied
+//               component-wise (a negative component mirrors), and fitted (see
 //               mesh_fit.h) with the smaller-volume of a capsule and an
 //               oriented box that contain every vertex.
 // Mesh filenames: "package://NAME/rest" resolves to ROOT/NAME/rest for each
@@ -41,8 +43,9 @@ struct UrdfOptions {
 
 /// @throws UrdfError: file missing or malformed XML (with urdfdom's own
 ///         messages), unsupported joint type (floating, planar), unknown
-///         package, mesh missing, unreadable or with no vertices, zero,
-///         negative or non-finite dimension or scale, invalid limits.
+///         package, mesh missing, unreadable or refused by load_mesh (with
+///         its reason), zero, negative or non-finite dimension, zero or
+///         non-finite mesh scale component, invalid limits.
 RobotModel load_urdf(const std::string& path, const UrdfOptions& options = {});
 
 }  // namespace clearance
