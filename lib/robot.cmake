@@ -13,6 +13,7 @@ add_library(clearance_robot
   ${CMAKE_CURRENT_LIST_DIR}/src/robot/mesh_loader.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/robot/urdf_loader.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/robot/srdf.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/robot/collision_matrix.cpp
 )
 add_library(clearance::urdf ALIAS clearance_robot)
 target_include_directories(clearance_robot

@@ -76,8 +76,16 @@ RobotModel two_arm_model() {
   return RobotModel("two_arms", links, joints);
 }
 
+// Its arms are chains of 2 and 1 movable joints: found automatically once
+// the rule accepts chains that short.
+MonitorOptions short_arms() {
+  MonitorOptions options;
+  options.min_arm_joints = 1;
+  return options;
+}
+
 TEST(Monitor, GroupsAndPairsOfHandModel) {
-  const Monitor m(two_arm_model());
+  const Monitor m(two_arm_model(), short_arms());
   ASSERT_EQ(m.arm_names(), (std::vector<std::string>{"a", "b"}));
   EXPECT_EQ(m.arm_of_link(0), -1);
   EXPECT_EQ(m.arm_of_link(1), 0);
@@ -90,7 +98,7 @@ TEST(Monitor, GroupsAndPairsOfHandModel) {
 }
 
 TEST(Monitor, HandModelDistancesAtZero) {
-  Monitor m(two_arm_model());
+  Monitor m(two_arm_model(), short_arms());
   // At q = 0: a_link1 is the segment x = 0, y = 0.3, z in [0.1, 0.6];
   // a_link2 z in [0.6, 1.0]; b_link1 y = -0.3, z in [0.1, 0.6]; base top z = 0.1.
   const ObstacleHandle ball = m.add_obstacle(Sphere(Vector3d(0, 0.3, 1.2), 0.1));
@@ -164,7 +172,7 @@ TEST(Monitor, HandModelDistancesAtZero) {
 }
 
 TEST(Monitor, HandModelMovesWithJointsAndBase) {
-  Monitor m(two_arm_model());
+  Monitor m(two_arm_model(), short_arms());
   // a_2 = +90 deg about x turns a_link2 from +z to -y: the segment y in
   // [-0.1, 0.3] at z = 0.6, whose end is 0.2 from b_link1's top (0, -0.3, 0.6).
   Eigen::Vector3d q(0.0, kPi / 2, 0.0);
@@ -196,11 +204,13 @@ TEST(Monitor, MobileManipulatorGroupsAndPairs) {
   std::array<int, kNumPairClasses> per_class{};
   for (const auto& [a, b] : m.checked_link_pairs()) ++per_class[static_cast<int>(testing::expected_class(m, a, b))];
   // Each arm: 8 links with geometry in a chain, C(8, 2) - 7 adjacent = 21
-  // pairs; arm-arm 8 x 8 less the two arm bases (both fixed to base_link);
-  // arm-base: base_link against the 7 links not mounted on it, per arm.
+  // pairs; arm-arm 8 x 8 less the two arm bases (both fixed to base_link,
+  // one rigid body) and each arm base against the other arm's shoulder
+  // (joined through the fixed mounts: adjacent); arm-base: base_link
+  // against the 6 links per arm beyond the shoulder.
   EXPECT_EQ(per_class[static_cast<int>(PairClass::kSelf)], 42);
-  EXPECT_EQ(per_class[static_cast<int>(PairClass::kArmArm)], 63);
-  EXPECT_EQ(per_class[static_cast<int>(PairClass::kArmBase)], 14);
+  EXPECT_EQ(per_class[static_cast<int>(PairClass::kArmArm)], 61);
+  EXPECT_EQ(per_class[static_cast<int>(PairClass::kArmBase)], 12);
   const int left_base = m.model().link_index("left_base_link");
   const int right_base = m.model().link_index("right_base_link");
   const auto pairs = m.checked_link_pairs();
@@ -237,7 +247,7 @@ TEST(Monitor, BadInputIsNamed) {
       },
       {"arm 'x'", "twice"});
 
-  Monitor m(two_arm_model());
+  Monitor m(two_arm_model(), short_arms());
   const Eigen::Vector3d good(0.1, 0.2, 0.3);
   ASSERT_EQ(m.update(good, BasePose{}), KinematicsStatus::kOk);
   const Eigen::Isometry3d before = m.state().X_WL[2];

@@ -59,16 +59,22 @@ TEST(Srdf, ReadsPandaPairs) {
 }
 
 // panda.urdf: 11 links carry geometry (link0..link7, hand, both fingers;
-// link8 and hand_tcp have none), so 55 pairs. Adjacent among them: link0-1 ..
-// link6-7 and hand-finger x2 = 9, leaving 46. link7-hand is not adjacent
-// (link8 sits between), so it is checked without the SRDF.
+// link8 and hand_tcp have none), so 55 pairs. link7, link8 and hand are
+// welded by fixed joints: one rigid body. Adjacent among the 11: link0-1 ..
+// link5-6 (6), link6 with link7 and hand (2), link7-hand (same body), and
+// each finger with link7 and hand (4) = 13, leaving 42. The fingers are two
+// prismatic joints apart: checked.
 TEST(Srdf, PandaCheckedPairsWithoutSrdf) {
   const RobotModel model = load_urdf(kPanda, UrdfOptions{{kRobots}});
   const auto pairs = self_collision_pairs(model);
-  EXPECT_EQ(pairs.size(), 46u);
+  EXPECT_EQ(pairs.size(), 42u);
   std::set<NamePair> checked;
   for (const auto& p : pairs) checked.insert(names(model, p));
-  EXPECT_TRUE(checked.count({"panda_hand", "panda_link7"}));
+  EXPECT_FALSE(checked.count({"panda_hand", "panda_link7"}));
+  EXPECT_FALSE(checked.count({"panda_hand", "panda_link6"}));
+  EXPECT_FALSE(checked.count({"panda_leftfinger", "panda_link7"}));
+  EXPECT_TRUE(checked.count({"panda_leftfinger", "panda_rightfinger"}));
+  EXPECT_TRUE(checked.count({"panda_hand", "panda_link5"}));
   EXPECT_TRUE(checked.count({"panda_link0", "panda_link2"}));
   EXPECT_FALSE(checked.count({"panda_link0", "panda_link1"}));
   EXPECT_FALSE(checked.count({"panda_link7", "panda_link8"}));  // link8 has no geometry
@@ -119,7 +125,7 @@ TEST(Srdf, EmptyRobotKeepsAdjacentPairs) {
   const RobotModel model = load_urdf(kPanda, UrdfOptions{{kRobots}});
   const RobotModel same = apply_srdf(model, path);
   EXPECT_EQ(same.disabled_pairs(), model.disabled_pairs());
-  EXPECT_EQ(self_collision_pairs(same).size(), 46u);
+  EXPECT_EQ(self_collision_pairs(same).size(), 42u);
 }
 
 // ---- bad input: each message names the file, the element and the culprit ----
@@ -159,11 +165,24 @@ TEST(SrdfErrors, UnknownLink) {
                                      "  <disable_collisions link1=\"panda_link0\" link2=\"panda_link1\"/>\n"
                                      "  <disable_collisions link1=\"panda_link0\" link2=\"panda_link99\"/>\n"
                                      "</robot>\n");
-  expect_error_naming([&] { apply_srdf(model, path); },
+  const SrdfOptions strict{true};
+  expect_error_naming([&] { apply_srdf(model, path, strict); },
                       {path + ":3", "link2=\"panda_link99\"", "unknown link 'panda_link99'", "robot 'panda'"});
   const std::string first =
       dir.write("u1.srdf", "<robot><disable_collisions link1=\"wrist\" link2=\"panda_link1\"/></robot>");
-  expect_error_naming([&] { apply_srdf(model, first); }, {first, "unknown link 'wrist'"});
+  expect_error_naming([&] { apply_srdf(model, first, strict); }, {first, "unknown link 'wrist'"});
+
+  // Not strict: the known pair is applied, the unknown one skipped and listed.
+  std::vector<DisabledCollision> skipped;
+  const RobotModel lenient = apply_srdf(model, path, SrdfOptions{}, &skipped);
+  ASSERT_EQ(skipped.size(), 1u);
+  EXPECT_EQ(skipped[0].link2, "panda_link99");
+  EXPECT_EQ(skipped[0].line, 3);
+  EXPECT_EQ(lenient.extra_disabled_pairs().size(), 1u);
+  EXPECT_TRUE(lenient.is_extra_disabled(lenient.link_index("panda_link0"), lenient.link_index("panda_link1")));
+  const std::string text = describe_skipped(skipped);
+  EXPECT_NE(text.find(path + ":3"), std::string::npos) << text;
+  EXPECT_NE(text.find("panda_link99"), std::string::npos) << text;
 }
 
 }  // namespace

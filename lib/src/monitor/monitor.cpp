@@ -23,6 +23,71 @@ bool in_subtree(const RobotModel& model, int link, int subtree_root) {
   return false;
 }
 
+// The automatic arm rule (see monitor.h). chain[l]: the most movable joints
+// on a path from link l down to a leaf (l's own parent joint not counted).
+// A child edge of a link is "long" when its joint (if movable) plus its
+// child's chain reach min_joints.
+std::vector<int> find_arm_roots(const RobotModel& model, int min_joints) {
+  const int n = model.num_links();
+  std::vector<int> chain(static_cast<std::size_t>(n), 0);
+  std::vector<std::vector<int>> children(static_cast<std::size_t>(n));
+  auto movable = [&](int child) {
+    const int j = model.links()[static_cast<std::size_t>(child)].parent_joint;
+    return model.joints()[static_cast<std::size_t>(j)].type == JointType::kFixed ? 0 : 1;
+  };
+  for (int l = n - 1; l >= 1; --l) {  // children follow their parents
+    const int parent = parent_link_of(model, l);
+    chain[static_cast<std::size_t>(parent)] =
+        std::max(chain[static_cast<std::size_t>(parent)], movable(l) + chain[static_cast<std::size_t>(l)]);
+  }
+  for (int l = 1; l < n; ++l) children[static_cast<std::size_t>(parent_link_of(model, l))].push_back(l);
+  for (auto& c : children) std::sort(c.begin(), c.end());
+  auto long_children = [&](int l) {
+    std::vector<int> out;
+    for (int c : children[static_cast<std::size_t>(l)]) {
+      if (movable(c) + chain[static_cast<std::size_t>(c)] >= min_joints) out.push_back(c);
+    }
+    return out;
+  };
+  auto name = [&](int l) { return "'" + model.links()[static_cast<std::size_t>(l)].name + "'"; };
+
+  std::vector<int> roots;
+  std::vector<int> branch_points = {0};
+  while (!branch_points.empty()) {
+    const int at = branch_points.back();
+    branch_points.pop_back();
+    const std::vector<int> starts = long_children(at);
+    for (auto it = starts.rbegin(); it != starts.rend(); ++it) {
+      // Follow the one long path down to the next link with two or more long
+      // children (a branch point), counting the movable joints on the way.
+      int l = *it;
+      int stem = movable(l);
+      std::vector<int> below = long_children(l);
+      while (below.size() == 1) {
+        l = below.front();
+        stem += movable(l);
+        below = long_children(l);
+      }
+      // A lone chain to its end (an end effector's short fingers included).
+      if (below.empty()) {
+        roots.push_back(*it);
+      } else if (stem < min_joints) {
+        branch_points.push_back(l);  // a torso: its branches are the arms
+      } else {
+        std::string branches;
+        for (int b : below) branches += (branches.empty() ? "" : ", ") + name(b);
+        throw std::invalid_argument(
+            "monitor of robot '" + model.name() + "': cannot tell the arms apart: the chain from link " + name(*it) +
+            " has " + std::to_string(stem) + " movable joints and then branches at link " + name(l) + " into " +
+            branches + " (a torso carrying arms, or an arm carrying a multi-fingered hand); name the arms " +
+            "explicitly: MonitorOptions::arms, `--arm NAME=ROOT_LINK` on the command line, or robot.arms in a scenario");
+      }
+    }
+  }
+  std::sort(roots.begin(), roots.end());
+  return roots;
+}
+
 // "left_base_link", "left_shoulder_link" -> "left"; "" when the names share
 // no prefix ending at an underscore.
 std::string common_prefix_name(const RobotModel& model, const std::vector<int>& links) {
@@ -82,17 +147,18 @@ Eigen::Isometry3d BasePose::to_isometry() const noexcept {
 
 Monitor::Monitor(RobotModel model, MonitorOptions options) : model_(std::move(model)), state_(model_) {
   group_links(options);
-  list_pairs();
+  list_pairs(options);
   element_shapes_W_.resize(elements_.size());
   element_boxes_.resize(elements_.size());
   element_spheres_.resize(elements_.size());
-  const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(model_.num_positions());
-  update(q0, BasePose{});
+  update(model_.home_configuration(), BasePose{});
 }
 
 void Monitor::group_links(const MonitorOptions& options) {
   const int n = model_.num_links();
   arm_of_link_.assign(static_cast<std::size_t>(n), -1);
+  const std::vector<int> arm_roots = options.arms.empty() ? find_arm_roots(model_, options.min_arm_joints)
+                                                          : std::vector<int>();
   auto subtree_of = [&](int root) {
     std::vector<int> links;
     for (int l = root; l < n; ++l) {
@@ -100,23 +166,18 @@ void Monitor::group_links(const MonitorOptions& options) {
     }
     return links;
   };
-  auto has_movable_joint = [&](const std::vector<int>& links) {
-    return std::any_of(links.begin(), links.end(), [&](int l) {
-      const int j = model_.links()[static_cast<std::size_t>(l)].parent_joint;
-      return j >= 0 && model_.joints()[static_cast<std::size_t>(j)].type != JointType::kFixed;
-    });
-  };
   auto assign = [&](const std::vector<int>& links) {
     for (int l : links) arm_of_link_[static_cast<std::size_t>(l)] = static_cast<int>(arm_names_.size());
   };
 
   if (options.arms.empty()) {
-    for (const Joint& joint : model_.joints()) {
-      if (joint.parent_link != 0) continue;
-      const std::vector<int> links = subtree_of(joint.child_link);
-      if (!has_movable_joint(links)) continue;
+    for (int root : arm_roots) {
+      const std::vector<int> links = subtree_of(root);
       std::string name = common_prefix_name(model_, links);
-      if (name.empty()) name = model_.links()[static_cast<std::size_t>(joint.child_link)].name;
+      if (name.empty()) name = model_.links()[static_cast<std::size_t>(root)].name;
+      if (std::find(arm_names_.begin(), arm_names_.end(), name) != arm_names_.end()) {
+        name = model_.links()[static_cast<std::size_t>(root)].name;
+      }
       assign(links);
       arm_names_.push_back(name);
     }
@@ -147,18 +208,11 @@ void Monitor::group_links(const MonitorOptions& options) {
   }
 }
 
-void Monitor::list_pairs() {
+void Monitor::list_pairs(const MonitorOptions& options) {
   const int n = model_.num_links();
-  // Links joined by fixed joints move as one rigid body.
-  std::vector<int> rigid_body(static_cast<std::size_t>(n));
   first_element_of_link_.assign(static_cast<std::size_t>(n) + 1, 0);
   for (int l = 0; l < n; ++l) {
     const Link& link = model_.links()[static_cast<std::size_t>(l)];
-    const int j = link.parent_joint;
-    rigid_body[static_cast<std::size_t>(l)] =
-        (j >= 0 && model_.joints()[static_cast<std::size_t>(j)].type == JointType::kFixed)
-            ? rigid_body[static_cast<std::size_t>(parent_link_of(model_, l))]
-            : l;
     first_element_of_link_[static_cast<std::size_t>(l)] = static_cast<int>(elements_.size());
     for (std::size_t c = 0; c < link.collisions.size(); ++c) {
       const int arm = arm_of_link_[static_cast<std::size_t>(l)];
@@ -174,12 +228,17 @@ void Monitor::list_pairs() {
   }
   first_element_of_link_[static_cast<std::size_t>(n)] = static_cast<int>(elements_.size());
 
+  // Links of one rigid body keep their distance: never checked. Adjacent
+  // links are skipped unless asked for; SRDF pairs always are.
+  auto skipped = [&](int a, int b) {
+    if (model_.rigid_body_of(a) == model_.rigid_body_of(b)) return true;
+    return options.check_adjacent_links ? model_.is_extra_disabled(a, b) : model_.is_disabled(a, b);
+  };
   for (std::size_t ea = 0; ea < elements_.size(); ++ea) {
     for (std::size_t eb = ea + 1; eb < elements_.size(); ++eb) {
       const Element& a = elements_[ea];
       const Element& b = elements_[eb];
-      if (a.link == b.link || model_.is_disabled(a.link, b.link)) continue;
-      if (rigid_body[static_cast<std::size_t>(a.link)] == rigid_body[static_cast<std::size_t>(b.link)]) continue;
+      if (a.link == b.link || skipped(a.link, b.link)) continue;
       PairClass pair_class = PairClass::kSelf;
       int first = static_cast<int>(ea);
       int second = static_cast<int>(eb);

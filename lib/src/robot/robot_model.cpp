@@ -131,17 +131,70 @@ RobotModel::RobotModel(std::string name, std::vector<Link> links, std::vector<Jo
     joint.q_index = static_cast<int>(q_joints_.size());
     q_joints_.push_back(static_cast<int>(j));
   }
-  for (const Joint& joint : joints_) adjacent_pairs_.push_back(ordered(joint.parent_link, joint.child_link));
-  std::sort(adjacent_pairs_.begin(), adjacent_pairs_.end());
-  disabled_pairs_ = adjacent_pairs_;
+  find_adjacent_pairs();
   for (const auto& [a, b] : extra_disabled_pairs) {
     if (a < 0 || b < 0 || a >= num_links() || b >= num_links() || a == b) {
       fail(name_, "disabled pair (" + std::to_string(a) + ", " + std::to_string(b) + ") is not two distinct links");
     }
-    disabled_pairs_.push_back(ordered(a, b));
+    extra_disabled_pairs_.push_back(ordered(a, b));
   }
+  std::sort(extra_disabled_pairs_.begin(), extra_disabled_pairs_.end());
+  extra_disabled_pairs_.erase(std::unique(extra_disabled_pairs_.begin(), extra_disabled_pairs_.end()),
+                              extra_disabled_pairs_.end());
+  disabled_pairs_ = adjacent_pairs_;
+  disabled_pairs_.insert(disabled_pairs_.end(), extra_disabled_pairs_.begin(), extra_disabled_pairs_.end());
   std::sort(disabled_pairs_.begin(), disabled_pairs_.end());
   disabled_pairs_.erase(std::unique(disabled_pairs_.begin(), disabled_pairs_.end()), disabled_pairs_.end());
+}
+
+void RobotModel::find_adjacent_pairs() {
+  // MoveIt's connection graph: links welded by fixed joints are one rigid
+  // body; bodies joined by a movable joint are neighbours; a body without
+  // collision geometry is bridged (its neighbours become each other's), in
+  // body order, so chains of such bodies bridge too. Two links are adjacent
+  // when their bodies are the same or neighbours.
+  const std::size_t n = links_.size();
+  rigid_body_.assign(n, 0);
+  std::vector<bool> has_geometry(n, false);
+  for (std::size_t l = 0; l < n; ++l) {
+    const int j = links_[l].parent_joint;
+    const bool welded = j >= 0 && joints_[static_cast<std::size_t>(j)].type == JointType::kFixed;
+    rigid_body_[l] = welded ? rigid_body_[static_cast<std::size_t>(joints_[static_cast<std::size_t>(j)].parent_link)]
+                            : static_cast<int>(l);
+  }
+  for (std::size_t l = 0; l < n; ++l) {
+    if (!links_[l].collisions.empty()) has_geometry[static_cast<std::size_t>(rigid_body_[l])] = true;
+  }
+  std::vector<std::vector<int>> neighbours(n);
+  auto connect = [&](int a, int b) {
+    if (a == b) return;
+    std::vector<int>& na = neighbours[static_cast<std::size_t>(a)];
+    if (std::find(na.begin(), na.end(), b) != na.end()) return;
+    na.push_back(b);
+    neighbours[static_cast<std::size_t>(b)].push_back(a);
+  };
+  for (const Joint& joint : joints_) {
+    if (joint.type == JointType::kFixed) continue;
+    connect(rigid_body_[static_cast<std::size_t>(joint.parent_link)],
+            rigid_body_[static_cast<std::size_t>(joint.child_link)]);
+  }
+  for (std::size_t body = 0; body < n; ++body) {
+    if (rigid_body_[body] != static_cast<int>(body) || has_geometry[body]) continue;
+    const std::vector<int> around = neighbours[body];  // copy: connect() grows the lists
+    for (std::size_t x = 0; x < around.size(); ++x) {
+      for (std::size_t y = x + 1; y < around.size(); ++y) connect(around[x], around[y]);
+    }
+  }
+  adjacent_pairs_.clear();
+  for (std::size_t a = 0; a < n; ++a) {
+    for (std::size_t b = a + 1; b < n; ++b) {
+      const int ba = rigid_body_[a], bb = rigid_body_[b];
+      const std::vector<int>& na = neighbours[static_cast<std::size_t>(ba)];
+      if (ba == bb || std::find(na.begin(), na.end(), bb) != na.end()) {
+        adjacent_pairs_.emplace_back(static_cast<int>(a), static_cast<int>(b));
+      }
+    }
+  }
 }
 
 int RobotModel::find_link(const std::string& name) const noexcept {
@@ -166,6 +219,31 @@ int RobotModel::link_index(const std::string& name) const {
 
 bool RobotModel::is_disabled(int link_a, int link_b) const noexcept {
   return std::binary_search(disabled_pairs_.begin(), disabled_pairs_.end(), ordered(link_a, link_b));
+}
+
+bool RobotModel::is_adjacent(int link_a, int link_b) const noexcept {
+  return std::binary_search(adjacent_pairs_.begin(), adjacent_pairs_.end(), ordered(link_a, link_b));
+}
+
+bool RobotModel::is_extra_disabled(int link_a, int link_b) const noexcept {
+  return std::binary_search(extra_disabled_pairs_.begin(), extra_disabled_pairs_.end(), ordered(link_a, link_b));
+}
+
+int RobotModel::position_index(const std::string& joint_name) const {
+  const int j = find_joint(joint_name);
+  if (j < 0) fail(name_, "no joint named '" + joint_name + "'");
+  const int i = joints_[static_cast<std::size_t>(j)].q_index;
+  if (i < 0) fail(name_, "joint '" + joint_name + "' is fixed: it has no position in q");
+  return i;
+}
+
+Eigen::VectorXd RobotModel::home_configuration() const {
+  Eigen::VectorXd q(num_positions());
+  for (int i = 0; i < num_positions(); ++i) {
+    const JointLimits& lim = joints_[static_cast<std::size_t>(q_joints_[static_cast<std::size_t>(i)])].limits;
+    q[i] = std::clamp(0.0, lim.lower, lim.upper);
+  }
+  return q;
 }
 
 }  // namespace clearance

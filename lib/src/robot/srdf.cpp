@@ -56,22 +56,37 @@ std::vector<DisabledCollision> read_srdf_disabled_collisions(const std::string& 
   return pairs;
 }
 
-RobotModel with_disabled_collisions(const RobotModel& model, const std::vector<DisabledCollision>& pairs) {
-  std::vector<std::pair<int, int>> disabled = model.disabled_pairs();
+RobotModel with_disabled_collisions(const RobotModel& model, const std::vector<DisabledCollision>& pairs,
+                                    const SrdfOptions& options, std::vector<DisabledCollision>* skipped) {
+  std::vector<std::pair<int, int>> disabled = model.extra_disabled_pairs();
+  if (skipped != nullptr) skipped->clear();
   for (const DisabledCollision& d : pairs) {
     const int a = model.find_link(d.link1);
     const int b = model.find_link(d.link2);
-    for (const auto& [index, name] : {std::make_pair(a, &d.link1), std::make_pair(b, &d.link2)}) {
-      if (index < 0)
-        fail(d.file, d.line, element_text(d) + ": unknown link '" + *name + "' (robot '" + model.name() + "')");
+    if (a >= 0 && b >= 0) {
+      disabled.emplace_back(a, b);
+      continue;
     }
-    disabled.emplace_back(a, b);
+    if (options.strict) {
+      const std::string& name = a < 0 ? d.link1 : d.link2;
+      fail(d.file, d.line, element_text(d) + ": unknown link '" + name + "' (robot '" + model.name() + "')");
+    }
+    if (skipped != nullptr) skipped->push_back(d);
   }
   return RobotModel(model.name(), model.links(), model.joints(), std::move(disabled));
 }
 
-RobotModel apply_srdf(const RobotModel& model, const std::string& srdf_path) {
-  return with_disabled_collisions(model, read_srdf_disabled_collisions(srdf_path));
+RobotModel apply_srdf(const RobotModel& model, const std::string& srdf_path, const SrdfOptions& options,
+                      std::vector<DisabledCollision>* skipped) {
+  return with_disabled_collisions(model, read_srdf_disabled_collisions(srdf_path), options, skipped);
+}
+
+std::string describe_skipped(const std::vector<DisabledCollision>& skipped) {
+  std::string text;
+  for (const DisabledCollision& d : skipped) {
+    text += d.file + ":" + std::to_string(d.line) + ": " + element_text(d) + " names a link the robot lacks\n";
+  }
+  return text;
 }
 
 std::vector<std::pair<int, int>> self_collision_pairs(const RobotModel& model) {

@@ -10,17 +10,33 @@
 //
 // Bodies. The robot's links are grouped into the base and arms:
 //   - arms are given by MonitorOptions::arms (a name and the link at which
-//     the arm's subtree starts), or, when none are given, every subtree
-//     hanging from the root link that contains a movable joint is an arm,
-//     named by the common prefix of its link names ("left_" gives "left") or
-//     else by its first link;
-//   - every other link belongs to the base.
-// Pair classes: within one arm (kSelf; pairs inside the base also count as
-// kSelf), between two arms (kArmArm), arm and base (kArmBase), arm and
+//     the arm's subtree starts), or, when none are given, found by a rule
+//     that survives ROS layouts (a base_footprint root, a torso lift carrying
+//     both arms, wheels, casters, a pan-tilt head, sensors on joints):
+//     a chain is "long" when a path down it holds at least min_arm_joints
+//     (3) movable joints. From the root, follow each long chain down to the
+//     next link where two or more long chains branch. A chain that never
+//     branches is an arm (its end effector and short fingers included),
+//     starting at its top link. A chain that branches after fewer than
+//     min_arm_joints movable joints is the base side (a torso), and its
+//     branches are examined in turn. A chain that branches after min_arm_joints
+//     or more (a long torso carrying arms, or an arm carrying a
+//     multi-fingered hand) cannot be decided: the constructor throws naming
+//     the links, and MonitorOptions::arms settles it. An arm is named by the
+//     common prefix of its link names ("left_" gives "left") or else by its
+//     top link;
+//   - every other link belongs to the base side: the links welded to the
+//     root, a torso, head, wheels, casters and sensors.
+// Pair classes: within one arm (kSelf; pairs inside the base side also count
+// as kSelf), between two arms (kArmArm), arm and base (kArmBase), arm and
 // obstacle (kArmObstacle), base and obstacle (kBaseObstacle).
-// Skipped link pairs: parent and child of a joint, pairs disabled in the
-// model (SRDF, see robot/srdf.h), and links rigidly joined by fixed joints
-// (their distance never changes). Elements of one link are never paired.
+// Skipped link pairs: links of one rigid body (welded by fixed joints:
+// their distance never changes), adjacent links as MoveIt means it
+// (RobotModel::adjacent_pairs: joined by a joint, or through fixed joints or
+// links without geometry; MonitorOptions::check_adjacent_links keeps them),
+// and pairs disabled in the model (SRDF, see robot/srdf.h). Elements of one
+// link are never paired. The robot starts at its home configuration
+// (RobotModel::home_configuration).
 //
 // Real time: update() and every query allocate nothing after setup, do not
 // throw, and report bad input through a status. Queries are const and read
@@ -119,6 +135,12 @@ struct ArmSpec {
 struct MonitorOptions {
   /// Empty: arms found automatically (see the header notes).
   std::vector<ArmSpec> arms;
+  /// The automatic rule's least number of movable joints in a chain for it
+  /// to be an arm.
+  int min_arm_joints = 3;
+  /// Check adjacent link pairs too (RobotModel::adjacent_pairs); links of
+  /// one rigid body and SRDF pairs stay skipped.
+  bool check_adjacent_links = false;
 };
 
 /// The matrices of the system we grow from, signed distances in metres.
@@ -136,10 +158,11 @@ struct DistanceMatrices {
 class Monitor {
  public:
   /// Groups the links, lists the pairs to check and places the robot at
-  /// q = 0 and base pose (0, 0, 0).
+  /// its home configuration and base pose (0, 0, 0).
   /// @throws std::invalid_argument naming the arm or link: an arm whose
   ///         root link does not exist, is the root, or lies inside another
-  ///         arm; duplicate or empty arm names.
+  ///         arm; duplicate or empty arm names; arms the automatic rule
+  ///         cannot tell apart (naming the candidate links).
   explicit Monitor(RobotModel model, MonitorOptions options = {});
 
   // --- Obstacles (setup-time or between updates; not concurrent with
@@ -234,7 +257,7 @@ class Monitor {
   };
 
   void group_links(const MonitorOptions& options);
-  void list_pairs();
+  void list_pairs(const MonitorOptions& options);
   void place_elements() noexcept;
   int slot_of(ObstacleHandle handle) const;
   Body element_body(int e) const noexcept;

@@ -53,8 +53,20 @@ const char* geometry_source_name(GeometrySource source) noexcept;
 
 /// One collision element of a link: a primitive expressed in the link frame L
 /// (read the shape's "W" as L: Box::X_WB is X_LB, Capsule::p_WP is p_LP).
+///
+/// A mesh may be fitted with several primitives (fit_enclosing_parts): it then
+/// becomes part_count consecutive elements of its link, parts 0..part_count-1,
+/// named "<name>#<part>", each with the same mesh_file, mesh_scale and
+/// mesh_vertices. Each part's primitive_volume is its own shape's; the
+/// whole-mesh volumes (source_volume, mesh_hull_volume, mesh_aabb_volume) are
+/// shared out in proportion to the parts' primitive volumes, so that they sum
+/// over the parts to the whole mesh's, and every part's primitive_volume /
+/// mesh_hull_volume is the whole fit's tightness (summed part volumes over the
+/// hull volume).
 struct CollisionElement {
-  std::string name;  ///< the URDF `<collision name>`, or `"<link>/collision_<i>"`
+  std::string name;    ///< the URDF `<collision name>`, or `"<link>/collision_<i>"`; "#<part>" added for a part
+  int part_index = 0;  ///< which part of a multi-primitive mesh fit (0 otherwise)
+  int part_count = 1;  ///< parts the URDF collision became (1 unless a mesh fitted with several)
   Shape shape_L;
   GeometrySource source = GeometrySource::kDirect;
   std::string mesh_file;  ///< resolved path, for kMesh
@@ -93,7 +105,7 @@ class RobotModel {
   /// Builds and validates a model. `links` and `joints` must satisfy the
   /// ordering above (links[j + 1].parent_joint == j, joints[j].child_link ==
   /// j + 1, joints[j].parent_link <= j); q_index is assigned here. The disabled
-  /// pairs are the adjacent links (parent and child of a joint) plus
+  /// pairs are the adjacent links (adjacent_pairs()) plus
   /// `extra_disabled_pairs`.
   /// @throws std::invalid_argument naming the robot, link or joint: empty or
   ///         duplicate names, broken ordering, non-finite origin, zero axis,
@@ -118,18 +130,41 @@ class RobotModel {
   /// @throws std::invalid_argument naming the link if there is none.
   int link_index(const std::string& name) const;
 
-  /// Link pairs (i < j) never checked for self-collision, sorted.
+  /// Index in q of the movable joint named `joint_name` (rad or m).
+  /// @throws std::invalid_argument naming the joint if there is none or it is fixed.
+  int position_index(const std::string& joint_name) const;
+  /// The home configuration: every joint at 0, clamped into its limits
+  /// (rad or m); what q = 0 means where 0 is outside a joint's range.
+  Eigen::VectorXd home_configuration() const;
+
+  /// Link pairs (i < j) never checked for self-collision, sorted: the
+  /// adjacent pairs and the extra ones (SRDF).
   const std::vector<std::pair<int, int>>& disabled_pairs() const noexcept { return disabled_pairs_; }
   bool is_disabled(int link_a, int link_b) const noexcept;
-  /// Parent-child link pairs (i < j), sorted.
+  /// Adjacent link pairs (i < j), sorted, as MoveIt means it: links of one
+  /// rigid body (welded by fixed joints), links of two bodies joined by a
+  /// movable joint, and links of bodies joined through bodies without
+  /// collision geometry (a wheel hanging from a bare suspension link is
+  /// adjacent to the base).
   const std::vector<std::pair<int, int>>& adjacent_pairs() const noexcept { return adjacent_pairs_; }
+  bool is_adjacent(int link_a, int link_b) const noexcept;
+  /// The pairs disabled beyond adjacency (extra_disabled_pairs: SRDF), sorted.
+  const std::vector<std::pair<int, int>>& extra_disabled_pairs() const noexcept { return extra_disabled_pairs_; }
+  bool is_extra_disabled(int link_a, int link_b) const noexcept;
+  /// The rigid body of link l: the index of the first link of the set welded
+  /// to l by fixed joints (its top-most link).
+  int rigid_body_of(int link) const noexcept { return rigid_body_[static_cast<std::size_t>(link)]; }
 
  private:
   std::string name_;
   std::vector<Link> links_;
   std::vector<Joint> joints_;
   std::vector<int> q_joints_;
+  void find_adjacent_pairs();
+
+  std::vector<int> rigid_body_;
   std::vector<std::pair<int, int>> adjacent_pairs_;
+  std::vector<std::pair<int, int>> extra_disabled_pairs_;
   std::vector<std::pair<int, int>> disabled_pairs_;
 };
 

@@ -4,8 +4,9 @@
 // <robot> root is read; groups, states and end effectors are ignored.
 //
 // A link pair is checked for self-collision when both links carry collision
-// geometry, they are not parent and child of a joint, and no SRDF pair (or
-// other extra pair given to the model) disables it.
+// geometry, they are not adjacent (RobotModel::adjacent_pairs: same rigid
+// body, joined by a joint, or joined through links without geometry), and no
+// SRDF pair (or other extra pair given to the model) disables it.
 
 #include <stdexcept>
 #include <string>
@@ -38,13 +39,28 @@ struct DisabledCollision {
 ///         link1 or link2 or with an empty one, or with link1 == link2.
 std::vector<DisabledCollision> read_srdf_disabled_collisions(const std::string& path);
 
-/// A copy of `model` whose disabled pairs are its own plus `pairs`.
-/// @throws SrdfError naming the file, line and the link when a pair names a
-///         link the model does not have.
-RobotModel with_disabled_collisions(const RobotModel& model, const std::vector<DisabledCollision>& pairs);
+struct SrdfOptions {
+  /// Refuse a pair naming a link the model lacks. Off: such pairs are
+  /// skipped and listed (published SRDFs often cover variants of a robot;
+  /// MoveIt warns and skips them too).
+  bool strict = false;
+};
+
+/// A copy of `model` whose extra disabled pairs are its own plus `pairs`.
+/// Pairs naming a link the model lacks are skipped and, when `skipped` is
+/// given, listed there (it is cleared first).
+/// @throws SrdfError naming the file, line and the link when options.strict
+///         and a pair names a link the model does not have.
+RobotModel with_disabled_collisions(const RobotModel& model, const std::vector<DisabledCollision>& pairs,
+                                    const SrdfOptions& options = {}, std::vector<DisabledCollision>* skipped = nullptr);
 
 /// read_srdf_disabled_collisions then with_disabled_collisions.
-RobotModel apply_srdf(const RobotModel& model, const std::string& srdf_path);
+RobotModel apply_srdf(const RobotModel& model, const std::string& srdf_path, const SrdfOptions& options = {},
+                      std::vector<DisabledCollision>* skipped = nullptr);
+
+/// One line per skipped pair: "FILE:LINE: <disable_collisions link1=.. link2=..>
+/// names a link the robot lacks", for warnings.
+std::string describe_skipped(const std::vector<DisabledCollision>& skipped);
 
 /// Link pairs (i < j, sorted) checked for self-collision: both links have at
 /// least one collision element and model.is_disabled(i, j) is false.
