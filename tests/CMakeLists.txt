@@ -13,7 +13,7 @@ endforeach()
 
 # Robot tests: clearance::urdf, KDL as the forward-kinematics oracle, and the
 # published robot descriptions (robots/published) as data.
-foreach(robot_test kinematics_test urdf_loader_test srdf_test robot_descriptions_test fcl_mesh_test convex_hull_test)
+foreach(robot_test kinematics_test urdf_loader_test srdf_test robot_descriptions_test fcl_mesh_test convex_hull_test mesh_fit_test)
   if(TARGET ${robot_test})
     target_link_libraries(${robot_test} PRIVATE clearance::urdf urdfdom::urdfdom_model orocos-kdl)
     target_compile_definitions(${robot_test} PRIVATE CLEARANCE_PUBLISHED_ROBOTS="${PROJECT_SOURCE_DIR}/robots/published")

@@ -3,8 +3,9 @@
 // never more than FCL's distance to the link's mesh, and the test reports how
 // much less it is, per link.
 //
-// Why it must hold: the fit contains every mesh vertex and is convex, so it
-// contains the mesh, and a superset is never farther from an obstacle. FCL
+// Why it must hold: the fit's parts (one primitive, or several for a
+// multi-primitive fit) cover every mesh triangle, so their union contains the
+// mesh surface, and a superset is never farther from an obstacle. FCL
 // measures to the mesh triangles independently of our kernels and of the fit.
 
 #include "clearance/adapters/fcl_mesh.h"
@@ -138,8 +139,8 @@ TEST(FclMesh, BadInputIsRefused) {
 struct LinkMesh {
   std::string name;
   int link = -1;
-  Shape shape_L;
-  std::vector<Vector3d> p_L;  // mesh vertices in the link frame
+  std::vector<Shape> shapes_L;  // the fit's parts (one, or several for a multi-primitive fit)
+  std::vector<Vector3d> p_L;    // mesh vertices in the link frame
   std::shared_ptr<fcl::CollisionGeometry<double>> fcl_mesh;
 };
 
@@ -157,16 +158,24 @@ TEST(FclMesh, FittedPrimitiveIsNeverFartherThanTheGen3Mesh) {
   const RobotModel model = load_urdf(kGen3Urdf, options);
   std::vector<LinkMesh> links;
   for (int i = 0; i < model.num_links(); ++i) {
-    for (const CollisionElement& c : model.links()[static_cast<std::size_t>(i)].collisions) {
-      if (c.source != GeometrySource::kMesh) continue;
+    const auto& collisions = model.links()[static_cast<std::size_t>(i)].collisions;
+    for (std::size_t e = 0; e < collisions.size(); ++e) {
+      const CollisionElement& c = collisions[e];
+      if (c.source != GeometrySource::kMesh || c.part_index != 0) continue;
       const TriangleMesh mesh = load_mesh(c.mesh_file, c.mesh_scale);
+      std::vector<Shape> parts;
+      for (int k = 0; k < c.part_count; ++k) parts.push_back(collisions[e + static_cast<std::size_t>(k)].shape_L);
       // The Gen3's collision origins are all identity, so the mesh frame is
-      // the link frame; every vertex inside the fit confirms it.
+      // the link frame; every vertex inside the fit's union confirms it.
       double worst = -INFINITY;
-      for (const Vector3d& p : mesh.vertices) worst = std::max(worst, excess(c.shape_L, p));
+      for (const Vector3d& p : mesh.vertices) {
+        double least = INFINITY;
+        for (const Shape& part : parts) least = std::min(least, excess(part, p));
+        worst = std::max(worst, least);
+      }
       ASSERT_LE(worst, 0.0) << c.mesh_file;
-      links.push_back({model.links()[static_cast<std::size_t>(i)].name, i, c.shape_L, mesh.vertices,
-                       make_mesh_geometry(mesh)});
+      links.push_back(
+          {model.links()[static_cast<std::size_t>(i)].name, i, parts, mesh.vertices, make_mesh_geometry(mesh)});
     }
   }
   ASSERT_EQ(links.size(), 8u);
@@ -185,7 +194,8 @@ TEST(FclMesh, FittedPrimitiveIsNeverFartherThanTheGen3Mesh) {
     for (std::size_t l = 0; l < links.size(); ++l) {
       const LinkMesh& link = links[l];
       const Eigen::Isometry3d& X_WL = state.X_WL[static_cast<std::size_t>(link.link)];
-      const Shape fit_W = transformed(link.shape_L, X_WL);
+      std::vector<Shape> fit_W;
+      for (const Shape& part : link.shapes_L) fit_W.push_back(transformed(part, X_WL));
       Vector3d centroid_L = Vector3d::Zero();
       for (const Vector3d& p : link.p_L) centroid_L += p;
       centroid_L /= static_cast<double>(link.p_L.size());
@@ -208,7 +218,8 @@ TEST(FclMesh, FittedPrimitiveIsNeverFartherThanTheGen3Mesh) {
           X_WO.translation() = X_WL * (v_L + (gap + half.norm()) * u_L);
           obstacle = Box(X_WO, half);
         }
-        const double ours = signed_distance(fit_W, obstacle).distance;
+        double ours = INFINITY;  // to the union of the parts
+        for (const Shape& part : fit_W) ours = std::min(ours, signed_distance(part, obstacle).distance);
         const double fcl = fcl_mesh_distance(link.fcl_mesh, X_WL, obstacle, Solver::kIndep);
         const double fcl_ccd = fcl_mesh_distance(link.fcl_mesh, X_WL, obstacle, Solver::kLibccd);
         SCOPED_TRACE(link.name + " configuration " + std::to_string(k) + " obstacle " + std::to_string(o) + " " +

@@ -153,6 +153,7 @@ TEST(Gen3Description, FitOfRealMeshes) {
   std::printf("fit_enclosing_capsule on the real Gen3 meshes (link frame, m, m^3):\n");
   for (const Link& link : real.links()) {
     for (const CollisionElement& c : link.collisions) {
+      if (c.part_index != 0) continue;  // the parts of one multi-primitive fit share the mesh
       const std::vector<Eigen::Vector3d> vertices = read_binary_stl(c.mesh_file);
       const Capsule capsule = fit_enclosing_capsule(vertices);
       const Box box = fit_enclosing_box(vertices);
@@ -251,7 +252,10 @@ TEST(RobotDescriptions, Gen3PrimitivesEncloseRealMeshes) {
   std::printf("robots/gen3.urdf capsules vs the real meshes:\n");
   for (const Link& link : real.links()) {
     for (const CollisionElement& c : link.collisions) {
+      if (c.part_index != 0) continue;  // one mesh, fitted with c.part_count parts
       ++meshes;
+      double mesh_volume = 0.0;  // shared out over the parts
+      for (const CollisionElement& part : link.collisions) mesh_volume += part.source_volume;
       const Link& mine = ours.links()[static_cast<std::size_t>(ours.link_index(link.name))];
       ASSERT_FALSE(mine.collisions.empty()) << link.name;
       std::vector<Shape> shapes;
@@ -273,7 +277,7 @@ TEST(RobotDescriptions, Gen3PrimitivesEncloseRealMeshes) {
       EXPECT_GE(worst, -4.0 * kWriteMargin) << link.name;
       std::printf("  %-24s %zu capsule(s), volume %.4e m^3, mesh %.4e m^3, tightness %.2f, closest vertex %.2e m "
                   "inside\n",
-                  link.name.c_str(), shapes.size(), volume, c.source_volume, volume / c.source_volume, -worst);
+                  link.name.c_str(), shapes.size(), volume, mesh_volume, volume / mesh_volume, -worst);
     }
   }
   EXPECT_EQ(meshes, 8);

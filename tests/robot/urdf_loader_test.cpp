@@ -54,19 +54,37 @@ UrdfOptions shared_packages() { return UrdfOptions{{kRobots}}; }
 
 void expect_mesh_vertices_inside(const RobotModel& model, const Eigen::Isometry3d& X_LC, const Eigen::Vector3d& scale,
                                  int* mesh_count) {
+  // A mesh may be fitted with several parts (consecutive elements, part_index
+  // 0..part_count-1): every vertex must lie inside one of them.
   for (const Link& link : model.links()) {
-    for (const CollisionElement& c : link.collisions) {
-      if (c.source != GeometrySource::kMesh) continue;
+    for (std::size_t e = 0; e < link.collisions.size(); ++e) {
+      const CollisionElement& c = link.collisions[e];
+      if (c.source != GeometrySource::kMesh || c.part_index != 0) continue;
       ++*mesh_count;
+      ASSERT_LE(e + static_cast<std::size_t>(c.part_count), link.collisions.size()) << link.name;
       const std::vector<Eigen::Vector3d> vertices = read_binary_stl(c.mesh_file);
       ASSERT_FALSE(vertices.empty());
       double worst = -1.0;
-      for (const Eigen::Vector3d& v : vertices)
-        worst = std::max(worst, excess(c.shape_L, X_LC * scale.cwiseProduct(v)));
+      for (const Eigen::Vector3d& v : vertices) {
+        double inside_best = INFINITY;
+        for (int k = 0; k < c.part_count; ++k) {
+          inside_best = std::min(inside_best, excess(link.collisions[e + static_cast<std::size_t>(k)].shape_L,
+                                                     X_LC * scale.cwiseProduct(v)));
+        }
+        worst = std::max(worst, inside_best);
+      }
       EXPECT_LE(worst, 0.0) << link.name << " " << c.mesh_file;
-      // Tight: some vertex touches the primitive (within the margin).
-      EXPECT_GE(worst, -1e-8) << link.name << " " << c.mesh_file;
-      EXPECT_GE(c.primitive_volume, c.source_volume) << link.name;
+      // Tight: some vertex touches the primitive (within the margin), for a
+      // single primitive (a part's extremes may be points cut from edges).
+      if (c.part_count == 1) {
+        EXPECT_GE(worst, -1e-8) << link.name << " " << c.mesh_file;
+      }
+      for (int k = 0; k < c.part_count; ++k) {
+        const CollisionElement& part = link.collisions[e + static_cast<std::size_t>(k)];
+        EXPECT_EQ(part.part_index, k) << link.name;
+        EXPECT_EQ(part.mesh_file, c.mesh_file) << link.name;
+        EXPECT_GE(part.primitive_volume, part.source_volume) << link.name;
+      }
     }
   }
 }
@@ -238,7 +256,8 @@ TEST(UrdfLoader, PathResolution) {
     return one_link_urdf(c);
   };
   // Relative to the URDF's folder.
-  EXPECT_EQ(load_urdf(dir.write("urdf/rel.urdf", urdf_with("../meshes/finger.stl"))).links()[0].collisions.size(), 1u);
+  // (the finger is fitted with one or more parts: mesh_fit_test checks how many)
+  EXPECT_FALSE(load_urdf(dir.write("urdf/rel.urdf", urdf_with("../meshes/finger.stl"))).links()[0].collisions.empty());
   // file:// and absolute.
   EXPECT_NO_THROW(load_urdf(dir.write("abs.urdf", urdf_with("file://" + kFingerStl))));
   EXPECT_NO_THROW(load_urdf(dir.write("abs2.urdf", urdf_with(kFingerStl))));

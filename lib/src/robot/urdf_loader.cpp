@@ -87,7 +87,9 @@ class Loader {
     const int index = static_cast<int>(links_.size());
     for (std::size_t i = 0; i < urdf_link->collision_array.size(); ++i) {
       const std::string fallback = link.name + "/collision_" + std::to_string(i);
-      link.collisions.push_back(collision(*urdf_link, *urdf_link->collision_array[i], fallback));
+      for (CollisionElement& part : collision(*urdf_link, *urdf_link->collision_array[i], fallback)) {
+        link.collisions.push_back(std::move(part));  // a mesh may become several parts
+      }
     }
     links_.push_back(std::move(link));
     for (const urdf::JointSharedPtr& urdf_joint : urdf_link->child_joints) {
@@ -169,7 +171,8 @@ class Loader {
     }
   }
 
-  CollisionElement collision(const urdf::Link& link, const urdf::Collision& c, const std::string& fallback) const {
+  std::vector<CollisionElement> collision(const urdf::Link& link, const urdf::Collision& c,
+                                          const std::string& fallback) const {
     CollisionElement out;
     out.name = c.name.empty() ? fallback : c.name;
     const std::string where = "link '" + link.name + "' collision '" + out.name + "'";
@@ -209,14 +212,13 @@ class Loader {
       case urdf::Geometry::MESH: {
         const auto& m = static_cast<const urdf::Mesh&>(*c.geometry);
         check_mesh_scale(m, where);
-        mesh(m, X_LC, where, out);
-        break;
+        return mesh(m, X_LC, where, out);
       }
       default:
         fail(where + ": unknown geometry type");
     }
     if (out.source != GeometrySource::kMesh) out.primitive_volume = shape_volume(out.shape_L);
-    return out;
+    return {out};
   }
 
   std::string resolve(const std::string& filename, const std::string& where) const {
@@ -262,31 +264,60 @@ class Loader {
     return path.string();
   }
 
-  void mesh(const urdf::Mesh& m, const Eigen::Isometry3d& X_LC, const std::string& where, CollisionElement& out) const {
-    out.source = GeometrySource::kMesh;
-    out.mesh_file = resolve(m.filename, where);
-    out.mesh_scale = Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z);
+  // The mesh fitted with one primitive or several (fit_enclosing_parts): one
+  // element per part, `base` (name, source) completed. The mesh's enclosed,
+  // hull and AABB volumes are shared out in proportion to the parts' volumes
+  // (robot_model.h), so they sum to the mesh's and each part shows the whole
+  // fit's tightness.
+  std::vector<CollisionElement> mesh(const urdf::Mesh& m, const Eigen::Isometry3d& X_LC, const std::string& where,
+                                     CollisionElement base) const {
+    if (options_.mesh_fit_max_parts < 1) {
+      fail(where + ": UrdfOptions::mesh_fit_max_parts is " + std::to_string(options_.mesh_fit_max_parts) +
+           ", must be at least 1");
+    }
+    if (!std::isfinite(options_.mesh_fit_volume_target) || options_.mesh_fit_volume_target <= 0.0) {
+      fail(where + ": UrdfOptions::mesh_fit_volume_target must be finite and positive");
+    }
+    base.source = GeometrySource::kMesh;
+    base.mesh_file = resolve(m.filename, where);
+    base.mesh_scale = Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z);
     TriangleMesh mesh;
     try {
-      mesh = load_mesh(out.mesh_file, out.mesh_scale);
+      mesh = load_mesh(base.mesh_file, base.mesh_scale);
     } catch (const MeshError& e) {
       fail(where + ": " + e.reason());
     }
     std::vector<Eigen::Vector3d> p_L;
     p_L.reserve(mesh.vertices.size());
     for (const Eigen::Vector3d& p_C : mesh.vertices) p_L.push_back(X_LC * p_C);
-    const MeshFit fit = fit_enclosing_primitive(p_L);
-    out.shape_L = fit.shape;
-    out.mesh_vertices = static_cast<int>(p_L.size());
-    out.primitive_volume = fit.volume;
-    out.source_volume = enclosed_volume(p_L, mesh.triangles);
-    out.mesh_hull_volume = convex_hull_volume(p_L);
+    base.mesh_vertices = static_cast<int>(p_L.size());
+    const double enclosed = enclosed_volume(p_L, mesh.triangles);
+    const double hull = convex_hull_volume(p_L);
     Eigen::Vector3d lo = p_L[0], hi = p_L[0];
     for (const Eigen::Vector3d& p : p_L) {
       lo = lo.cwiseMin(p);
       hi = hi.cwiseMax(p);
     }
-    out.mesh_aabb_volume = (hi - lo).prod();
+    const double aabb = (hi - lo).prod();
+    const MeshPartsFit fit = fit_enclosing_parts(
+        p_L, mesh.triangles, hull, PartFitOptions{options_.mesh_fit_volume_target, options_.mesh_fit_max_parts});
+    std::vector<CollisionElement> parts;
+    const int count = static_cast<int>(fit.parts.size());
+    for (int i = 0; i < count; ++i) {
+      const MeshFit& part = fit.parts[static_cast<std::size_t>(i)];
+      CollisionElement out = base;
+      if (count > 1) out.name += "#" + std::to_string(i);
+      out.part_index = i;
+      out.part_count = count;
+      out.shape_L = part.shape;
+      out.primitive_volume = part.volume;
+      const double share = fit.volume > 0.0 ? part.volume / fit.volume : 1.0 / count;
+      out.source_volume = share * enclosed;
+      out.mesh_hull_volume = share * hull;
+      out.mesh_aabb_volume = share * aabb;
+      parts.push_back(std::move(out));
+    }
+    return parts;
   }
 
   std::string path_;

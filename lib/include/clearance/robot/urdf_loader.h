@@ -10,7 +10,11 @@
 //               times its unit, whatever its up axis), <mesh scale> applied
 //               component-wise (a negative component mirrors), and fitted (see
 //               mesh_fit.h) with the smaller-volume of a capsule and an
-//               oriented box that contain every vertex.
+//               oriented box that contain every vertex, or where that is
+//               loose with several (UrdfOptions::mesh_fit_max_parts), each
+//               triangle whole inside one: consecutive elements named
+//               "<collision name>#<part>" (CollisionElement says how the
+//               mesh's volumes are shared out).
 // Mesh filenames: "package://NAME/rest" resolves to ROOT/NAME/rest for each
 // ROOT in options.package_paths, then in $ROS_PACKAGE_PATH (':'-separated),
 // first existing file wins (a ROOT whose last component is NAME is tried as
@@ -39,6 +43,14 @@ class UrdfError : public std::invalid_argument {
 struct UrdfOptions {
   /// Folders holding ROS packages, searched before $ROS_PACKAGE_PATH.
   std::vector<std::string> package_paths;
+  /// A mesh is fitted with up to mesh_fit_max_parts primitives (>= 1; 1 = one
+  /// primitive per mesh), as few as bring their summed volume to at most
+  /// mesh_fit_volume_target (> 0) times the convex hull's (fit_enclosing_parts
+  /// in mesh_fit.h). Defaults 4 and 1.2: on the published Gen3 they bring
+  /// the median from 1.46 to 1.19 and the worst mesh to 1.34 with 1-4 parts
+  /// (robots/README.md; the Panda's coarse rounded meshes stay near 1.5).
+  int mesh_fit_max_parts = 4;
+  double mesh_fit_volume_target = 1.2;
 };
 
 /// @throws UrdfError: file missing or malformed XML (with urdfdom's own
