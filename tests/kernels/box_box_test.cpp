@@ -77,8 +77,7 @@ double PointSegmentDistance(const Vector3d& x, const Vector3d& p, const Vector3d
 
 // Least of the four endpoint-to-segment distances and, when the lines'
 // common perpendicular meets both segments inside, its length.
-double SegmentSegmentDistance(const Vector3d& p1, const Vector3d& q1, const Vector3d& p2,
-                              const Vector3d& q2) {
+double SegmentSegmentDistance(const Vector3d& p1, const Vector3d& q1, const Vector3d& p2, const Vector3d& q2) {
   double best = std::min({PointSegmentDistance(p1, p2, q2), PointSegmentDistance(q1, p2, q2),
                           PointSegmentDistance(p2, p1, q1), PointSegmentDistance(q2, p1, q1)});
   const Vector3d d1 = q1 - p1;
@@ -119,9 +118,7 @@ double Support(const Box& box, const Vector3d& u) {
 
 // Gap between A and B along u (min_B u·x − max_A u·x); a lower bound on the
 // distance for every unit u.
-double Separation(const Box& a, const Box& b, const Vector3d& u) {
-  return -Support(b, -u) - Support(a, u);
-}
+double Separation(const Box& a, const Box& b, const Vector3d& u) { return -Support(b, -u) - Support(a, u); }
 
 // Shortest move of B along +u or −u that clears A: an upper bound on the
 // penetration depth for every unit u.
@@ -287,15 +284,13 @@ TEST(BoxBox, AlignedFaceToFace) {
       // Flush in x and z: B's side faces lie in the planes of A's, so which
       // features face each other is decided by equalities (and rounding).
       WithNormal(Make("separated_flush", cube, Box(At({0, 3, 0}), Vector3d(1, 1, 1)), 1.0), kY),
-      WithNormal(Make("separated_flush_corner", cube, Box(At({2, 3, 2}), Vector3d(1, 1, 1)), 1.0),
-                 kY),
+      WithNormal(Make("separated_flush_corner", cube, Box(At({2, 3, 2}), Vector3d(1, 1, 1)), 1.0), kY),
       // Overlap along x: 1 + 0.5 − 1.3 = 0.2 (y: 2.3, z: 3.4). B's −x face
       // lies inside A's +x face: its centre is the witness.
-      WithWitnesses(Make("overlapping", a, Box(At({1.3, 0.2, 0.1}), h), -0.2), kX, {1, 0.2, 0.1},
-                    {0.8, 0.2, 0.1}),
+      WithWitnesses(Make("overlapping", a, Box(At({1.3, 0.2, 0.1}), h), -0.2), kX, {1, 0.2, 0.1}, {0.8, 0.2, 0.1}),
       // Overlap along −y: 2 + 0.5 − 2.3 = 0.2.
-      WithWitnesses(Make("overlapping_minus_y", a, Box(At({0.2, -2.3, 0.1}), h), -0.2), -kY,
-                    {0.2, -2, 0.1}, {0.2, -1.8, 0.1}),
+      WithWitnesses(Make("overlapping_minus_y", a, Box(At({0.2, -2.3, 0.1}), h), -0.2), -kY, {0.2, -2, 0.1},
+                    {0.2, -1.8, 0.1}),
       // B's face sticks out of A's face: the witness is the centre of the
       // overlap [−0.3, 0.7] × [−0.5, 1] of the two face rectangles.
       WithWitnesses(Make("partial_face_overlap", Box(At(Vector3d::Zero()), Vector3d(1, 1, 1)),
@@ -334,8 +329,7 @@ TEST(BoxBox, BoxInsideBox) {
 // Cube B (h = 1) turned so that its corner (−1, −1, −1) points along −x,
 // with that corner at (1 + gap, 0.2, 0.3), over A's +x face.
 Box CornerDownCube(double gap) {
-  const Matrix3d R =
-      Quaterniond::FromTwoVectors(Vector3d(-1, -1, -1).normalized(), -kX).toRotationMatrix();
+  const Matrix3d R = Quaterniond::FromTwoVectors(Vector3d(-1, -1, -1).normalized(), -kX).toRotationMatrix();
   return Box(Pose(R, Vector3d(1 + std::sqrt(3.0) + gap, 0.2, 0.3)), Vector3d(1, 1, 1));
 }
 
@@ -364,9 +358,7 @@ TEST(BoxBox, EdgeEdgeCrossing) {
   R.col(2) = (n - kX) / std::sqrt(2.0);
   const Vector3d X(0.3, 1, 1);
   const Box a(At(Vector3d::Zero()), Vector3d(1, 1, 1));
-  auto b = [&](double gap) {
-    return Box(Pose(R, X + (gap + std::sqrt(2.0)) * n), Vector3d(1, 1, 1));
-  };
+  auto b = [&](double gap) { return Box(Pose(R, X + (gap + std::sqrt(2.0)) * n), Vector3d(1, 1, 1)); };
   RunConfigs({
       WithWitnesses(Make("separated", a, b(0.25), 0.25), n, X, X + 0.25 * n),
       WithWitnesses(Make("touching", a, b(0.0), 0.0), n, X, X),
@@ -396,35 +388,28 @@ TEST(BoxBox, ZeroHalfExtents) {
   const Box segment_x(At(Vector3d::Zero()), Vector3d(1, 0, 0));
   const Box point(At(Vector3d::Zero()), Vector3d::Zero());
   RunConfigs({
-      WithNormal(Make("rectangle_box_separated", rectangle, Box(At({0.2, 0.1, 0.7}), half), 0.2),
-                 kZ),
+      WithNormal(Make("rectangle_box_separated", rectangle, Box(At({0.2, 0.1, 0.7}), half), 0.2), kZ),
       // B's −z face (z = −0.2) lies over the rectangle; the witness is the
       // centre of the face.
-      WithWitnesses(
-          Make("rectangle_box_overlapping", rectangle, Box(At({0.2, 0.1, 0.3}), half), -0.2), kZ,
-          {0.2, 0.1, 0}, {0.2, 0.1, -0.2}),
+      WithWitnesses(Make("rectangle_box_overlapping", rectangle, Box(At({0.2, 0.1, 0.3}), half), -0.2), kZ,
+                    {0.2, 0.1, 0}, {0.2, 0.1, -0.2}),
       WithNormal(Make("segment_box_separated", segment_x, Box(At({0.3, 0, 0.8}), half), 0.3), kZ),
       // Overlaps: z 0.5 − 0.4, y 0.5 − 0.1, x 1.5 − 0.3; the segment part
       // x in [−0.2, 0.8] is under B: its midpoint is the witness.
-      WithWitnesses(
-          Make("segment_box_overlapping", segment_x, Box(At({0.3, 0.1, 0.4}), half), -0.1), kZ,
-          {0.3, 0, 0}, {0.3, 0, -0.1}),
-      WithWitnesses(Make("point_box_outside", point, Box(At({0.8, 0.1, 0.2}), half), 0.3), kX,
-                    {0, 0, 0}, {0.3, 0, 0}),
+      WithWitnesses(Make("segment_box_overlapping", segment_x, Box(At({0.3, 0.1, 0.4}), half), -0.1), kZ, {0.3, 0, 0},
+                    {0.3, 0, -0.1}),
+      WithWitnesses(Make("point_box_outside", point, Box(At({0.8, 0.1, 0.2}), half), 0.3), kX, {0, 0, 0}, {0.3, 0, 0}),
       // The point is 0.2 from B's −x face (0.4 from y, 0.3 from z).
-      WithWitnesses(Make("point_inside_box", point, Box(At({0.3, 0.1, 0.2}), half), -0.2), kX,
-                    {0, 0, 0}, {-0.2, 0, 0}),
-      WithWitnesses(Make("point_point", point, Box(At({1, 2, 2}), Vector3d::Zero()), 3.0),
-                    Vector3d(1, 2, 2) / 3.0, {0, 0, 0}, {1, 2, 2}),
+      WithWitnesses(Make("point_inside_box", point, Box(At({0.3, 0.1, 0.2}), half), -0.2), kX, {0, 0, 0}, {-0.2, 0, 0}),
+      WithWitnesses(Make("point_point", point, Box(At({1, 2, 2}), Vector3d::Zero()), 3.0), Vector3d(1, 2, 2) / 3.0,
+                    {0, 0, 0}, {1, 2, 2}),
       // Coincident points: distance 0, the normal is A's x axis (documented).
       WithWitnesses(Make("coincident_points", point, point, 0.0), kX, {0, 0, 0}, {0, 0, 0}),
-      WithWitnesses(
-          Make("skew_segments", segment_x, Box(At({0.2, 0.3, 0.5}), Vector3d(0, 1, 0)), 0.5), kZ,
-          {0.2, 0, 0}, {0.2, 0, 0.5}),
+      WithWitnesses(Make("skew_segments", segment_x, Box(At({0.2, 0.3, 0.5}), Vector3d(0, 1, 0)), 0.5), kZ, {0.2, 0, 0},
+                    {0.2, 0, 0.5}),
       // Crossing in a plane: touching at (0.2, 0, 0); the normal is ±z.
       [&] {
-        Config c =
-            Make("crossing_segments", segment_x, Box(At({0.2, 0.3, 0}), Vector3d(0, 1, 0)), 0.0);
+        Config c = Make("crossing_segments", segment_x, Box(At({0.2, 0.3, 0}), Vector3d(0, 1, 0)), 0.0);
         c.check_witnesses = true;
         c.p_A = c.p_B = Vector3d(0.2, 0, 0);
         return c;
@@ -432,8 +417,7 @@ TEST(BoxBox, ZeroHalfExtents) {
       // Coplanar overlapping rectangles: touching; the witness is the centre
       // of the overlap [−0.5, 1]².
       [&] {
-        Config c =
-            Make("coplanar_rectangles", rectangle, Box(At({0.5, 0.5, 0}), Vector3d(1, 1, 0)), 0.0);
+        Config c = Make("coplanar_rectangles", rectangle, Box(At({0.5, 0.5, 0}), Vector3d(1, 1, 0)), 0.0);
         c.check_witnesses = true;
         c.p_A = c.p_B = Vector3d(0.25, 0.25, 0);
         return c;
@@ -451,10 +435,9 @@ TEST(BoxBox, NearlyParallelByRounding) {
   RunConfigs({
       WithNormal(Make("separated", a, Box(At({2, 0.5, 0.3}), h), 0.5), kX),
       // Overlap along x 1 + 0.5 − 1.2 = 0.3; B's −x face is inside A's +x face.
-      WithWitnesses(Make("overlapping", a, Box(At({1.2, 0.5, 0.3}), h), -0.3), kX, {1, 0.5, 0.3},
+      WithWitnesses(Make("overlapping", a, Box(At({1.2, 0.5, 0.3}), h), -0.3), kX, {1, 0.5, 0.3}, {0.7, 0.5, 0.3}),
+      WithWitnesses(Make("overlapping_twisted", a, Box(Pose(twist, {1.2, 0.5, 0.3}), h), -0.3), kX, {1, 0.5, 0.3},
                     {0.7, 0.5, 0.3}),
-      WithWitnesses(Make("overlapping_twisted", a, Box(Pose(twist, {1.2, 0.5, 0.3}), h), -0.3), kX,
-                    {1, 0.5, 0.3}, {0.7, 0.5, 0.3}),
   });
 }
 
@@ -463,9 +446,7 @@ TEST(BoxBox, FaceEdgeTie) {
   const Box a(At(Vector3d::Zero()), Vector3d(1, 1, 1));
   const Matrix3d R = AngleAxisd(M_PI / 4, kZ).toRotationMatrix();
   const double reach = 0.5 * std::sqrt(2.0);  // B's extent along x
-  auto b = [&](double gap) {
-    return Box(Pose(R, Vector3d(1 + reach + gap, 0, 0)), Vector3d::Constant(0.5));
-  };
+  auto b = [&](double gap) { return Box(Pose(R, Vector3d(1 + reach + gap, 0, 0)), Vector3d::Constant(0.5)); };
   RunConfigs({
       // The edge x = 1 + gap, y = 0, z in [−0.5, 0.5]: its midpoint is the
       // witness when it is pushed into the face.
@@ -482,15 +463,13 @@ Box RandomBox(std::mt19937_64& rng, double spread) {
   std::bernoulli_distribution flat(0.08);
   Vector3d h;
   for (int k = 0; k < 3; ++k) h[k] = flat(rng) ? 0.0 : extent(rng);
-  return Box(Pose(RandomRotation(rng), Vector3d(coordinate(rng), coordinate(rng), coordinate(rng))),
-             h);
+  return Box(Pose(RandomRotation(rng), Vector3d(coordinate(rng), coordinate(rng), coordinate(rng))), h);
 }
 
 double LargestSampledSeparation(const Box& a, const Box& b, const std::vector<Vector3d>& dirs) {
   double best = -std::numeric_limits<double>::infinity();
   for (const Vector3d& u : dirs) best = std::max({best, Separation(a, b, u), Separation(a, b, -u)});
-  for (const Vector3d& u : SatAxes(a, b))
-    best = std::max({best, Separation(a, b, u), Separation(a, b, -u)});
+  for (const Vector3d& u : SatAxes(a, b)) best = std::max({best, Separation(a, b, u), Separation(a, b, -u)});
   return best;
 }
 
@@ -601,8 +580,7 @@ TEST(BoxBox, RandomAlignedPairs) {
     const Matrix3d Q = RandomRotation(rng);
     Box a = RandomBox(rng, 0.0);
     Box b = RandomBox(rng, 0.0);
-    const Matrix3d turn =
-        AngleAxisd(quarter(rng) * M_PI / 2, Vector3d::Unit(axis(rng))).toRotationMatrix();
+    const Matrix3d turn = AngleAxisd(quarter(rng) * M_PI / 2, Vector3d::Unit(axis(rng))).toRotationMatrix();
     a.X_WB = Pose(Q, Vector3d(coordinate(rng), coordinate(rng), coordinate(rng)));
     b.X_WB = Pose(Q * turn, Vector3d(coordinate(rng), coordinate(rng), coordinate(rng)));
     if (SatSeparated(a, b)) {
@@ -611,6 +589,116 @@ TEST(BoxBox, RandomAlignedPairs) {
       CheckPenetrating(a, b, dirs);
     }
     if (HasFailure()) return;
+  }
+}
+
+// --- Near-touching aligned boxes (issue 11) ---------------------------------
+
+// Witnesses are judged against the scene's scale: its sizes and coordinates.
+double SceneScale(const Box& a, const Box& b) {
+  return a.half_extents.sum() + b.half_extents.sum() +
+         std::max(a.X_WB.translation().cwiseAbs().maxCoeff(), b.X_WB.translation().cwiseAbs().maxCoeff());
+}
+// A witness may sit off its surface by rounding of coordinates of that size.
+double WitnessTol(double scale) { return 1e-12 * scale; }
+
+// Fuzz finding (../shared/fuzz-findings/box_box_witness.cpp): boxes with the
+// same rotation in edge-to-edge contact, penetrating by 4.4e-13 m; p_WB was
+// 0.22 m outside box B (the contact strip's area centroid, lost to
+// cancellation). The exact distance is the long-double reference's.
+TEST(BoxBox, AlignedEdgeEdgeFuzzFinding) {
+  Matrix3d R;
+  R << -0.5991269655093037, -0.059016247787835305, -0.798476024497078, 0.21289240968779544, 0.9496362671268472,
+      -0.22992995032120367, 0.771831394215691, -0.3077467183487619, -0.5563885838590061;
+  const Box a(Pose(R, Vector3d(-2.201031089041956, -0.03229346467957672, 0.21227286610305818)),
+              Vector3d(0.04637776547801798, 6.15079075375004, 2.9201352034552923));
+  const Box b(Pose(R, Vector3d(6.425957887534516, 6.29741809059046, 3.479801215029583)),
+              Vector3d(1.252755454719524, 0.002173746118687661, 7.24171439217141));
+  const double scale = SceneScale(a, b);
+  const SignedDistanceResult r = signed_distance(a, b);
+  // Distance: the kernel's contact tolerance allows 2e-13 of the scale.
+  EXPECT_NEAR(r.distance, -4.4363644702283267e-13, 2e-13 * scale);
+  EXPECT_NEAR(SignedDistanceToSurface(r.p_WA, a), 0.0, WitnessTol(scale));
+  EXPECT_NEAR(SignedDistanceToSurface(r.p_WB, b), 0.0, WitnessTol(scale));
+  const SignedDistanceResult s = signed_distance(b, a);
+  EXPECT_NEAR(SignedDistanceToSurface(s.p_WA, b), 0.0, WitnessTol(scale));
+  EXPECT_NEAR(SignedDistanceToSurface(s.p_WB, a), 0.0, WitnessTol(scale));
+}
+
+// Aligned and nearly aligned boxes (tilts 0 to 1e-8 rad) in edge–edge and
+// flush face–face contact at gaps and penetrations of 1e-13 to 1e-6 m, under
+// rigid motions: every witness on its surface to rounding of the scale, and
+// the distance within the contact tolerance of the separating-axis value
+// along the shared axes (hand algebra: the gap itself).
+TEST(BoxBox, NearTouchingAlignedWitnessesOnSurfaces) {
+  std::mt19937_64 rng(11);
+  const Vector3d ha(0.8, 0.3, 0.05);
+  const Vector3d hb(0.2, 0.004, 1.5);
+  const double gaps[] = {-1e-6, -1e-10, -1e-13, 1e-13, 1e-10, 1e-6};
+  const double tilts[] = {0.0, 1e-14, 1e-11, 1e-8};
+  struct Contact {
+    const char* name;
+    Vector3d centre_without_gap;  // B's centre in A's frame
+    Vector3d gap_direction;       // where the gap is added
+  };
+  const Contact contacts[] = {
+      {"edge-edge x,z", Vector3d(ha.x() + hb.x(), 0.1, -(ha.z() + hb.z())), Vector3d(1, 0, -1)},
+      {"face-flush x, y flush", Vector3d(ha.x() + hb.x(), ha.y() - hb.y(), 0.0), Vector3d(1, 0, 0)},
+      {"edge-edge y,z", Vector3d(0.3, ha.y() + hb.y(), ha.z() + hb.z()), Vector3d(0, 1, 1)},
+  };
+  for (const Contact& contact : contacts) {
+    for (double gap : gaps) {
+      for (double tilt : tilts) {
+        for (int motion = 0; motion < 8; ++motion) {
+          SCOPED_TRACE(std::string(contact.name) + " gap " + std::to_string(gap) + " tilt " + std::to_string(tilt));
+          const Isometry3d X = RandomMotion(rng);
+          const Matrix3d tilted = AngleAxisd(tilt, RandomUnit(rng)).toRotationMatrix();
+          const Box a(X, ha);
+          const Box b(X * Pose(tilted, contact.centre_without_gap + gap * contact.gap_direction), hb);
+          const double scale = SceneScale(a, b);
+          for (const auto& r : {signed_distance(a, b), signed_distance(b, a).swapped()}) {
+            EXPECT_NEAR(SignedDistanceToSurface(r.p_WA, a), 0.0, WitnessTol(scale));
+            EXPECT_NEAR(SignedDistanceToSurface(r.p_WB, b), 0.0, WitnessTol(scale));
+            // The gap along each contact axis is `gap` up to the tilt's
+            // effect (<= tilt · extent); distance is that or, for an edge
+            // pair, at least it.
+            const double tilt_slack = 4.0 * tilt * (ha.sum() + hb.sum());
+            if (gap < 0.0) {
+              EXPECT_NEAR(r.distance, gap, 2e-13 * scale + tilt_slack);
+            } else {
+              EXPECT_GE(r.distance, gap - 2e-13 * scale - tilt_slack);
+            }
+          }
+          if (HasFailure()) return;
+        }
+      }
+    }
+  }
+}
+
+// Separated parallel faces whose projections overlap: the closest points are
+// not unique; the witnesses are the centre of the overlap rectangle (hand
+// algebra) and a rotation by 1e-16 rad, below rounding, does not move them.
+TEST(BoxBox, ParallelSeparatedFacesWitnessIsOverlapCentre) {
+  std::mt19937_64 rng(17);
+  const Vector3d ha(1.0, 0.6, 0.3);
+  const Vector3d hb(0.5, 0.5, 0.2);
+  // B above A's +z face by 1e-3 m, shifted so its x range [0.7, 1.7] overlaps
+  // A's [-1, 1] in [0.7, 1.0] and its y range [-0.4, 0.6] lies in A's.
+  const Vector3d t(1.2, 0.1, ha.z() + hb.z() + 1e-3);
+  const Vector3d centre_on_a(0.85, 0.1, ha.z());
+  for (int motion = 0; motion < 20; ++motion) {
+    const Isometry3d X = RandomMotion(rng);
+    const Box a(X, ha);
+    for (double tilt : {0.0, 1e-16, -1e-16}) {
+      SCOPED_TRACE("motion " + std::to_string(motion) + " tilt " + std::to_string(tilt));
+      const Box b(X * Pose(AngleAxisd(tilt, Vector3d::UnitX()).toRotationMatrix(), t), hb);
+      const double scale = SceneScale(a, b);
+      const SignedDistanceResult r = signed_distance(a, b);
+      EXPECT_NEAR(r.distance, 1e-3, WitnessTol(scale));
+      EXPECT_LT((r.p_WA - X * centre_on_a).norm(), WitnessTol(scale));
+      EXPECT_LT((r.p_WB - X * (centre_on_a + Vector3d(0, 0, 1e-3))).norm(), WitnessTol(scale));
+    }
   }
 }
 

@@ -184,11 +184,15 @@ Closest point_box(const Vec3L& x, const Core& k) {
 // F(s,t) = |p1 + s d1 - p2 - t d2|^2: its minimum is either the interior
 // stationary point, or lies on an edge of the square. An edge fixes one
 // parameter at 0 or 1, i.e. an endpoint of one segment against the other
-// segment, which point_segment minimises exactly. Stationary point:
-//   dF/ds = 0:  a s - b t = -d      a = d1·d1, b = d1·d2, c = d2·d2,
-//   dF/dt = 0:  b s - c t = -e      d = d1·r,  e = d2·r,  r = p1 - p2,
-// so with det = a c - b^2 > 0 (non-parallel): s = (b e - c d)/det,
-// t = (a e - b d)/det. Parallel segments have a minimiser on an edge.
+// segment, which point_segment minimises exactly. Stationary point, with
+// n = d1 × d2: s = ((p2 - p1) × d2) · n / |n|^2 (Ericson's (b e - c d) /
+// (a c - b^2) is the same by Lagrange's identity, but a c - b^2 cancels to
+// nothing for nearly parallel segments, even in long double, and then loses
+// the interior minimum). s is known only to ε / sin θ along the nearly common
+// direction, where F is flat, so t is not solved for independently: it is
+// the projection of p1 + s d1 on segment 2, which keeps the pair's distance
+// accurate. Every candidate is a pair of points of the two segments, so none
+// can undercut the true minimum. Parallel segments have a minimiser on an edge.
 Closest segment_segment(const Vec3L& p1, const Vec3L& q1, const Vec3L& p2, const Vec3L& q2) {
   Closest best;
   keep_if_closer(best, point_segment(p1, p2, q2));
@@ -196,20 +200,12 @@ Closest segment_segment(const Vec3L& p1, const Vec3L& q1, const Vec3L& p2, const
   keep_if_closer(best, swap_closest(point_segment(p2, p1, q1)));
   keep_if_closer(best, swap_closest(point_segment(q2, p1, q1)));
 
-  const Vec3L d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
-  const long double a = d1.dot(d1), b = d1.dot(d2), c = d2.dot(d2);
-  const long double d = d1.dot(r), e = d2.dot(r);
-  const long double det = a * c - b * b;
-  if (det > 0) {
-    const long double s = (b * e - c * d) / det;
-    const long double t = (a * e - b * d) / det;
-    if (s >= 0 && s <= 1 && t >= 0 && t <= 1) {
-      Closest in;
-      in.x_A = p1 + s * d1;
-      in.x_B = p2 + t * d2;
-      in.distance = (in.x_B - in.x_A).norm();
-      keep_if_closer(best, in);
-    }
+  const Vec3L d1 = q1 - p1, d2 = q2 - p2;
+  const Vec3L n = d1.cross(d2);
+  const long double nn = n.squaredNorm();
+  if (nn > 0) {
+    const long double s = (p2 - p1).cross(d2).dot(n) / nn;
+    if (s >= 0 && s <= 1) keep_if_closer(best, point_segment(p1 + s * d1, p2, q2));
   }
   return best;
 }
@@ -308,9 +304,8 @@ Closest box_box(const Core& a, const Core& b) {
     keep_if_closer(best, swap_closest(point_box(box_vertex(b, v), a)));
   }
   for_each_box_edge(a, [&](const Vec3L& p1, const Vec3L& q1) {
-    for_each_box_edge(b, [&](const Vec3L& p2, const Vec3L& q2) {
-      keep_if_closer(best, segment_segment(p1, q1, p2, q2));
-    });
+    for_each_box_edge(b,
+                      [&](const Vec3L& p2, const Vec3L& q2) { keep_if_closer(best, segment_segment(p1, q1, p2, q2)); });
   });
   return best;
 }
@@ -384,9 +379,7 @@ Axis min_overlap_axis(const Core& a, const Core& b) {
   return best;
 }
 
-ReferenceResult swapped(const ReferenceResult& r) {
-  return ReferenceResult{r.distance, r.p_WB, r.p_WA, -r.n_AB_W};
-}
+ReferenceResult swapped(const ReferenceResult& r) { return ReferenceResult{r.distance, r.p_WB, r.p_WA, -r.n_AB_W}; }
 
 // Signed distance of the dilated cores: for convex K and a ball B_r,
 // h_{K+B_r}(u) = h_K(u) + r for unit u, so sd(A,B) = sd(core_A, core_B) - r_A - r_B
@@ -473,8 +466,7 @@ ReferenceResult reference_signed_distance(const Shape& a, const Shape& b) {
   const bool a_half = std::holds_alternative<Halfspace>(a);
   const bool b_half = std::holds_alternative<Halfspace>(b);
   if (a_half && b_half) {
-    throw std::invalid_argument(
-        "reference_signed_distance: halfspace–halfspace has no finite signed distance");
+    throw std::invalid_argument("reference_signed_distance: halfspace–halfspace has no finite signed distance");
   }
   if (b_half) return core_halfspace(core_of(a), make_halfspace(std::get<Halfspace>(b)));
   if (a_half) return swapped(core_halfspace(core_of(b), make_halfspace(std::get<Halfspace>(a))));

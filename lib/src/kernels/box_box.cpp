@@ -45,9 +45,11 @@ constexpr double kSupportTie = 1e-13;
 constexpr double kPruneSlack = 1e-12;
 
 // A clipped contact polygon with twice-area below this fraction of its
-// squared bounding size is a segment or a point: its bounding-box centre is
-// used instead of the area centroid.
-constexpr double kDegenerateArea = 1e-10;
+// squared bounding size is a sliver: its fan weights carry rounding of
+// relative size up to 1e-16 · scale / (this · size), which would move the
+// area centroid along it, so the point of it nearest its bounding-box centre
+// is used instead (see polygon_centre).
+constexpr double kDegenerateArea = 1e-4;
 
 // A guessed closest pair (p_A, p_B), u = p_B − p_A, is accepted when the
 // support-function gap h_A(u) − u · p_A + h_B(−u) + u · p_B (zero exactly
@@ -84,8 +86,8 @@ inline double signed_square(double x) { return x < 0.0 ? -1.0 : x * x; }
 // (Liang–Barsky) and returns the midpoint of what is left. An empty clip
 // (only by rounding: the features touch) gives the clamp of the middle of the
 // crossing interval.
-Vector2d clip_segment_midpoint(const Vector2d& p, const Vector2d& d, const Vector2d& lo,
-                               const Vector2d& hi) noexcept {
+Vector2d clip_segment_midpoint(const Vector2d& p, const Vector2d& d, const Vector2d& lo, const Vector2d& hi,
+                               bool* nonempty) noexcept {
   double s0 = 0.0;
   double s1 = 1.0;
   for (int k = 0; k < 2; ++k) {
@@ -95,10 +97,82 @@ Vector2d clip_segment_midpoint(const Vector2d& p, const Vector2d& d, const Vecto
       if (a > b) std::swap(a, b);
       s0 = std::max(s0, a);
       s1 = std::min(s1, b);
+    } else if (p[k] < lo[k] || p[k] > hi[k]) {
+      s1 = -1.0;  // parallel to this side and outside it: nothing left
     }
   }
+  *nonempty = s0 <= s1;
   const double s = detail::clamp01(0.5 * (s0 + s1));
   return (p + s * d).cwiseMax(lo).cwiseMin(hi);
+}
+
+// The point of the segment p–q nearest x.
+Vector2d closest_on_segment(const Vector2d& x, const Vector2d& p, const Vector2d& q) noexcept {
+  const Vector2d d = q - p;
+  const double dd = d.squaredNorm();
+  return dd > 0.0 ? Vector2d(p + detail::clamp01((x - p).dot(d) / dd) * d) : p;
+}
+
+// The centre of a convex polygon (count >= 1 vertices, either orientation),
+// which must lie in it whatever the rounding: the witness is put there.
+// - Area centroid, as a convex combination of the centroids of the fan
+//   triangles about vertex 0, weighted by their twice-areas clamped at zero
+//   (computed from differences to vertex 0, so the absolute coordinates do
+//   not cancel). Whatever the rounding of the weights, the result is inside.
+// - A sliver (twice-area below kDegenerateArea · size², a segment or a point
+//   up to rounding) has weights that are mostly rounding, which would let the
+//   centroid slide along it: the point of the polygon nearest its
+//   bounding-box centre is taken instead (the bounding box moves only by the
+//   rounding of the vertices, and the sliver's width bounds the projection).
+Vector2d polygon_centre(const Vector2d* poly, int count) noexcept {
+  Vector2d box_lo = poly[0];
+  Vector2d box_hi = poly[0];
+  double area2 = 0.0;
+  for (int k = 0; k < count; ++k) {
+    box_lo = box_lo.cwiseMin(poly[k]);
+    box_hi = box_hi.cwiseMax(poly[k]);
+  }
+  for (int k = 1; k + 1 < count; ++k) {
+    const Vector2d d1 = poly[k] - poly[0];
+    const Vector2d d2 = poly[k + 1] - poly[0];
+    area2 += d1.x() * d2.y() - d2.x() * d1.y();
+  }
+  const double size = (box_hi - box_lo).sum();
+  if (std::abs(area2) > kDegenerateArea * size * size) {
+    const double orientation = sign_of(area2);
+    double weight_sum = 0.0;
+    Vector2d moment = Vector2d::Zero();
+    for (int k = 1; k + 1 < count; ++k) {
+      const Vector2d d1 = poly[k] - poly[0];
+      const Vector2d d2 = poly[k + 1] - poly[0];
+      const double w = std::max(0.0, orientation * (d1.x() * d2.y() - d2.x() * d1.y()));
+      weight_sum += w;
+      moment += w * (d1 + d2);
+    }
+    return poly[0] + moment / (3.0 * weight_sum);
+  }
+  const Vector2d box_centre = 0.5 * (box_lo + box_hi);
+  // Inside (no edge has it strictly on its outer side) or not, the nearest
+  // boundary point is within the sliver's width of it; inside, keep it.
+  bool inside = true;
+  for (int k = 0; k < count; ++k) {
+    const Vector2d e = poly[(k + 1) % count] - poly[k];
+    const Vector2d w = box_centre - poly[k];
+    const double side = e.x() * w.y() - e.y() * w.x();
+    if ((area2 >= 0.0 && side < 0.0) || (area2 <= 0.0 && side > 0.0)) inside = false;
+  }
+  if (inside && count >= 3) return box_centre;
+  Vector2d best = poly[0];
+  double best_sq = (box_centre - best).squaredNorm();
+  for (int k = 0; k < count; ++k) {
+    const Vector2d x = closest_on_segment(box_centre, poly[k], poly[(k + 1) % count]);
+    const double d_sq = (box_centre - x).squaredNorm();
+    if (d_sq < best_sq) {
+      best_sq = d_sq;
+      best = x;
+    }
+  }
+  return best;
 }
 
 // Sutherland–Hodgman clip of a convex quad against the rectangle [lo, hi]
@@ -137,25 +211,7 @@ bool clip_quad_centroid(const Vector2d (&quad)[4], const Vector2d& lo, const Vec
     std::swap(in, out);
   }
   if (count == 0) return false;
-  Vector2d box_lo = in[0];
-  Vector2d box_hi = in[0];
-  double area2 = 0.0;
-  Vector2d moment = Vector2d::Zero();
-  for (int k = 0; k < count; ++k) {
-    const Vector2d& p = in[k];
-    const Vector2d& q = in[(k + 1) % count];
-    box_lo = box_lo.cwiseMin(p);
-    box_hi = box_hi.cwiseMax(p);
-    const double cross = p.x() * q.y() - q.x() * p.y();
-    area2 += cross;
-    moment += cross * (p + q);
-  }
-  const double size = (box_hi - box_lo).sum();
-  if (std::abs(area2) > kDegenerateArea * size * size) {
-    *centroid = moment / (3.0 * area2);
-  } else {
-    *centroid = 0.5 * (box_lo + box_hi);
-  }
+  *centroid = polygon_centre(in, count);
   return true;
 }
 
@@ -165,8 +221,18 @@ bool clip_quad_centroid(const Vector2d (&quad)[4], const Vector2d& lo, const Vec
 // along m until the two touch. The incident support set along −m is a
 // vertex, an edge or a face; its projection onto the face plane is clipped
 // to the face rectangle and the centre of the overlap is taken.
-Vector3d face_contact(const Vector3d& h_ref, int axis, double sign, const Matrix3d& R_ri,
-                      const Vector3d& p_ri, const Vector3d& h_inc) noexcept {
+//
+// `feature` (optional) receives the incident support set's dimension (0
+// vertex, 1 edge, 2 face) and `over_face` whether its projection meets the
+// face; when both hold for a separated pair the face normal is the closest
+// direction and the returned point is the centre of the closest set.
+struct FaceContactInfo {
+  int feature = 0;
+  bool over_face = false;
+};
+
+Vector3d face_contact(const Vector3d& h_ref, int axis, double sign, const Matrix3d& R_ri, const Vector3d& p_ri,
+                      const Vector3d& h_inc, FaceContactInfo* info = nullptr) noexcept {
   const int u = next(axis);
   const int v = prev(axis);
   Vector3d centre = p_ri;
@@ -186,13 +252,19 @@ Vector3d face_contact(const Vector3d& h_ref, int axis, double sign, const Matrix
   const Vector2d hi(h_ref[u], h_ref[v]);
   const Vector2d lo = -hi;
   Vector2d q = c.cwiseMax(lo).cwiseMin(hi);
+  bool over_face = q == c;
   if (free_count == 1) {
-    q = clip_segment_midpoint(c - free_dirs[0], 2.0 * free_dirs[0], lo, hi);
+    q = clip_segment_midpoint(c - free_dirs[0], 2.0 * free_dirs[0], lo, hi, &over_face);
   } else if (free_count == 2) {
     const Vector2d quad[4] = {c + free_dirs[0] + free_dirs[1], c - free_dirs[0] + free_dirs[1],
                               c - free_dirs[0] - free_dirs[1], c + free_dirs[0] - free_dirs[1]};
     Vector2d centroid;
-    if (clip_quad_centroid(quad, lo, hi, &centroid)) q = centroid;
+    over_face = clip_quad_centroid(quad, lo, hi, &centroid);
+    if (over_face) q = centroid;
+  }
+  if (info != nullptr) {
+    info->feature = free_count;
+    info->over_face = over_face;
   }
   Vector3d out;
   out[axis] = sign * h_ref[axis];
@@ -216,8 +288,8 @@ struct EdgeAxis {
 };
 
 template <int i, int j>
-[[gnu::always_inline]] inline EdgeAxis edge_axis(const Matrix3d& R, const Vector3d& t,
-                                                 const Vector3d& a, const Vector3d& b) noexcept {
+[[gnu::always_inline]] inline EdgeAxis edge_axis(const Matrix3d& R, const Vector3d& t, const Vector3d& a,
+                                                 const Vector3d& b) noexcept {
   constexpr int i1 = (i + 1) % 3;
   constexpr int i2 = (i + 2) % 3;
   constexpr int j1 = (j + 1) % 3;
@@ -270,9 +342,8 @@ struct EdgeAxisTable {
   Matrix3d norm_sq;      // |u|²
 };
 
-[[gnu::always_inline]] inline void edge_axis_table(const Matrix3d& R, const Matrix3d& abs_R,
-                                                   const Vector3d& t, const Vector3d& a,
-                                                   const Vector3d& b,
+[[gnu::always_inline]] inline void edge_axis_table(const Matrix3d& R, const Matrix3d& abs_R, const Vector3d& t,
+                                                   const Vector3d& a, const Vector3d& b,
                                                    EdgeAxisTable* table) noexcept {
   // cross_abs(i, k) = |(c_k × c_{k+1})[i]|.
   Matrix3d cross_abs;
@@ -305,9 +376,8 @@ struct EdgeAxisTable {
 // coordinate whose normal component is within kSupportTie of zero is a tie
 // (the support set is a face): both edges are tried. Updates *best_sq, *q_A,
 // *q_B when a pair is closer.
-void support_edges_closest(const Matrix3d& R, const Vector3d& t, const Vector3d& a,
-                           const Vector3d& b, int i, int j, const Vector3d& n_A, double* best_sq,
-                           Vector3d* q_A, Vector3d* q_B) noexcept {
+void support_edges_closest(const Matrix3d& R, const Vector3d& t, const Vector3d& a, const Vector3d& b, int i, int j,
+                           const Vector3d& n_A, double* best_sq, Vector3d* q_A, Vector3d* q_B) noexcept {
   const int i1 = next(i);
   const int i2 = prev(i);
   const int j1 = next(j);
@@ -330,8 +400,7 @@ void support_edges_closest(const Matrix3d& R, const Vector3d& t, const Vector3d&
       const double r2 = (sb & 2) ? -1.0 : 1.0;
       if (r1 < 0.0 && std::abs(g1) > kSupportTie) continue;
       if (r2 < 0.0 && std::abs(g2) > kSupportTie) continue;
-      const Vector3d mid =
-          t + R.col(j1) * (r1 * sign_of(g1) * b[j1]) + R.col(j2) * (r2 * sign_of(g2) * b[j2]);
+      const Vector3d mid = t + R.col(j1) * (r1 * sign_of(g1) * b[j1]) + R.col(j2) * (r2 * sign_of(g2) * b[j2]);
       const Vector3d half = R.col(j) * b[j];
       const detail::SegmentSegmentClosest closest =
           detail::closest_points_segment_segment(p_lo, p, mid - half, mid + half);
@@ -363,9 +432,8 @@ struct EdgeCrossing {
 // accuracy, and the robust segment–segment routine is used instead.
 constexpr double kMinCrossingSinSquared = 1e-8;
 
-inline EdgeCrossing support_edge_crossing(const Matrix3d& R, const Vector3d& t, const Vector3d& a,
-                                          const Vector3d& b, int i, int j, const Vector3d& n_A,
-                                          double sin_sq) noexcept {
+inline EdgeCrossing support_edge_crossing(const Matrix3d& R, const Vector3d& t, const Vector3d& a, const Vector3d& b,
+                                          int i, int j, const Vector3d& n_A, double sin_sq) noexcept {
   EdgeCrossing out;
   const int i1 = next(i);
   const int i2 = prev(i);
@@ -373,9 +441,8 @@ inline EdgeCrossing support_edge_crossing(const Matrix3d& R, const Vector3d& t, 
   const int j2 = prev(j);
   const double g1 = R.col(j1).dot(n_A);
   const double g2 = R.col(j2).dot(n_A);
-  if (sin_sq < kMinCrossingSinSquared || std::abs(n_A[i1]) <= kSupportTie ||
-      std::abs(n_A[i2]) <= kSupportTie || std::abs(g1) <= kSupportTie ||
-      std::abs(g2) <= kSupportTie) {
+  if (sin_sq < kMinCrossingSinSquared || std::abs(n_A[i1]) <= kSupportTie || std::abs(n_A[i2]) <= kSupportTie ||
+      std::abs(g1) <= kSupportTie || std::abs(g2) <= kSupportTie) {
     return out;
   }
   out.usable = true;
@@ -383,8 +450,7 @@ inline EdgeCrossing support_edge_crossing(const Matrix3d& R, const Vector3d& t, 
   p0[i] = 0.0;
   p0[i1] = std::copysign(a[i1], n_A[i1]);  // the signs are nonzero here
   p0[i2] = std::copysign(a[i2], n_A[i2]);
-  const Vector3d m =
-      t - R.col(j1) * std::copysign(b[j1], g1) - R.col(j2) * std::copysign(b[j2], g2);
+  const Vector3d m = t - R.col(j1) * std::copysign(b[j1], g1) - R.col(j2) * std::copysign(b[j2], g2);
   const Vector3d w = p0 - m;
   const double w_c = w.dot(R.col(j));
   const double cos_t = R(i, j);
@@ -398,7 +464,6 @@ inline EdgeCrossing support_edge_crossing(const Matrix3d& R, const Vector3d& t, 
   out.p_B = m + tau * R.col(j);
   return out;
 }
-
 
 // --- Separated: guess a closest pair, certify it, else enumerate. ---------
 //
@@ -421,8 +486,7 @@ struct CandidatePair {
 
 // Closest point of A to the point q of B: a clamp. u keeps exact zeros
 // where nothing was clamped.
-inline void project_onto_a(const Matrix3d& R, const Vector3d& t, const Vector3d& a,
-                           CandidatePair* c) noexcept {
+inline void project_onto_a(const Matrix3d& R, const Vector3d& t, const Vector3d& a, CandidatePair* c) noexcept {
   const Vector3d p_B = t + R * c->q;
   c->p_A = detail::clamp_to_box(p_B, a);
   c->u = p_B - c->p_A;
@@ -431,8 +495,7 @@ inline void project_onto_a(const Matrix3d& R, const Vector3d& t, const Vector3d&
 
 // Closest point of B to the point p_A of A, done in B's frame; v keeps
 // exact zeros where nothing was clamped.
-inline void project_onto_b(const Matrix3d& R, const Vector3d& t, const Vector3d& b,
-                           CandidatePair* c) noexcept {
+inline void project_onto_b(const Matrix3d& R, const Vector3d& t, const Vector3d& b, CandidatePair* c) noexcept {
   const Vector3d x = R.transpose() * (c->p_A - t);
   c->q = detail::clamp_to_box(x, b);
   c->v = c->q - x;
@@ -440,10 +503,8 @@ inline void project_onto_b(const Matrix3d& R, const Vector3d& t, const Vector3d&
 }
 
 // gap <= tolerance · |u|: the distance is at least |u| − tolerance.
-inline bool certified(const CandidatePair& c, const Vector3d& a, const Vector3d& b,
-                      double tolerance) noexcept {
-  const double gap =
-      (c.u.cwiseAbs().dot(a) - c.u.dot(c.p_A)) + (c.v.cwiseAbs().dot(b) + c.v.dot(c.q));
+inline bool certified(const CandidatePair& c, const Vector3d& a, const Vector3d& b, double tolerance) noexcept {
+  const double gap = (c.u.cwiseAbs().dot(a) - c.u.dot(c.p_A)) + (c.v.cwiseAbs().dot(b) + c.v.dot(c.q));
   const double u_sq = c.u.squaredNorm();
   return u_sq > 0.0 && (gap <= 0.0 || gap * gap <= tolerance * tolerance * u_sq);
 }
@@ -466,9 +527,8 @@ inline bool certified(const CandidatePair& c, const Vector3d& a, const Vector3d&
 // distance so far, only the edges in the support sets along ±u can be the
 // pair, and only they are tried (both, on a tie). An edge pair whose closest
 // point is an endpoint is a vertex case, already covered.
-[[gnu::noinline]] void closest_by_enumeration(const Matrix3d& R, const Vector3d& t,
-                                              const Vector3d& a, const Vector3d& b,
-                                              double prune_slack, Vector3d* q_A,
+[[gnu::noinline]] void closest_by_enumeration(const Matrix3d& R, const Vector3d& t, const Vector3d& a,
+                                              const Vector3d& b, double prune_slack, Vector3d* q_A,
                                               Vector3d* q_B) noexcept {
   // front_a[i][s]: B reaches the plane of A's face (i, s = 0: −, 1: +), i.e.
   // the support of B along that face normal is at least the face offset.
@@ -524,8 +584,7 @@ inline bool certified(const CandidatePair& c, const Vector3d& a, const Vector3d&
     if (a[i] == 0.0 || b[j] == 0.0) return;  // a zero-length edge is a vertex
     const EdgeAxis axis = edge_axis<i, j>(R, t, a, b);
     const double raw = axis.raw_overlap;
-    if (axis.norm_sq <= kMinEdgeAxisSquaredNorm || raw >= 0.0 ||
-        raw * raw >= best_sq * axis.norm_sq) {
+    if (axis.norm_sq <= kMinEdgeAxisSquaredNorm || raw >= 0.0 || raw * raw >= best_sq * axis.norm_sq) {
       return;
     }
     const Vector3d n = edge_normal(axis, i, 1.0 / std::sqrt(axis.norm_sq));
@@ -557,9 +616,8 @@ inline bool certified(const CandidatePair& c, const Vector3d& a, const Vector3d&
 // equals that axis's separation, a lower bound, so it is optimal with no
 // check; (3) a few more projection rounds. Else the full enumeration (~2% of
 // random separated pairs; in the benchmark pool 59% stop at the first guess).
-void closest_separated(const Matrix3d& R, const Vector3d& t, const Vector3d& a,
-                       const Vector3d& b, const BestAxis& best, bool edges_examined,
-                       double scale, Vector3d* q_A, Vector3d* q_B, Vector3d* u_A) noexcept {
+void closest_separated(const Matrix3d& R, const Vector3d& t, const Vector3d& a, const Vector3d& b, const BestAxis& best,
+                       bool edges_examined, double scale, Vector3d* q_A, Vector3d* q_B, Vector3d* u_A) noexcept {
   const double tolerance = kCertificateTolerance * scale;
   CandidatePair c;
   if (best.kind == AxisKind::kFaceB) {
@@ -585,7 +643,6 @@ void closest_separated(const Matrix3d& R, const Vector3d& t, const Vector3d& a,
         project_onto_a(R, t, a, &c);
       }
       found = certified(c, a, b, tolerance);
-     
     }
   };
   alternate(2);
@@ -600,8 +657,7 @@ void closest_separated(const Matrix3d& R, const Vector3d& t, const Vector3d& a,
       if (best.kind == AxisKind::kEdge) {
         best_i = best.i;
         best_j = best.j;
-        sin_sq = R(next(best_i), best_j) * R(next(best_i), best_j) +
-                 R(prev(best_i), best_j) * R(prev(best_i), best_j);
+        sin_sq = R(next(best_i), best_j) * R(next(best_i), best_j) + R(prev(best_i), best_j) * R(prev(best_i), best_j);
       }
     } else {
       for_each_edge_axis([&](auto I, auto J) {
@@ -611,8 +667,7 @@ void closest_separated(const Matrix3d& R, const Vector3d& t, const Vector3d& a,
         const EdgeAxis axis = edge_axis<i, j>(R, t, a, b);
         const double raw = axis.raw_overlap;
         // sep(u) = −raw / |u| > sep ⇔ raw < 0 and raw² > sep² |u|².
-        if (axis.norm_sq <= kMinEdgeAxisSquaredNorm || raw >= 0.0 ||
-            raw * raw <= sep * sep * axis.norm_sq) {
+        if (axis.norm_sq <= kMinEdgeAxisSquaredNorm || raw >= 0.0 || raw * raw <= sep * sep * axis.norm_sq) {
           return;
         }
         const double inv_norm = 1.0 / std::sqrt(axis.norm_sq);
@@ -624,8 +679,7 @@ void closest_separated(const Matrix3d& R, const Vector3d& t, const Vector3d& a,
       });
     }
     if (best_i >= 0) {
-      const EdgeCrossing crossing =
-          support_edge_crossing(R, t, a, b, best_i, best_j, n_edge, sin_sq);
+      const EdgeCrossing crossing = support_edge_crossing(R, t, a, b, best_i, best_j, n_edge, sin_sq);
       if (crossing.usable && crossing.interior) {
         *q_A = crossing.p_A;
         *q_B = crossing.p_B;
@@ -643,6 +697,40 @@ void closest_separated(const Matrix3d& R, const Vector3d& t, const Vector3d& a,
   }
   closest_by_enumeration(R, t, a, b, kPruneSlack * scale, q_A, q_B);
   *u_A = *q_B - *q_A;
+}
+
+// Separated boxes whose best axis is a face and whose other box's support
+// set along it is an edge or a face (parallel to that face within
+// kSupportTie) lying over the face: the closest points are not unique, the
+// distance is the face axis's separation, and the witnesses are the centre
+// of the closest set (as for touching faces, so rounding-level tilts do not
+// move them to a vertex). Returns false, touching nothing, otherwise.
+bool separated_faces_parallel(const Matrix3d& R, const Vector3d& t, const Vector3d& t_B, const Vector3d& a,
+                              const Vector3d& b, const BestAxis& best, Vector3d* q_A, Vector3d* q_B) noexcept {
+  if (best.kind == AxisKind::kEdge) return false;
+  // Cheap test first: some incident axis within kSupportTie of the face plane.
+  const bool face_a = best.kind == AxisKind::kFaceA;
+  bool tied = false;
+  for (int k = 0; k < 3; ++k) {
+    const double g = face_a ? R(best.i, k) : R(k, best.j);
+    tied |= std::abs(g) <= kSupportTie;
+  }
+  if (!tied) return false;
+  FaceContactInfo info;
+  const double depth = best.overlap;  // negative: the separation
+  if (face_a) {
+    const Vector3d q = face_contact(a, best.i, best.n_A[best.i], R, t, b, &info);
+    if (info.feature == 0 || !info.over_face) return false;
+    *q_A = q;
+    *q_B = q - depth * best.n_A;
+  } else {
+    const double sign = -sign_of(t_B[best.j]);
+    const Vector3d q_ref = face_contact(b, best.j, sign, R.transpose(), -t_B, a, &info);
+    if (info.feature == 0 || !info.over_face) return false;
+    *q_B = t + R * q_ref;
+    *q_A = *q_B + depth * best.n_A;
+  }
+  return true;
 }
 
 }  // namespace
@@ -731,11 +819,12 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
   }
 
   SignedDistanceResult result;
-  Vector3d q_A = Vector3d::Zero();  // witness on A, A's frame
-  Vector3d q_B = Vector3d::Zero();  // witness on B, A's frame
+  result.distance = 0.0 - best.overlap;  // no −0; replaced on the separated path
+  Vector3d q_A = Vector3d::Zero();       // witness on A, A's frame
+  Vector3d q_B = Vector3d::Zero();       // witness on B, A's frame
   Vector3d n_A = best.n_A;
 
-  if (-best.overlap > contact_gap) {
+  if (-best.overlap > contact_gap && !separated_faces_parallel(R, t, t_B, a, b, best, &q_A, &q_B)) {
     // --- 2. Separated: the closest pair (guessed and certified, else
     // enumerated), see closest_separated.
     Vector3d diff;
@@ -769,10 +858,9 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
         break;
       }
       case AxisKind::kEdge: {
-        const double sin_sq = R(next(best.i), best.j) * R(next(best.i), best.j) +
-                              R(prev(best.i), best.j) * R(prev(best.i), best.j);
-        const EdgeCrossing crossing =
-            support_edge_crossing(R, t, a, b, best.i, best.j, n_A, sin_sq);
+        const double sin_sq =
+            R(next(best.i), best.j) * R(next(best.i), best.j) + R(prev(best.i), best.j) * R(prev(best.i), best.j);
+        const EdgeCrossing crossing = support_edge_crossing(R, t, a, b, best.i, best.j, n_A, sin_sq);
         if (crossing.usable) {
           q_A = crossing.p_A;
         } else {

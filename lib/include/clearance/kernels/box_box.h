@@ -43,7 +43,9 @@
 //    (vertex, edge or face) is projected on the face and clipped to it
 //    (Liang–Barsky for an edge, Sutherland–Hodgman on fixed arrays for a
 //    face). Edge axis: the crossing of the two support edges.
-// The invariant p_WB − p_WA = distance · n_AB_W holds to rounding.
+// The invariant p_WB − p_WA = distance · n_AB_W holds to rounding, and every
+// witness lies on its box's surface to 1e-12 of the scale (validation's
+// near-touching families measure at most 7e-13, the contact tolerance).
 //
 // Touching means distance 0: the boxes meet only on their surfaces.
 //
@@ -56,10 +58,19 @@
 // - Identical coincident boxes: depth 2 · min h, along A's axis of smallest
 //   half extent (first among equal ones, up to the rounding of R), n = +that
 //   axis, p_WA = its face centre, p_WB = the opposite face centre.
-// - Aligned boxes face to face, overlapping (support sets are faces, ties
-//   within |cos| <= 1e-13): p_WA is the area centroid of the overlap of the
-//   two face rectangles on A's face (its bounding-box centre if that overlap
-//   is a segment or a point).
+// - Aligned boxes face to face, overlapping or touching (support sets are
+//   faces, ties within |cos| <= 1e-13): p_WA is the area centroid of the
+//   overlap of the two face rectangles on A's face, computed as a convex
+//   combination of fan-triangle centroids so it lies in the overlap whatever
+//   the rounding; a sliver (twice-area below 1e-4 of its squared bounding
+//   size: a segment or a point up to rounding, as in an edge–edge contact of
+//   aligned boxes or a face contact with one side flush) takes the point of
+//   the overlap nearest its bounding-box centre, which rounding cannot move
+//   along it.
+// - Separated with a face axis best and the other box's support set along it
+//   an edge or a face (ties within |cos| <= 1e-13) over the face: the same
+//   centre of the overlap, p_WB = p_WA + distance · n (not a vertex, so a
+//   rounding-level tilt does not move the witnesses).
 // - An edge of the other box parallel to the reference face (e.g. a cube
 //   turned 45° about the face normal): the midpoint of the part of the edge
 //   over the face.
@@ -68,8 +79,8 @@
 //   projection on the outer face.
 // - Vertex exactly on a face, edges crossing at 90°, faces flush: distance 0,
 //   witnesses the contact point, normal the face (resp. cross) axis.
-// - Separated with non-unique closest points (parallel faces, an edge parallel
-//   to a face): the first certified guess (usually a vertex of the box whose
+// - Separated with non-unique closest points not covered above (parallel
+//   edges, an edge parallel to a face but not over it): the first certified guess (usually a vertex of the box whose
 //   face is not the best axis, or its projection), else the first minimal
 //   candidate of the enumeration in the order A's vertices, B's vertices
 //   (interleaved by index), then cross axes in row order.

@@ -1,13 +1,22 @@
 #pragma once
 // Box–half-space signed distance: the deepest box vertex against the boundary
-// plane (the support point of the box along minus the half-space normal).
+// plane (the support point of the box along minus the half-space normal),
+// from the support function: distance = n · c − Σ |n_B[i]| h[i] − offset.
+//
+// Accuracy: |distance error| <= 4e-16 · scale, scale = |offset| + |n · c| +
+// Σ h (c the box centre), for shapes in the valid range (shapes.h).
 //
 // Degenerate configurations:
-// - an edge or face of the box parallel to the plane: the witness is the
-//   centre of the deepest edge or face (the mean of its vertices).
+// - an edge or face of the box parallel to the plane, exactly or to within
+//   kHalfspaceTieRelative · scale of height across it (tolerances.h): the
+//   witness p_WA is the centre of the deepest edge or face (the mean of its
+//   vertices), so a tilt at rounding level does not move it to a corner;
+//   the distance is still the deepest vertex's, p_WB = p_WA + distance ·
+//   n_AB_W, within kHalfspaceTieRelative · scale of the plane.
 
 #include "clearance/geometry/shapes.h"
 #include "clearance/kernels/signed_distance_result.h"
+#include "clearance/kernels/tolerances.h"
 
 namespace clearance {
 

@@ -2,12 +2,20 @@
 // Capsule–half-space signed distance: the deeper core endpoint against the
 // boundary plane, minus the radius.
 //
+// Accuracy: |distance error| <= 4e-16 · scale, scale = |offset| + |n · p| +
+// |n · q| + |q − p|₁ + radius, for shapes in the valid range (shapes.h).
+//
 // Degenerate configurations:
-// - core parallel to the boundary plane: both endpoints are equally deep;
-//   the witnesses are at the core's midpoint.
+// - core parallel to the boundary plane, exactly or with endpoint heights
+//   within kHalfspaceTieRelative · scale (tolerances.h): the witnesses are
+//   at the core's midpoint (the centre of the nearly tied set), so a tilt at
+//   rounding level does not make them jump between the endpoints; the
+//   distance is still the deeper endpoint's, and p_WB = p_WA + distance ·
+//   n_AB_W lies within kHalfspaceTieRelative · scale of the plane.
 
 #include "clearance/geometry/shapes.h"
 #include "clearance/kernels/signed_distance_result.h"
+#include "clearance/kernels/tolerances.h"
 
 namespace clearance {
 

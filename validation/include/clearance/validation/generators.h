@@ -5,7 +5,8 @@
 // any case in a report can be replayed alone. Sizes are log-uniform from
 // 1 mm to 10 m; poses are uniform rotations and offsets scaled to the shapes
 // so that about half the random pairs overlap. Every tenth index is a
-// degenerate configuration instead (see degenerate_family_name()).
+// degenerate configuration instead: every twentieth a classic degenerate
+// family, the others near-touching (see is_near_touching_index()).
 
 #include <array>
 #include <cstdint>
@@ -28,9 +29,9 @@ enum class PairType {
 };
 
 inline constexpr std::array<PairType, 9> kAllPairTypes = {
-    PairType::kSphereSphere,   PairType::kSphereCapsule, PairType::kSphereBox,
-    PairType::kSphereHalfspace, PairType::kCapsuleCapsule, PairType::kCapsuleBox,
-    PairType::kCapsuleHalfspace, PairType::kBoxBox,        PairType::kBoxHalfspace,
+    PairType::kSphereSphere,     PairType::kSphereCapsule,  PairType::kSphereBox,
+    PairType::kSphereHalfspace,  PairType::kCapsuleCapsule, PairType::kCapsuleBox,
+    PairType::kCapsuleHalfspace, PairType::kBoxBox,         PairType::kBoxHalfspace,
 };
 
 /// "sphere-sphere", "capsule-box", ...
@@ -54,7 +55,17 @@ GeneratedPair generate_pair(PairType type, std::uint64_t seed, std::uint64_t ind
 /// Number of degenerate families generated for `type`.
 int degenerate_family_count(PairType type) noexcept;
 
-/// Whether `index` is a degenerate configuration.
+/// Number of near-touching families generated for `type`.
+int near_touching_family_count(PairType type) noexcept;
+
+/// Whether `index` is a degenerate configuration (a classic degenerate
+/// family or a near-touching one).
 inline bool is_degenerate_index(std::uint64_t index) noexcept { return index % 10 == 9; }
+
+/// Whether degenerate `index` is near-touching: gaps and penetrations of
+/// ±1e-13 to ±1e-6 m, aligned rotations (exactly, or to a tilt of 1e-14 to
+/// 1e-8 rad), edge–edge, vertex and face–face contacts with one side flush,
+/// cores and faces parallel to half-space planes. Half the degenerate indices.
+inline bool is_near_touching_index(std::uint64_t index) noexcept { return index % 20 == 19; }
 
 }  // namespace clearance::validation
