@@ -2,6 +2,7 @@
 // joints and limits, the fitted collision primitives with their tightness,
 // and the link pairs left for self-collision checking.
 #include <CLI/CLI.hpp>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -9,19 +10,16 @@
 #include <string>
 #include <vector>
 
+#include "clearance/monitor/monitor.h"
 #include "clearance/robot/robot_model.h"
 #include "clearance/robot/srdf.h"
-#include "clearance/robot/urdf_loader.h"
 #include "commands.h"
+#include "robot_args.h"
 
 namespace clearance::tools {
 namespace {
 
-struct InspectArgs {
-  std::string urdf;
-  std::string srdf;
-  std::vector<std::string> package_paths;
-};
+using InspectArgs = RobotArgs;
 
 std::string vec(const Eigen::Vector3d& v) {
   char text[96];
@@ -139,11 +137,57 @@ void print_model(const RobotModel& model, const InspectArgs& args) {
   }
 }
 
+// The monitor's grouping: base side, each arm, and the class of every
+// checked link pair.
+void print_grouping(const Monitor& monitor) {
+  const auto& links = monitor.model().links();
+  auto names = [&](const std::vector<int>& ls) {
+    std::string text;
+    for (int l : ls) text += (text.empty() ? "" : ", ") + links[static_cast<std::size_t>(l)].name;
+    return text.empty() ? std::string("(none)") : text;
+  };
+  std::printf("\nbodies: base side and %zu arm(s)\n", monitor.arm_names().size());
+  std::printf("  base: %s\n", names(monitor.base_links()).c_str());
+  for (std::size_t a = 0; a < monitor.arm_names().size(); ++a) {
+    std::vector<int> arm;
+    for (int l = 0; l < monitor.model().num_links(); ++l) {
+      if (monitor.arm_of_link(l) == static_cast<int>(a)) arm.push_back(l);
+    }
+    std::printf("  arm '%s': %s\n", monitor.arm_names()[a].c_str(), names(arm).c_str());
+  }
+  const auto pairs = monitor.checked_link_pairs();
+  std::array<int, kNumPairClasses> per_class{};
+  std::vector<PairClass> classes;
+  for (const auto& [a, b] : pairs) {
+    const int arm_a = monitor.arm_of_link(a), arm_b = monitor.arm_of_link(b);
+    PairClass c = PairClass::kSelf;
+    if (arm_a >= 0 && arm_b >= 0 && arm_a != arm_b) {
+      c = PairClass::kArmArm;
+    } else if ((arm_a < 0) != (arm_b < 0)) {
+      c = PairClass::kArmBase;
+    }
+    ++per_class[static_cast<std::size_t>(c)];
+    classes.push_back(c);
+  }
+  std::printf("\nlink pairs checked by the monitor: %zu (self %d, arm_arm %d, arm_base %d)\n", pairs.size(),
+              per_class[0], per_class[1], per_class[2]);
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    std::printf("  %-9s %-28s %s\n", pair_class_name(classes[i]),
+                links[static_cast<std::size_t>(pairs[i].first)].name.c_str(),
+                links[static_cast<std::size_t>(pairs[i].second)].name.c_str());
+  }
+}
+
 int run(const InspectArgs& args) {
   try {
-    RobotModel model = load_urdf(args.urdf, UrdfOptions{args.package_paths});
-    if (!args.srdf.empty()) model = apply_srdf(model, args.srdf);
-    print_model(model, args);
+    LoadedRobot robot = load_robot(args);
+    print_model(robot.model, args);
+    if (!robot.skipped_pairs.empty()) {
+      std::printf("\nSRDF pairs skipped (a link the robot lacks): %zu\n%s", robot.skipped_pairs.size(),
+                  describe_skipped(robot.skipped_pairs).c_str());
+    }
+    const Monitor monitor(std::move(robot.model), robot.monitor_options);
+    print_grouping(monitor);
   } catch (const std::exception& e) {
     std::fflush(stdout);
     std::cerr << "clearance inspect: " << e.what() << "\n";
@@ -156,12 +200,8 @@ int run(const InspectArgs& args) {
 
 void add_inspect_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<InspectArgs>();
-  CLI::App* cmd = app.add_subcommand("inspect", "Print the robot model made from a URDF (and SRDF)");
-  cmd->add_option("urdf", args->urdf, "Robot description (URDF)")->required();
-  cmd->add_option("--srdf", args->srdf, "SRDF whose <disable_collisions> pairs are not checked");
-  cmd->add_option("--package-path", args->package_paths,
-                  "Folder holding ROS packages for package:// mesh paths (repeatable; searched before "
-                  "ROS_PACKAGE_PATH)");
+  CLI::App* cmd = app.add_subcommand("inspect", "Print the robot model made from a URDF (and SRDF) and its grouping");
+  add_robot_options(*cmd, *args);
   cmd->callback([args, &exit_code] { exit_code = run(*args); });
 }
 
