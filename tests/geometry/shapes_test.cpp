@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
+#include <string>
+
+#include "clearance/kernels/sphere_halfspace.h"
 
 namespace clearance {
 namespace {
@@ -66,6 +70,80 @@ TEST(Shapes, ValidateCatchesMembersChangedAfterConstruction) {
   Halfspace h({0, 0, 1}, 0.0);
   h.n_W = Vector3d(0, 0, 3);
   expect_error_naming([&] { validate(h); }, "Halfspace.normal");
+}
+
+// Normals of any finite non-zero size normalise, and the result passes
+// validate() (one rule). Fuzz finding: components ~1e154 gave n_W = 0 (the
+// squared norm overflowed) and a sphere at (5, 5, 0) of radius 1 answered −2
+// instead of 10 / √2 − 1 − 1 = 5.0711 (hand algebra); ~1e-160 gave |n| − 1 =
+// 5.6e-6.
+TEST(Shapes, HalfspaceNormalisesHugeAndTinyNormals) {
+  for (double magnitude : {1e-320, 1e-160, 1e-10, 1.0, 1e10, 1e154, 1e300, 1.7e308}) {
+    SCOPED_TRACE("magnitude " + std::to_string(magnitude));
+    const Halfspace h(Vector3d(magnitude, magnitude, 0.0), 1.0);
+    EXPECT_NEAR(h.n_W.x(), std::sqrt(0.5), 1e-15);  // a few ulps of the division
+    EXPECT_NEAR(h.n_W.y(), std::sqrt(0.5), 1e-15);
+    EXPECT_EQ(h.n_W.z(), 0.0);
+    EXPECT_NO_THROW(validate(h));
+    const SignedDistanceResult r = signed_distance(Sphere({5, 5, 0}, 1.0), h);
+    EXPECT_NEAR(r.distance, 10.0 / std::sqrt(2.0) - 1.0 - 1.0, 1e-14);
+  }
+}
+
+TEST(Shapes, SizesAndCoordinatesHaveADocumentedRange) {
+  EXPECT_NO_THROW(Sphere(Vector3d::Constant(kMaxCoordinate), kMaxShapeSize));
+  EXPECT_NO_THROW(Sphere(Vector3d::Constant(-kMaxCoordinate), 0.0));
+  expect_error_naming([] { Sphere({0, 0, 0}, kMaxShapeSize * (1 + 1e-15)); }, "Sphere.radius");
+  expect_error_naming([] { Sphere({0, 0, 1.000001 * kMaxCoordinate}, 1.0); }, "Sphere.centre");
+  // The cylinder of length 1e308 that the monitor then missed: its capsule
+  // endpoints are out of range.
+  expect_error_naming([] { Capsule({0, 0, -0.5e308}, {0, 0, 0.5e308}, 0.05); }, "Capsule.p");
+  expect_error_naming([] { Capsule({0, 0, 0}, {0, 0, 2e5}, 0.05); }, "Capsule.q");
+  expect_error_naming([] { Capsule({0, 0, 0}, {0, 0, 1}, 2e4); }, "Capsule.radius");
+  Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
+  far.translation().y() = -2e5;
+  expect_error_naming([&] { Box(far, {1, 1, 1}); }, "Box.pose.translation");
+  expect_error_naming([] { Box(Eigen::Isometry3d::Identity(), {1, 1e5, 1}); }, "Box.half_extents.y");
+  expect_error_naming([] { Halfspace({0, 0, 1}, 1e6); }, "Halfspace.offset");
+  EXPECT_NO_THROW(Halfspace({0, 0, 1}, -kMaxCoordinate));
+  // validate() applies the same range to members changed later.
+  Capsule c({0, 0, 0}, {0, 0, 1}, 0.1);
+  c.p_WQ.z() = 1e308;
+  expect_error_naming([&] { validate(c); }, "Capsule.q");
+}
+
+Eigen::Matrix3d skew(const Vector3d& w) {
+  Eigen::Matrix3d S;
+  S << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
+  return S;
+}
+
+// A skew error R(I + d[w]x) has orthonormality error d² (it is a rotation to
+// that order), so the check bounds what the kernels' use of Rᵀ as inverse can
+// cost: accepted at d = 1e-7 (1e-14), rejected at d = 1e-5 (1e-10). A scale
+// error of 1e-11 is first order and rejected.
+TEST(Shapes, RigidityToleranceBoundsTheKernelsError) {
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Vector3d w = Vector3d(0.3, -0.5, 0.8).normalized();
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = R * (Eigen::Matrix3d::Identity() + 1e-7 * skew(w));
+  EXPECT_NO_THROW(Box(X, {1, 1, 1}));
+  X.linear() = R * (Eigen::Matrix3d::Identity() + 1e-5 * skew(w));
+  expect_error_naming([&] { Box(X, {1, 1, 1}); }, "Box.pose");
+  X.linear() = R * (1.0 + 1e-11);
+  expect_error_naming([&] { Box(X, {1, 1, 1}); }, "Box.pose");
+}
+
+// What forward kinematics produce: products of many rotations in double
+// (here 1000, far more than a 14-joint chain) drift at rounding level and
+// must pass.
+TEST(Shapes, ComposedRotationsPass) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  for (int k = 0; k < 1000; ++k) {
+    X = X * Eigen::Translation3d(0.001, 0.0, 0.0) *
+        Eigen::AngleAxisd(0.1 + 0.37 * k, Vector3d(std::sin(k), std::cos(k), 0.5).normalized());
+    ASSERT_NO_THROW(Box(X, {0.1, 0.2, 0.3})) << "after " << k + 1 << " rotations";
+  }
 }
 
 }  // namespace

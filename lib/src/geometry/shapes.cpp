@@ -9,11 +9,6 @@
 namespace clearance {
 namespace {
 
-// A rotation is accepted when R^T R = I and det R = 1 to this tolerance:
-// loose enough for rotations composed in double, tight enough to catch a
-// scaled or sheared matrix.
-constexpr double kRotationTolerance = 1e-9;
-
 [[noreturn]] void fail(const char* shape, const char* field, const std::string& why) {
   std::ostringstream message;
   message << shape << "." << field << ": " << why;
@@ -28,9 +23,30 @@ void require_finite(const char* shape, const char* field, const Eigen::Vector3d&
   }
 }
 
+// Finite and within ±kMaxCoordinate (the valid range, shapes.h).
+void require_coordinates(const char* shape, const char* field, const Eigen::Vector3d& v) {
+  require_finite(shape, field, v);
+  if (!(v.cwiseAbs().maxCoeff() <= kMaxCoordinate)) {
+    std::ostringstream why;
+    why << "coordinates must be within +-" << kMaxCoordinate << " m (got " << v.transpose() << ")";
+    fail(shape, field, why.str());
+  }
+}
+
+void require_offset(const char* shape, const char* field, double value) {
+  if (!(std::abs(value) <= kMaxCoordinate)) {
+    std::ostringstream why;
+    why << "must be finite and within +-" << kMaxCoordinate << " m (got " << value << ")";
+    fail(shape, field, why.str());
+  }
+}
+
+// In [0, kMaxShapeSize]; NaN fails every comparison.
 void require_size(const char* shape, const char* field, double value) {
-  if (!std::isfinite(value) || value < 0.0) {
-    fail(shape, field, "must be finite and >= 0 (got " + std::to_string(value) + ")");
+  if (!(value >= 0.0 && value <= kMaxShapeSize)) {
+    std::ostringstream why;
+    why << "must be finite and in [0, " << kMaxShapeSize << "] m (got " << value << ")";
+    fail(shape, field, why.str());
   }
 }
 
@@ -50,43 +66,57 @@ Box::Box(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half_extents_in)
 
 Halfspace::Halfspace(const Eigen::Vector3d& normal, double offset_in) : n_W(normal), offset(offset_in) {
   require_finite("Halfspace", "normal", normal);
-  const double norm = normal.norm();
-  if (!(norm > 0.0)) fail("Halfspace", "normal", "must be non-zero");
-  if (!std::isfinite(offset)) fail("Halfspace", "offset", "must be finite");
-  n_W = normal / norm;
+  // Divide by the largest |component| first: the squared norm of the result
+  // is in [1, 3], so neither ~1e154 nor ~1e-160 components over- or
+  // underflow (n / |n| directly would give 0 or a norm off by 5.6e-6).
+  const double largest = normal.cwiseAbs().maxCoeff();
+  if (!(largest > 0.0)) fail("Halfspace", "normal", "must be non-zero");
+  const Eigen::Vector3d scaled = normal / largest;
+  n_W = scaled / scaled.norm();
+  validate(*this);
 }
 
 void validate(const Sphere& sphere) {
-  require_finite("Sphere", "centre", sphere.p_WC);
+  require_coordinates("Sphere", "centre", sphere.p_WC);
   require_size("Sphere", "radius", sphere.radius);
 }
 
 void validate(const Capsule& capsule) {
-  require_finite("Capsule", "p", capsule.p_WP);
-  require_finite("Capsule", "q", capsule.p_WQ);
+  require_coordinates("Capsule", "p", capsule.p_WP);
+  require_coordinates("Capsule", "q", capsule.p_WQ);
   require_size("Capsule", "radius", capsule.radius);
 }
 
 void validate(const Box& box) {
   if (!box.X_WB.matrix().allFinite()) fail("Box", "pose", "must be finite");
-  const Eigen::Matrix3d R = box.X_WB.linear();
-  const double orthogonality_error = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-  if (orthogonality_error > kRotationTolerance || std::abs(R.determinant() - 1.0) > kRotationTolerance) {
-    fail("Box", "pose", "rotation must be orthonormal with determinant +1");
-  }
   if (box.X_WB.matrix().row(3) != Eigen::RowVector4d(0, 0, 0, 1)) {
     fail("Box", "pose", "last row must be (0, 0, 0, 1)");
   }
-  for (int i = 0; i < 3; ++i) {
-    const char* fields[3] = {"half_extents.x", "half_extents.y", "half_extents.z"};
-    require_size("Box", fields[i], box.half_extents[i]);
+  const Eigen::Matrix3d R = box.X_WB.linear();
+  // max |(RᵀR − I)_ij| and |det R − 1| bound the error of using Rᵀ as the
+  // inverse (see kRigidityTolerance), first order in a scale or shear error.
+  const double orthogonality_error = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  const double determinant_error = std::abs(R.determinant() - 1.0);
+  if (!(orthogonality_error <= kRigidityTolerance && determinant_error <= kRigidityTolerance)) {
+    std::ostringstream why;
+    why << "rotation must be orthonormal with determinant +1 to " << kRigidityTolerance << " (max |R^T R - I| "
+        << orthogonality_error << ", |det R - 1| " << determinant_error << ")";
+    fail("Box", "pose", why.str());
   }
+  require_coordinates("Box", "pose.translation", box.X_WB.translation());
+  const char* fields[3] = {"half_extents.x", "half_extents.y", "half_extents.z"};
+  for (int i = 0; i < 3; ++i) require_size("Box", fields[i], box.half_extents[i]);
 }
 
 void validate(const Halfspace& halfspace) {
   require_finite("Halfspace", "normal", halfspace.n_W);
-  if (std::abs(halfspace.n_W.norm() - 1.0) > kRotationTolerance) fail("Halfspace", "normal", "must be unit length");
-  if (!std::isfinite(halfspace.offset)) fail("Halfspace", "offset", "must be finite");
+  const double length_error = std::abs(halfspace.n_W.norm() - 1.0);
+  if (!(length_error <= kUnitNormalTolerance)) {
+    std::ostringstream why;
+    why << "must be unit length to " << kUnitNormalTolerance << " (| |n| - 1 | = " << length_error << ")";
+    fail("Halfspace", "normal", why.str());
+  }
+  require_offset("Halfspace", "offset", halfspace.offset);
 }
 
 void validate(const Shape& shape) {

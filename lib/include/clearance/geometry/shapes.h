@@ -3,11 +3,44 @@
 // world frame W, lengths in metres. Each constructor validates its arguments
 // and throws std::invalid_argument naming the offending field; `validate()`
 // re-checks a shape whose public members were changed after construction.
+// Constructor and validate() apply one rule (the constructor builds the
+// members, then calls validate()).
+//
+// Valid range (what the kernels' error bounds are stated for):
+// - every size (radius, half extent) in [0, kMaxShapeSize] = [0, 1e4] m;
+// - every coordinate (centre, endpoint, box translation) and a half-space's
+//   offset within ±kMaxCoordinate = ±1e5 m;
+// - a box rotation orthonormal with determinant +1 to kRigidityTolerance;
+// - a half-space normal of unit length to kUnitNormalTolerance.
+// Why these bounds: the kernels' rounding is a few ε (2.2e-16) times the
+// query's scale (sizes plus coordinates, <= ~4e5 m here), so distances are
+// good to ~1e-10 m across the range, inside the validation's 1e-9 m; the
+// largest intermediate the kernels form (box–box compares squared
+// products, ~scale^4 ~ 3e22) is far from overflow, and sizes so small that
+// their squares approach the kernels' zero thresholds (1e-200, i.e. lengths
+// ~1e-100 m) act as zero with an error of at most that size. There is no
+// positive minimum size: a tiny size is answered to the same bound.
 
 #include <Eigen/Geometry>
 #include <variant>
 
 namespace clearance {
+
+/// Largest accepted size (radius, half extent), m.
+inline constexpr double kMaxShapeSize = 1e4;
+/// Largest accepted |coordinate| (centres, endpoints, box translations,
+/// half-space offsets), m.
+inline constexpr double kMaxCoordinate = 1e5;
+/// A box rotation R is accepted when max |(RᵀR − I)_ij| and |det R − 1| are
+/// at most this. The kernels use Rᵀ as R's inverse and R's columns as the
+/// box's axes, so a rotation off by δ here moves their answer by at most
+/// ~2δ · scale (the query's sizes plus coordinates): <= 2e-12 · scale.
+/// Rotations composed in double (forward kinematics, products of hundreds of
+/// rotations) are orthonormal to ~1e-15 and pass with a margin of 1000.
+inline constexpr double kRigidityTolerance = 1e-12;
+/// A half-space normal n_W is accepted when | |n_W| − 1 | is at most this:
+/// heights n_W · p − offset are then off by at most this times |p| + |offset|.
+inline constexpr double kUnitNormalTolerance = 1e-12;
 
 /// Ball of radius `radius` (m, >= 0) centred at p_WC (m, world frame).
 /// A zero radius is a point.
@@ -16,8 +49,9 @@ struct Sphere {
   double radius = 0.0;
 
   Sphere() = default;
-  /// @throws std::invalid_argument if a coordinate or the radius is not finite
-  ///         or the radius is negative.
+  /// @throws std::invalid_argument (naming the field) if a centre coordinate
+  ///         is outside ±kMaxCoordinate or the radius outside [0, kMaxShapeSize]
+  ///         (NaN and infinities included).
   Sphere(const Eigen::Vector3d& centre, double radius);
 };
 
@@ -29,8 +63,9 @@ struct Capsule {
   double radius = 0.0;
 
   Capsule() = default;
-  /// @throws std::invalid_argument if an endpoint coordinate or the radius is
-  ///         not finite, or the radius is negative.
+  /// @throws std::invalid_argument (naming the field) if an endpoint
+  ///         coordinate is outside ±kMaxCoordinate or the radius outside
+  ///         [0, kMaxShapeSize] (NaN and infinities included).
   Capsule(const Eigen::Vector3d& p, const Eigen::Vector3d& q, double radius);
 };
 
@@ -42,9 +77,11 @@ struct Box {
   Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();
 
   Box() = default;
-  /// @throws std::invalid_argument if the pose is not finite or its rotation
-  ///         is not orthonormal with determinant +1 (to 1e-9), or a half
-  ///         extent is not finite or negative.
+  /// @throws std::invalid_argument (naming the field) if the pose is not
+  ///         finite, its translation is outside ±kMaxCoordinate, its last row
+  ///         is not (0, 0, 0, 1), its rotation is not orthonormal with
+  ///         determinant +1 to kRigidityTolerance, or a half extent is
+  ///         outside [0, kMaxShapeSize].
   Box(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half_extents);
 };
 
@@ -57,17 +94,20 @@ struct Halfspace {
   double offset = 0.0;
 
   Halfspace() = default;
-  /// `normal` need not be unit: it is normalised, and `offset` is kept as a
-  /// distance in metres along the unit normal.
-  /// @throws std::invalid_argument if the normal is zero or not finite, or the
-  ///         offset is not finite.
+  /// `normal` need not be unit: it is normalised (divided by its largest
+  /// |component| first, so no square overflows or underflows: any finite
+  /// non-zero vector works), and `offset` is kept as a distance in metres
+  /// along the unit normal.
+  /// @throws std::invalid_argument (naming the field) if the normal is zero
+  ///         or not finite, or the offset is outside ±kMaxCoordinate.
   Halfspace(const Eigen::Vector3d& normal, double offset);
 };
 
 /// Any of the four shapes, for code that dispatches at run time.
 using Shape = std::variant<Sphere, Capsule, Box, Halfspace>;
 
-/// Re-check a shape's invariants (the same checks as its constructor).
+/// Re-check a shape's invariants (the rule its constructor applies; for a
+/// half-space, to the stored unit normal: |n_W| = 1 to kUnitNormalTolerance).
 /// @throws std::invalid_argument naming the shape and field.
 void validate(const Sphere& sphere);
 void validate(const Capsule& capsule);
