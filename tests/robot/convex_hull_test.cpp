@@ -225,9 +225,16 @@ TEST(ConvexHull, Gen3TightnessByHull) {
   std::printf("Gen3 (link, hull of the real mesh, written primitive volume, tightness by hull / by enclosed):\n");
   for (const Link& link : real.links()) {
     for (const CollisionElement& c : link.collisions) {
+      if (c.part_index != 0) continue;  // one mesh, fitted with c.part_count parts
       const double hull = convex_hull_volume(testing::read_binary_stl(c.mesh_file));
-      // The loader's field is the hull of the same vertices in the link frame.
-      EXPECT_NEAR(c.mesh_hull_volume, hull, 1e-9 * hull) << link.name;
+      // The loader's field, summed over the parts it is shared out to, is the
+      // hull of the same vertices in the link frame; so is the enclosed volume.
+      double hull_field = 0.0, enclosed = 0.0;
+      for (const CollisionElement& part : link.collisions) {
+        hull_field += part.mesh_hull_volume;
+        enclosed += part.source_volume;
+      }
+      EXPECT_NEAR(hull_field, hull, 1e-9 * hull) << link.name;
       const int i = ours.find_link(link.name);
       ASSERT_GE(i, 0) << link.name;
       double written = 0.0;
@@ -235,7 +242,7 @@ TEST(ConvexHull, Gen3TightnessByHull) {
         written += o.primitive_volume;
       EXPECT_GE(written, hull) << link.name;
       std::printf("  %-24s hull %.4e  written %.4e  tightness %.2f (by enclosed %.4e: %.2f)\n", link.name.c_str(), hull,
-                  written, written / hull, c.source_volume, written / c.source_volume);
+                  written, written / hull, enclosed, written / enclosed);
     }
   }
 }
