@@ -201,5 +201,82 @@ TEST(MeshLoader, ThroughUrdfFitEnclosesExpectedVertices) {
   }
 }
 
+// ---- refused meshes: each message names the file and the cause ----
+
+constexpr auto expect_mesh_error = testing::expect_throw_naming<MeshError>;
+
+std::string ascii_stl_of(const std::vector<std::array<Eigen::Vector3d, 3>>& triangles) {
+  std::ostringstream out;
+  out << "solid s\n";
+  for (const auto& t : triangles) {
+    out << " facet normal 0 0 0\n  outer loop\n";
+    for (const Eigen::Vector3d& p : t) out << "   vertex " << p.x() << " " << p.y() << " " << p.z() << "\n";
+    out << "  endloop\n endfacet\n";
+  }
+  out << "endsolid s\n";
+  return out.str();
+}
+
+TEST(MeshLoaderErrors, NoVolumeToFit) {
+  TempDir dir;
+  const Eigen::Vector3d a(0, 0, 0), b(1, 0, 0), c(0, 1, 0), d(1, 1, 0);
+  const std::string triangle = dir.write("triangle.stl", ascii_stl_of({{a, b, c}}));
+  expect_mesh_error([&] { load_mesh(triangle); }, {triangle, "has 3 vertices", "at least four"});
+  const std::string square = dir.write("square.stl", ascii_stl_of({{a, b, d}, {a, d, c}}));
+  expect_mesh_error([&] { load_mesh(square); }, {square, "all 4 vertices lie in one plane"});
+}
+
+TEST(MeshLoaderErrors, BadScale) {
+  TempDir dir;
+  const std::string stl = dir.write("tetra.stl", binary_stl(0.001));
+  expect_mesh_error([&] { load_mesh(stl, Eigen::Vector3d(1, 0, -1)); }, {stl, "scale y is zero"});
+  expect_mesh_error([&] { load_mesh(stl, Eigen::Vector3d(1, 1, NAN)); }, {stl, "scale z is not finite"});
+}
+
+TEST(MeshLoaderErrors, ColladaPrescan) {
+  TempDir dir;
+  struct Case {
+    const char* name;
+    std::string text;
+    std::vector<std::string> words;
+  };
+  std::string indices = collada("0.001", "Z_UP");
+  indices.replace(indices.find("<p>0 2 1"), 8, "<p>0 2 -1");
+  std::string huge = collada("0.001", "Z_UP");
+  huge.replace(huge.find("<p>0 2 1"), 8, "<p>0 2 4294967296");
+  // 120 nodes nested around the geometry's instance.
+  std::string deep = collada("0.001", "Z_UP"), open, close;
+  for (int i = 0; i < 120; ++i) {
+    open += "<node>";
+    close += "</node>";
+  }
+  deep.insert(deep.find("</node>"), close).insert(deep.find("<instance_geometry"), open);
+  const std::vector<Case> cases = {
+      {"unit_nan.dae", collada("nan", "Y_UP"), {"<unit meter=\"nan\">", "line 3"}},
+      {"unit_word.dae", collada("1m", "Y_UP"), {"<unit meter=\"1m\">"}},
+      {"negative_index.dae", indices, {"index '-1' in <p>", "line 8"}},
+      {"huge_index.dae", huge, {"index '4294967296' in <p>"}},
+      {"deep.dae", deep, {"nested deeper than 100"}},
+      {"broken.dae", "<COLLADA><asset>", {"malformed COLLADA XML"}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string path = dir.write(c.name, c.text);
+    expect_mesh_error([&] { load_mesh(path); },
+                      [&] {
+                        std::vector<std::string> words = c.words;
+                        words.push_back(path);
+                        return words;
+                      }());
+  }
+}
+
+TEST(MeshLoaderErrors, MissingOrDirectory) {
+  TempDir dir;
+  const std::string missing = (dir.path / "none.stl").string();
+  expect_mesh_error([&] { load_mesh(missing); }, {missing, "cannot read mesh", "no such file"});
+  expect_mesh_error([&] { load_mesh(dir.path.string()); }, {dir.path.string(), "not a regular file"});
+}
+
 }  // namespace
 }  // namespace clearance

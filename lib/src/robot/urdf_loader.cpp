@@ -1,6 +1,7 @@
 #include "clearance/robot/urdf_loader.h"
 
 #include <console_bridge/console.h>
+#include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
@@ -9,7 +10,10 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <map>
+#include <memory>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 #include "clearance/robot/convex_hull.h"
@@ -41,17 +45,122 @@ class Loader {
   Loader(std::string path, const UrdfOptions& options) : path_(std::move(path)), options_(options) {}
 
   RobotModel load() {
-    std::ifstream in(path_, std::ios::binary);
-    if (!in) fail("cannot open the file");
-    std::stringstream buffer;
-    buffer << in.rdbuf();
-    urdf_ = parse(buffer.str());
-    visit(urdf_->getRoot(), -1);
+    const std::string xml = read_file();
+    // urdfdom's TinyXML recurses per nesting level and its tree accepts a link
+    // with two parents, a joint from a link to itself and detached cycles:
+    // tinyxml2 reads the text first, with a bounded depth, and the joint
+    // graph is checked on its document.
+    check_joint_graph(*parse_bounded(xml));
+    urdf_ = parse(xml);
+    visit_tree();
     return RobotModel(urdf_->getName(), std::move(links_), std::move(joints_));
   }
 
  private:
   [[noreturn]] void fail(const std::string& what) const { throw UrdfError("load_urdf: " + path_ + ": " + what); }
+
+  std::string read_file() const {
+    std::error_code ec;
+    const std::uintmax_t bytes = fs::file_size(path_, ec);
+    if (!ec && bytes > kMaxUrdfFileBytes) {
+      fail("the file is " + std::to_string(bytes) + " bytes, over the limit of " + std::to_string(kMaxUrdfFileBytes) +
+           " (kMaxUrdfFileBytes)");
+    }
+    std::ifstream in(path_, std::ios::binary);
+    if (!in || fs::is_directory(path_, ec)) fail("cannot open the file");
+    std::stringstream buffer;
+    buffer << in.rdbuf();
+    return buffer.str();
+  }
+
+  // tinyxml2 stops at kMaxXmlDepth nested elements, before any recursive
+  // parser sees the text.
+  std::unique_ptr<tinyxml2::XMLDocument> parse_bounded(const std::string& xml) const {
+    auto doc = std::make_unique<tinyxml2::XMLDocument>();
+    const tinyxml2::XMLError status = doc->Parse(xml.data(), xml.size());
+    if (status == tinyxml2::XML_ELEMENT_DEPTH_EXCEEDED) {
+      fail("malformed URDF: XML nested deeper than " + std::to_string(kMaxXmlDepth) + " elements (line " +
+           std::to_string(doc->ErrorLineNum()) + ")");
+    }
+    if (status != tinyxml2::XML_SUCCESS) fail("malformed XML (tinyxml2: " + std::string(doc->ErrorStr()) + ")");
+    return doc;
+  }
+
+  // A URDF is a tree: no joint from a link to itself, no link with two parent
+  // joints, and every link reachable from the one root. Joints naming links
+  // that do not exist, and several roots, are left to urdfdom's messages.
+  void check_joint_graph(const tinyxml2::XMLDocument& doc) const {
+    const tinyxml2::XMLElement* robot = doc.RootElement();
+    if (robot == nullptr || std::string(robot->Name()) != "robot") return;
+    std::vector<std::string> links;
+    std::set<std::string> known;
+    for (const tinyxml2::XMLElement* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) {
+      if (const char* name = e->Attribute("name"); name != nullptr && known.insert(name).second) links.push_back(name);
+    }
+    struct ParentJoint {
+      std::string joint, parent;
+      int line;
+    };
+    std::map<std::string, ParentJoint> parent_of;  // by child link
+    std::map<std::string, std::vector<std::string>> children;
+    bool all_known = true;
+    for (const tinyxml2::XMLElement* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
+      const tinyxml2::XMLElement* parent = e->FirstChildElement("parent");
+      const tinyxml2::XMLElement* child = e->FirstChildElement("child");
+      const char* name = e->Attribute("name");
+      const char* parent_link = parent ? parent->Attribute("link") : nullptr;
+      const char* child_link = child ? child->Attribute("link") : nullptr;
+      if (name == nullptr || parent_link == nullptr || child_link == nullptr) continue;  // urdfdom says which
+      const std::string where = "joint '" + std::string(name) + "' (line " + std::to_string(e->GetLineNum()) + ")";
+      if (std::string(parent_link) == child_link) {
+        fail(where + ": parent and child are the same link '" + child_link + "'");
+      }
+      const auto [it, inserted] = parent_of.insert({child_link, {name, parent_link, e->GetLineNum()}});
+      if (!inserted) {
+        fail("link '" + std::string(child_link) + "' has two parent joints: joint '" + it->second.joint + "' (line " +
+             std::to_string(it->second.line) + ") from '" + it->second.parent + "' and " + where + " from '" +
+             parent_link + "'; a URDF is a tree");
+      }
+      children[parent_link].push_back(child_link);
+      all_known = all_known && known.count(parent_link) && known.count(child_link);
+    }
+    if (!all_known || links.empty()) return;
+    std::vector<std::string> roots;
+    for (const std::string& link : links) {
+      if (!parent_of.count(link)) roots.push_back(link);
+    }
+    if (roots.size() > 1) return;
+    std::set<std::string> reached;
+    std::vector<std::string> stack = roots;
+    while (!stack.empty()) {
+      const std::string link = stack.back();
+      stack.pop_back();
+      reached.insert(link);
+      for (const std::string& child : children[link]) stack.push_back(child);
+    }
+    std::string unreached;
+    for (const std::string& link : links) {
+      if (!reached.count(link)) unreached += (unreached.empty() ? "'" : ", '") + link + "'";
+    }
+    if (unreached.empty()) return;
+    // Each unreached link has one parent, so following parents from one of
+    // them ends in a cycle.
+    std::string link = links[0];
+    for (const std::string& l : links) {
+      if (!reached.count(l)) {
+        link = l;
+        break;
+      }
+    }
+    std::set<std::string> seen;
+    while (seen.insert(link).second) link = parent_of.at(link).parent;
+    std::string cycle = link;
+    for (std::string l = parent_of.at(link).parent; l != link; l = parent_of.at(l).parent) cycle = l + " -> " + cycle;
+    cycle = link + " -> " + cycle;
+    fail(roots.empty() ? "no root link: every link has a parent joint (joint cycle " + cycle + ")"
+                       : "links " + unreached + " are not reachable from the root link '" + roots[0] +
+                             "' (joint cycle " + cycle + ")");
+  }
 
   urdf::ModelInterfaceSharedPtr parse(const std::string& xml) {
     static std::mutex mutex;  // console_bridge's handler is process-wide
@@ -80,7 +189,40 @@ class Loader {
     return X;
   }
 
-  void visit(const urdf::LinkConstSharedPtr& urdf_link, int parent_joint) {
+  // Depth first from the root with an explicit stack (a chain of 12,000
+  // links overflowed the call stack when this recursed), a link's children
+  // in urdfdom's order; each joint is made just before its child link, so
+  // joint j moves link j + 1. check_joint_graph made every link reachable
+  // once; a second visit would still be refused.
+  void visit_tree() {
+    struct Pending {
+      urdf::LinkConstSharedPtr link;
+      urdf::JointConstSharedPtr joint;  // null for the root
+      int parent_link;
+    };
+    std::vector<Pending> stack{{urdf_->getRoot(), nullptr, -1}};
+    std::set<std::string> visited;
+    while (!stack.empty()) {
+      Pending next = std::move(stack.back());
+      stack.pop_back();
+      if (next.link == nullptr || !visited.insert(next.link->name).second) {
+        fail("joint '" + next.joint->name + "': child link '" + next.joint->child_link_name +
+             "' is missing or reached twice; a URDF is a tree");
+      }
+      int parent_joint = -1;
+      if (next.joint != nullptr) {
+        joints_.push_back(joint(*next.joint, next.parent_link));
+        parent_joint = static_cast<int>(joints_.size()) - 1;
+      }
+      const int index = add_link(next.link, parent_joint);
+      const std::vector<urdf::JointSharedPtr>& child_joints = next.link->child_joints;
+      for (auto j = child_joints.rbegin(); j != child_joints.rend(); ++j) {
+        stack.push_back({urdf_->getLink((*j)->child_link_name), *j, index});
+      }
+    }
+  }
+
+  int add_link(const urdf::LinkConstSharedPtr& urdf_link, int parent_joint) {
     Link link;
     link.name = urdf_link->name;
     link.parent_joint = parent_joint;
@@ -92,11 +234,7 @@ class Loader {
       }
     }
     links_.push_back(std::move(link));
-    for (const urdf::JointSharedPtr& urdf_joint : urdf_link->child_joints) {
-      joints_.push_back(joint(*urdf_joint, index));
-      const int joint_index = static_cast<int>(joints_.size()) - 1;
-      visit(urdf_->getLink(urdf_joint->child_link_name), joint_index);
-    }
+    return index;
   }
 
   Joint joint(const urdf::Joint& j, int parent_link) const {

@@ -20,11 +20,17 @@
 // first existing file wins (a ROOT whose last component is NAME is tried as
 // the package itself); "file:///abs" and absolute paths as given; other paths
 // relative to the URDF file's folder.
+// The file is read whole (at most kMaxUrdfFileBytes) and first parsed with
+// tinyxml2, which refuses nesting deeper than kMaxXmlDepth (mesh_loader.h)
+// before urdfdom's recursive TinyXML sees it; the joint graph must be a tree
+// (no joint from a link to itself, no link with two parent joints, every link
+// reachable from the root), checked before urdfdom builds its own.
 // Joints: revolute, continuous, prismatic, fixed; <mimic> is ignored (the
 // mimicking joint gets its own entry in q, as in Pinocchio's parser). Joint
 // order: depth first from the root, a link's children in urdfdom's order
 // (by joint name).
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -40,6 +46,10 @@ class UrdfError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+/// Largest URDF file load_urdf reads (64 MiB), checked before reading; a
+/// 12,000-link chain is 2 MiB.
+constexpr std::uintmax_t kMaxUrdfFileBytes = std::uintmax_t{64} << 20;
+
 struct UrdfOptions {
   /// Folders holding ROS packages, searched before $ROS_PACKAGE_PATH.
   std::vector<std::string> package_paths;
@@ -53,8 +63,12 @@ struct UrdfOptions {
   double mesh_fit_volume_target = 1.2;
 };
 
-/// @throws UrdfError: file missing or malformed XML (with urdfdom's own
-///         messages), unsupported joint type (floating, planar), unknown
+/// @throws UrdfError: file missing, larger than kMaxUrdfFileBytes, malformed
+///         XML (with tinyxml2's or urdfdom's own messages) or nested deeper
+///         than kMaxXmlDepth (naming the line); a joint whose parent and child
+///         are the same link, a link with two parent joints, links not
+///         reachable from the root (naming them and their joint cycle);
+///         unsupported joint type (floating, planar), unknown
 ///         package, mesh missing, unreadable or refused by load_mesh (with
 ///         its reason), zero, negative or non-finite dimension, zero or
 ///         non-finite mesh scale component, invalid limits.
