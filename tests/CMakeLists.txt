@@ -36,6 +36,29 @@ clearance_inspect_test(panda_srdf "self-collision pairs checked: 20 "
 clearance_inspect_test(panda_collision "panda_link7 .*cylinder +capsule" ${CLEARANCE_PANDA}/urdf/panda_collision.urdf)
 clearance_inspect_test(our_gen3 "bracelet_link" ${PROJECT_SOURCE_DIR}/robots/gen3.urdf)
 clearance_inspect_test(mobile_manipulator "right_bracelet_link" ${PROJECT_SOURCE_DIR}/robots/mobile_manipulator.urdf)
+clearance_inspect_test(mobile_manipulator_bodies
+  "base: base_footprint, base_link, .*left_wheel_link.*torso_link, head_pan_link, head_tilt_link"
+  ${PROJECT_SOURCE_DIR}/robots/mobile_manipulator.urdf --srdf ${PROJECT_SOURCE_DIR}/robots/mobile_manipulator.srdf)
+clearance_inspect_test(mobile_manipulator_arms "arm 'right': right_base_link, right_shoulder_link"
+  ${PROJECT_SOURCE_DIR}/robots/mobile_manipulator.urdf)
+clearance_inspect_test(explicit_arm "arm 'wrist': right_spherical_wrist_1_link"
+  ${PROJECT_SOURCE_DIR}/robots/mobile_manipulator.urdf --arm wrist=right_spherical_wrist_1_link)
+# Bad input: exit status non-zero and the message (a regex) on stderr.
+function(clearance_error_test name expect)
+  add_test(NAME ${name}
+    COMMAND sh -c "if out=$(\"$@\" 2>&1); then echo \"unexpected success\"; exit 1; fi; printf '%s\\n' \"$out\" | grep -Eq -- \"$0\""
+            "${expect}" $<TARGET_FILE:clearance> ${ARGN})
+endfunction()
+clearance_error_test(inspect_arm_missing_link "--arm 'x=no_such_link': robot 'mobile_manipulator' has no link 'no_such_link'"
+  inspect ${PROJECT_SOURCE_DIR}/robots/mobile_manipulator.urdf --arm x=no_such_link)
+clearance_error_test(inspect_arm_malformed "--arm 'left': expected NAME=ROOT_LINK"
+  inspect ${PROJECT_SOURCE_DIR}/robots/mobile_manipulator.urdf --arm left)
+# collision-matrix end to end: the dual-arm robot's SRDF from 10,000 samples,
+# read back by inspect.
+set(CLEARANCE_MATRIX_OUT ${CMAKE_CURRENT_BINARY_DIR}/collision_matrix_mobile_manipulator.srdf)
+add_test(NAME collision_matrix_mobile_manipulator
+  COMMAND sh -c "\"$0\" collision-matrix \"$1\" --samples 10000 --out \"$2\" --quiet && \"$0\" inspect \"$1\" --srdf \"$2\" --strict-srdf | grep -q 'link pairs checked by the monitor'"
+          $<TARGET_FILE:clearance> ${PROJECT_SOURCE_DIR}/robots/mobile_manipulator.urdf ${CLEARANCE_MATRIX_OUT})
 
 # `clearance simulate` end to end on the default scenario: exit status 0, the
 # trajectory, the summary and the four plots written.

@@ -6,6 +6,7 @@
 
 #include "bindings.h"
 #include "clearance/robot/kinematics.h"
+#include "clearance/robot/srdf.h"
 #include "clearance/robot/urdf_loader.h"
 
 namespace clearance::python {
@@ -54,6 +55,10 @@ void bind_robot(py::module_& m) {
       .def_property_readonly("num_links", &RobotModel::num_links)
       .def_property_readonly("num_joints", &RobotModel::num_joints)
       .def_property_readonly("num_positions", &RobotModel::num_positions, "The size of q.")
+      .def("position_index", &RobotModel::position_index, py::arg("joint_name"),
+           "Index in q of the movable joint named joint_name; ValueError if there is none or it is fixed.")
+      .def("home_configuration", &RobotModel::home_configuration,
+           "Every joint at 0 clamped into its limits (rad or m): where the monitor starts.")
       .def_property_readonly(
           "link_names",
           [](const RobotModel& model) {
@@ -165,15 +170,27 @@ void bind_robot(py::module_& m) {
 
   m.def(
       "load_urdf",
-      [](const std::string& path, const std::vector<std::string>& package_paths) {
+      [](const std::string& path, const std::vector<std::string>& package_paths, const std::string& srdf,
+         bool strict_srdf) {
         UrdfOptions options;
         options.package_paths = package_paths;
-        return load_urdf(path, options);
+        RobotModel model = load_urdf(path, options);
+        if (!srdf.empty()) {
+          std::vector<DisabledCollision> skipped;
+          model = apply_srdf(model, srdf, SrdfOptions{strict_srdf}, &skipped);
+          if (!skipped.empty()) {
+            PyErr_WarnEx(PyExc_UserWarning, ("skipped SRDF pairs:\n" + describe_skipped(skipped)).c_str(), 1);
+          }
+        }
+        return model;
       },
-      py::arg("path"), py::arg("package_paths") = std::vector<std::string>{},
+      py::arg("path"), py::arg("package_paths") = std::vector<std::string>{}, py::arg("srdf") = std::string(),
+      py::arg("strict_srdf") = false,
       "Reads a URDF (every <collision> becomes a primitive in its link frame: spheres and boxes as given, "
-      "cylinders as the enclosing capsule, meshes fitted with a box or capsule). package_paths: folders "
-      "holding ROS packages for package:// URIs. Raises ValueError naming the file, link or joint.");
+      "cylinders as the enclosing capsule, meshes fitted with boxes or capsules). package_paths: folders "
+      "holding ROS packages for package:// URIs. srdf: an SRDF (e.g. from `clearance collision-matrix`) whose "
+      "<disable_collisions> pairs are not checked; pairs naming links the robot lacks are skipped with a "
+      "UserWarning, or refused with strict_srdf. Raises ValueError naming the file, link or joint.");
 
   m.def(
       "forward_kinematics",

@@ -15,7 +15,8 @@ import clearance
 
 PROJECT_DIR = pathlib.Path(os.environ.get("CLEARANCE_PROJECT_DIR", pathlib.Path(__file__).resolve().parents[2]))
 ROBOTS_DIR = PROJECT_DIR / "robots"
-MOBILE_MANIPULATOR = ROBOTS_DIR / "mobile_manipulator.urdf"
+MOBILE_MANIPULATOR = ROBOTS_DIR / "dual_arm_box.urdf"
+DEFAULT_ROBOT = ROBOTS_DIR / "mobile_manipulator.urdf"
 SCENARIOS_DIR = ROBOTS_DIR / "scenarios"
 
 

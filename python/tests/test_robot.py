@@ -62,7 +62,7 @@ def urdf_oracle(path, q_by_joint, X_W0):
 
 def test_mobile_manipulator_loads(mobile_manipulator):
     m = mobile_manipulator
-    assert m.name == "mobile_manipulator"
+    assert m.name == "dual_arm_box"
     assert m.num_links == 19 and len(m.link_names) == 19
     assert m.num_positions == 14 and len(m.joint_names) == 14
     assert m.joint_names[0] == "left_joint_1" and m.joint_names[7] == "right_joint_1"
@@ -148,3 +148,31 @@ def test_point_jacobian_matches_finite_differences(mobile_manipulator):
         Xm = clearance.forward_kinematics(m, q - dq)[link]
         v = ((Xp[:3, :3] @ p_L + Xp[:3, 3]) - (Xm[:3, :3] @ p_L + Xm[:3, 3])) / (2 * h)
         np.testing.assert_allclose(J[:3, i], v, atol=1e-8)
+
+
+def test_default_robot_with_its_srdf():
+    from conftest import DEFAULT_ROBOT
+
+    bare = clearance.load_urdf(str(DEFAULT_ROBOT))
+    model = clearance.load_urdf(str(DEFAULT_ROBOT), srdf=str(DEFAULT_ROBOT.with_suffix(".srdf")), strict_srdf=True)
+    # The SRDF only adds pairs: adjacency is the model's own.
+    assert len(model.disabled_pairs) > len(bare.disabled_pairs)
+    assert set(map(tuple, bare.disabled_pairs)) <= set(map(tuple, model.disabled_pairs))
+    torso = model.position_index("torso_lift_joint")
+    assert 0 <= torso < model.num_positions
+    assert model.home_configuration().shape == (model.num_positions,)
+    monitor = clearance.Monitor(model)
+    assert monitor.arm_names == ["left", "right"]
+    with pytest.raises(ValueError, match="no joint named 'nope'"):
+        model.position_index("nope")
+
+
+def test_srdf_naming_unknown_links_warns_or_refuses(tmp_path):
+    from conftest import DEFAULT_ROBOT
+
+    srdf = tmp_path / "variant.srdf"
+    srdf.write_text('<robot name="x"><disable_collisions link1="base_link" link2="gripper_of_a_variant"/></robot>')
+    with pytest.warns(UserWarning, match="gripper_of_a_variant"):
+        clearance.load_urdf(str(DEFAULT_ROBOT), srdf=str(srdf))
+    with pytest.raises(ValueError, match="unknown link 'gripper_of_a_variant'"):
+        clearance.load_urdf(str(DEFAULT_ROBOT), srdf=str(srdf), strict_srdf=True)

@@ -7,6 +7,7 @@ name: base_through_obstacles
 description: the base drives to its goal between obstacles
 robot:
   urdf: ../mobile_manipulator.urdf
+  srdf: ../mobile_manipulator.srdf
 simulation: {dt: 0.005, duration: 40.0, settle_time: 1.0, stop_on_collision: true}
 start:
   base: {x: 0.0, y: 0.0, yaw_deg: 0}

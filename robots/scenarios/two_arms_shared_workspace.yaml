@@ -7,6 +7,7 @@ name: two_arms_shared_workspace
 description: the left arm reaches past the held right arm
 robot:
   urdf: ../mobile_manipulator.urdf
+  srdf: ../mobile_manipulator.srdf
 simulation: {dt: 0.002, duration: 10.0, settle_time: 1.0, stop_on_collision: true}
 start:
   joints: {left_joint_2: 0.26, left_joint_3: 3.14, left_joint_4: -2.27, left_joint_6: 0.96, left_joint_7: 1.57,

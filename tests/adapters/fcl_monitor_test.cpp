@@ -469,8 +469,8 @@ Stats run_random_scenes(const char* urdf, int scenes, int max_obstacles, std::ui
 }
 
 TEST(FclMonitor, MatchesTheMonitorOnTheMobileManipulator) {
-  const Stats stats = run_random_scenes("mobile_manipulator.urdf", scaled(1500, 4), 200, 2026);
-  stats.print("mobile_manipulator");
+  const Stats stats = run_random_scenes("dual_arm_box.urdf", scaled(1500, 4), 200, 2026);
+  stats.print("dual_arm_box");
   // Both kinds of pair well represented at any scale.
   EXPECT_GT(stats.closed_separated, 20 * stats.scenes);
   EXPECT_GT(stats.gjk_separated, 5 * stats.scenes);
@@ -520,7 +520,7 @@ TEST(FclMonitor, HandSphereBesideGen3Base) {
 // 1e-6 there; the witnesses lie on the two facing faces, world y = -0.63 and
 // y = -1.2, the world frame check of FCL's GJK witnesses).
 TEST(FclMonitor, HandObstaclesBesideTheMobileBase) {
-  Monitor monitor(load_urdf(robot_path("mobile_manipulator.urdf")));
+  Monitor monitor(load_urdf(robot_path("dual_arm_box.urdf")));
   monitor.update_checked(Eigen::VectorXd::Zero(monitor.model().num_positions()), BasePose{0.5, -0.3, kPi / 2});
   const int base_link = monitor.model().link_index("base_link");
   {
@@ -559,7 +559,7 @@ TEST(FclMonitor, HandObstaclesBesideTheMobileBase) {
 
 // Half-spaces are not mirrored into the manager; fcl::collide sees them.
 TEST(FclMonitor, HalfspacesAreSkippedByDistanceAndSeenByCollide) {
-  Monitor monitor(load_urdf(robot_path("mobile_manipulator.urdf")));
+  Monitor monitor(load_urdf(robot_path("dual_arm_box.urdf")));
   const ObstacleHandle floor = monitor.add_obstacle(Halfspace(Vector3d::UnitZ(), -0.01));
   monitor.add_obstacle(Sphere(Vector3d(2.0, 0.0, 0.15), 0.1));
   FclMonitor fcl(monitor);

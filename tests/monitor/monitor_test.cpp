@@ -198,7 +198,7 @@ TEST(Monitor, HandModelMovesWithJointsAndBase) {
 }
 
 TEST(Monitor, MobileManipulatorGroupsAndPairs) {
-  const Monitor m(load_urdf(robot_path("mobile_manipulator.urdf")));
+  const Monitor m(load_urdf(robot_path("dual_arm_box.urdf")));
   ASSERT_EQ(m.arm_names(), (std::vector<std::string>{"left", "right"}));
   EXPECT_EQ(m.base_links(), std::vector<int>{0});
   std::array<int, kNumPairClasses> per_class{};
@@ -275,7 +275,7 @@ TEST(Monitor, BadInputIsNamed) {
 TEST(Monitor, BroadPhaseEqualsEveryPair) {
   const double scale = std::getenv("CLEARANCE_TEST_SCALE") ? std::atof(std::getenv("CLEARANCE_TEST_SCALE")) : 1.0;
   const int scenes = std::max(10, static_cast<int>(150 * scale));
-  Monitor m(load_urdf(robot_path("mobile_manipulator.urdf")));
+  Monitor m(load_urdf(robot_path("dual_arm_box.urdf")));
   std::mt19937_64 rng(7);
   std::vector<MonitorPair> per_link;
   std::vector<MonitorPair> near;
@@ -344,7 +344,7 @@ TEST(Monitor, BroadPhaseEqualsEveryPair) {
 
 // Queries on a const monitor from several threads give the single-thread answers.
 TEST(Monitor, ConcurrentQueries) {
-  Monitor m(load_urdf(robot_path("mobile_manipulator.urdf")));
+  Monitor m(load_urdf(robot_path("dual_arm_box.urdf")));
   std::mt19937_64 rng(11);
   for (int i = 0; i < 500; ++i) m.add_obstacle(random_obstacle(rng, Vector3d(0, 0, 0.7), 1.2));
   m.add_obstacle(Halfspace(Vector3d::UnitZ(), -0.01));

@@ -45,7 +45,7 @@ Eigen::VectorXd bent_q(const RobotModel& model) {
 }
 
 TEST(ArmController, RealisesEndEffectorVelocity) {
-  Monitor m(load_urdf(robot_path("mobile_manipulator.urdf")));
+  Monitor m(load_urdf(robot_path("dual_arm_box.urdf")));
   const Eigen::VectorXd q = bent_q(m.model());
   ASSERT_EQ(m.update(q, BasePose{0.3, -0.2, 0.5}), KinematicsStatus::kOk);
   ArmControllerParameters p;
@@ -67,7 +67,7 @@ TEST(ArmController, RealisesEndEffectorVelocity) {
 }
 
 TEST(ArmController, RepulsionStaysInTheNullSpace) {
-  Monitor m(load_urdf(robot_path("mobile_manipulator.urdf")));
+  Monitor m(load_urdf(robot_path("dual_arm_box.urdf")));
   const Eigen::VectorXd q = bent_q(m.model());
   ASSERT_EQ(m.update(q, BasePose{}), KinematicsStatus::kOk);
   ArmControllerParameters p;
@@ -139,7 +139,7 @@ TEST(ArmController, KeepsJointLimits) {
 }
 
 TEST(ArmController, BadInput) {
-  Monitor m(load_urdf(robot_path("mobile_manipulator.urdf")));
+  Monitor m(load_urdf(robot_path("dual_arm_box.urdf")));
   using Err = std::invalid_argument;
   testing::expect_throw_naming<Err>([&] { ArmController(m, "middle", "left_end_effector_link"); }, {"arm 'middle'"});
   testing::expect_throw_naming<Err>([&] { ArmController(m, "left", "nowhere"); }, {"nowhere"});
@@ -160,7 +160,7 @@ TEST(ArmController, BadInput) {
 }
 
 TEST(ArmController, StepAllocatesNothing) {
-  Monitor m(load_urdf(robot_path("mobile_manipulator.urdf")));
+  Monitor m(load_urdf(robot_path("dual_arm_box.urdf")));
   const Eigen::VectorXd q = bent_q(m.model());
   m.update(q, BasePose{});
   m.add_obstacle(Sphere(m.state().X_WL[5].translation() + Vector3d(0, 0.1, 0), 0.05));

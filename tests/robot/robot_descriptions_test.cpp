@@ -36,7 +36,7 @@ const std::string kRealGen3 =
 // The project root, from this file's path (CMake compiles it by absolute path).
 const std::string kSourceDir = fs::path(__FILE__).parent_path().parent_path().parent_path().string();
 const std::string kOurGen3 = kSourceDir + "/robots/gen3.urdf";
-const std::string kMobile = kSourceDir + "/robots/mobile_manipulator.urdf";
+const std::string kMobile = kSourceDir + "/robots/dual_arm_box.urdf";
 using testing::excess;
 using testing::random_q;
 using testing::read_binary_stl;
@@ -192,7 +192,7 @@ TEST(RobotDescriptions, Load) {
     for (const CollisionElement& c : link.collisions) EXPECT_EQ(c.source, GeometrySource::kCylinder) << link.name;
   }
   const RobotModel mobile = load_urdf(kMobile);
-  EXPECT_EQ(mobile.name(), "mobile_manipulator");
+  EXPECT_EQ(mobile.name(), "dual_arm_box");
   EXPECT_EQ(mobile.num_links(), 19);
   EXPECT_EQ(mobile.num_positions(), 14);
   EXPECT_EQ(mobile.links()[0].name, "base_link");  // the root: its planar pose is the monitor's input

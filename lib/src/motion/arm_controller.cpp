@@ -40,8 +40,10 @@ ArmController::ArmController(const Monitor& monitor, const std::string& arm, con
     throw std::invalid_argument("arm controller for arm '" + arm + "': end_effector_link '" + end_effector_link +
                                 "' is not in that arm");
   }
-  // Movable joints from the root to the end effector, root first.
-  for (int l = ee_link_; l > 0;) {
+  // The arm's own movable joints from its root to the end effector, root
+  // first. Joints of the base side (a torso lift both arms ride on) are not
+  // this arm's to drive: they stay as the caller sets them.
+  for (int l = ee_link_; l > 0 && monitor.arm_of_link(l) == arm_;) {
     const Joint& joint =
         model.joints()[static_cast<std::size_t>(model.links()[static_cast<std::size_t>(l)].parent_joint)];
     if (joint.q_index >= 0) q_indices_.insert(q_indices_.begin(), joint.q_index);

@@ -179,6 +179,7 @@ Simulator::Simulator(const Scenario& scenario) : scenario_(scenario) {
   }
   near_.reserve(kNearPairCapacity);
   repulsions_.reserve(kNearPairCapacity);
+  repulsion_obstacles_.reserve(kNearPairCapacity);
 
   columns_ = {"t", "base_x", "base_y", "base_yaw", "base_v", "base_omega"};
   for (const auto& arm : arms_) {
@@ -289,10 +290,19 @@ bool Simulator::step() noexcept {
   auto controller_start = std::chrono::steady_clock::now();
   const Eigen::Isometry3d X_W0 = base_.to_isometry();
   if (base_controller_) {
+    // One push per obstacle, from its nearest base body: a base side of
+    // many links (torso, wheels, head) must not push harder than one box.
     repulsions_.clear();
+    repulsion_obstacles_.clear();
     for (const MonitorPair& p : near_) {
       if (p.pair_class != PairClass::kBaseObstacle) continue;
-      repulsions_.push_back(base_repulsion(p));
+      const auto seen = std::find(repulsion_obstacles_.begin(), repulsion_obstacles_.end(), p.b.obstacle);
+      if (seen == repulsion_obstacles_.end()) {
+        repulsions_.push_back(base_repulsion(p));
+        repulsion_obstacles_.push_back(p.b.obstacle);
+      } else if (p.distance() < repulsions_[static_cast<std::size_t>(seen - repulsion_obstacles_.begin())].distance) {
+        repulsions_[static_cast<std::size_t>(seen - repulsion_obstacles_.begin())] = base_repulsion(p);
+      }
     }
     base_command_ =
         base_controller_->step(base_, sc.base.goal, repulsions_.data(), static_cast<int>(repulsions_.size()), dt);

@@ -46,7 +46,7 @@ class ArmController {
  public:
   /// @throws std::invalid_argument naming the arm, link or field: unknown
   ///         arm or link, a link not in the arm, more than kMaxArmJoints
-  ///         movable joints between the root and the end effector, or a
+  ///         movable joints of the arm up to the end effector, or a
   ///         non-positive or non-finite parameter.
   ArmController(const Monitor& monitor, const std::string& arm, const std::string& end_effector_link,
                 const ArmControllerParameters& parameters = {});
@@ -66,7 +66,8 @@ class ArmController {
   Eigen::Vector3d end_effector_position(const Monitor& monitor) const noexcept;
   int end_effector_link() const noexcept { return ee_link_; }
   int arm() const noexcept { return arm_; }
-  /// Indices into q of this arm's joints, root to tip.
+  /// Indices into q of this arm's joints (those whose child link is in the
+  /// arm: a torso lift below the arm is the base side's), root to tip.
   const std::vector<int>& q_indices() const noexcept { return q_indices_; }
   /// Speed (m/s) of the strongest single push of the last step, for plots
   /// (the two pushes of a pair inside one arm would cancel in a sum).

@@ -91,6 +91,7 @@ class Simulator {
   BaseCommand base_command_;
   std::vector<MonitorPair> near_;
   std::vector<BaseRepulsion> repulsions_;
+  std::vector<ObstacleHandle> repulsion_obstacles_;  // repulsions_[i] is from this obstacle
   double near_range_ = 0.0;
   double t_ = 0.0;
   int steps_ = 0;
