@@ -115,6 +115,9 @@ struct ReferencePiece {
 struct LinkReference {
   ReferenceSource source = ReferenceSource::kNone;
   std::vector<ReferencePiece> pieces;
+  // pieces[i] as an FCL object, placed by place(): built once, as FCL's
+  // constructor recomputes a mesh's local bounding box from every vertex.
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
   std::string unavailable;  // why a visual mesh could not be read, when it could not
 };
 
@@ -285,22 +288,32 @@ struct FclVerdict {
   double distance = std::numeric_limits<double>::infinity();
 };
 
-// FCL between two sets of pieces placed at X_WA and X_WB: overlap by
-// collide() on any piece pair, else the least distance() over them.
-FclVerdict fcl_between(const std::vector<ReferencePiece>& a, const Eigen::Isometry3d& X_WA,
-                       const std::vector<ReferencePiece>& b, const Eigen::Isometry3d& X_WB) {
-  std::vector<fcl::CollisionObjectd> objects_a, objects_b;
-  objects_a.reserve(a.size());
-  objects_b.reserve(b.size());
-  for (const ReferencePiece& p : a) objects_a.emplace_back(p.geometry, X_WA * p.X_LG);
-  for (const ReferencePiece& p : b) objects_b.emplace_back(p.geometry, X_WB * p.X_LG);
+// Places a link's FCL objects at X_WL.
+void place(LinkReference& ref, const Eigen::Isometry3d& X_WL) {
+  if (ref.objects.size() != ref.pieces.size()) {
+    ref.objects.clear();
+    for (const ReferencePiece& p : ref.pieces) {
+      ref.objects.push_back(std::make_unique<fcl::CollisionObjectd>(p.geometry, X_WL * p.X_LG));
+    }
+    return;
+  }
+  for (std::size_t i = 0; i < ref.pieces.size(); ++i) {
+    ref.objects[i]->setTransform(X_WL * ref.pieces[i].X_LG);
+    ref.objects[i]->computeAABB();
+  }
+}
+
+// FCL between two sets of placed objects: overlap by collide() on any pair,
+// else the least distance() over them.
+FclVerdict fcl_between(const std::vector<std::unique_ptr<fcl::CollisionObjectd>>& a,
+                       const std::vector<std::unique_ptr<fcl::CollisionObjectd>>& b) {
   FclVerdict out;
   fcl::CollisionRequestd collision_request;
   collision_request.gjk_solver_type = fcl::GST_INDEP;
-  for (const auto& oa : objects_a) {
-    for (const auto& ob : objects_b) {
+  for (const auto& oa : a) {
+    for (const auto& ob : b) {
       fcl::CollisionResultd collision_result;
-      fcl::collide(&oa, &ob, collision_request, collision_result);
+      fcl::collide(oa.get(), ob.get(), collision_request, collision_result);
       if (collision_result.isCollision()) {
         out.overlap = true;
         return out;
@@ -314,25 +327,27 @@ FclVerdict fcl_between(const std::vector<ReferencePiece>& a, const Eigen::Isomet
   request.abs_err = 0.0;
   request.distance_tolerance = kFclDistanceTolerance;
   request.gjk_solver_type = fcl::GST_INDEP;
-  for (const auto& oa : objects_a) {
-    for (const auto& ob : objects_b) {
+  for (const auto& oa : a) {
+    for (const auto& ob : b) {
       fcl::DistanceResultd result;
       result.clear();  // a result keeps the smallest value it has seen
-      out.distance = std::min(out.distance, fcl::distance(&oa, &ob, request, result));
+      out.distance = std::min(out.distance, fcl::distance(oa.get(), ob.get(), request, result));
     }
   }
   return out;
 }
 
-// FCL between a link's reference and a box obstacle (world frame), with the
-// inside test for a box wholly inside a closed mesh.
-FclVerdict fcl_against_box(const LinkReference& ref, const Eigen::Isometry3d& X_WL, const Box& box) {
-  const std::vector<ReferencePiece> obstacle{
-      ReferencePiece{fcl_adapter::make_geometry(box), fcl_adapter::make_pose(box), nullptr}};
-  FclVerdict out = fcl_between(ref.pieces, X_WL, obstacle, Eigen::Isometry3d::Identity());
+// FCL between a placed link reference and a box obstacle (world frame), with
+// the inside test for a box wholly inside a closed mesh.
+FclVerdict fcl_against_box(const LinkReference& ref, const Box& box) {
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> obstacle;
+  obstacle.push_back(
+      std::make_unique<fcl::CollisionObjectd>(fcl_adapter::make_geometry(box), fcl_adapter::make_pose(box)));
+  FclVerdict out = fcl_between(ref.objects, obstacle);
   if (out.overlap) return out;
-  for (const ReferencePiece& p : ref.pieces) {
-    if (p.mesh && inside_mesh(*p.mesh, (X_WL * p.X_LG).inverse() * box.X_WB.translation())) {
+  for (std::size_t i = 0; i < ref.pieces.size(); ++i) {
+    const ReferencePiece& p = ref.pieces[i];
+    if (p.mesh && inside_mesh(*p.mesh, ref.objects[i]->getTransform().inverse() * box.X_WB.translation())) {
       out.overlap = out.contained = true;
       out.distance = std::numeric_limits<double>::infinity();
       return out;
@@ -467,7 +482,7 @@ int run(const CheckFitArgs& args) {
     const auto start = std::chrono::steady_clock::now();
     const LoadedRobot robot = load_robot(args.robot);
     ReferenceBuilder builder(args.robot);
-    const std::vector<LinkReference> refs = read_references(robot.model, args.robot, builder);
+    std::vector<LinkReference> refs = read_references(robot.model, args.robot, builder);
     Monitor monitor(robot.model, robot.monitor_options);
     const RobotModel& model = monitor.model();
 
@@ -523,13 +538,14 @@ int run(const CheckFitArgs& args) {
       }
       monitor.distance_matrices(matrices);
       const std::vector<Eigen::Isometry3d>& X_WL = monitor.state().X_WL;
+      for (int l : reference_links) place(refs[static_cast<std::size_t>(l)], X_WL[static_cast<std::size_t>(l)]);
 
       bool ours_any = false, ours_all_any = false, fcl_any = false;
       for (const auto& [i, j] : checked) ours_all_any |= matrices.link_link(i, j) <= 0.0;
       for (const auto& [i, j] : compared) {
         const double ours = matrices.link_link(i, j);
-        const FclVerdict fcl = fcl_between(refs[static_cast<std::size_t>(i)].pieces, X_WL[static_cast<std::size_t>(i)],
-                                           refs[static_cast<std::size_t>(j)].pieces, X_WL[static_cast<std::size_t>(j)]);
+        const FclVerdict fcl =
+            fcl_between(refs[static_cast<std::size_t>(i)].objects, refs[static_cast<std::size_t>(j)].objects);
         self.add(ours, fcl);
         ours_any |= ours <= 0.0;
         fcl_any |= fcl.overlap;
@@ -541,8 +557,7 @@ int run(const CheckFitArgs& args) {
       for (int l : reference_links) {
         Tally& tally = monitor.arm_of_link(l) >= 0 ? arm_obstacle : base_obstacle;
         for (int k = 0; k < obstacles; ++k) {
-          const FclVerdict fcl = fcl_against_box(refs[static_cast<std::size_t>(l)], X_WL[static_cast<std::size_t>(l)],
-                                                 boxes[static_cast<std::size_t>(k)]);
+          const FclVerdict fcl = fcl_against_box(refs[static_cast<std::size_t>(l)], boxes[static_cast<std::size_t>(k)]);
           tally.add(matrices.link_obstacle(l, k), fcl);
         }
       }
