@@ -66,3 +66,16 @@ set(CLEARANCE_SIMULATE_OUT ${CMAKE_CURRENT_BINARY_DIR}/simulate_mobile_manipulat
 add_test(NAME simulate_mobile_manipulator
   COMMAND sh -c "rm -rf \"$1\" && \"$0\" simulate \"$2\" --out \"$1\" --quiet && for f in trajectory.csv summary.json path.png clearance.png potential.png velocity.png; do test -s \"$1/$f\" || { echo missing $f; exit 1; }; done && grep -q '\"reached_goal\": true' \"$1/summary.json\""
           $<TARGET_FILE:clearance> ${CLEARANCE_SIMULATE_OUT} ${PROJECT_SOURCE_DIR}/robots/scenarios/mobile_manipulator.yaml)
+
+# `clearance check-fit` on the real Gen3 and Panda meshes: exit status 0 (no
+# configuration where the monitor says a pair is apart while FCL finds the
+# meshes overlapping), and robot-internal pairs were in fact compared.
+function(clearance_check_fit_test name)
+  add_test(NAME check_fit_${name}
+    COMMAND sh -c "out=$(\"$@\") && printf '%s\\n' \"$out\" | grep -Eq -- 'checked by the monitor, [1-9][0-9]* compared'"
+            check_fit_${name} $<TARGET_FILE:clearance> check-fit ${ARGN} --package-path ${CLEARANCE_PUBLISHED_ROBOTS} --quiet)
+endfunction()
+clearance_check_fit_test(gen3
+  ${CLEARANCE_PUBLISHED_ROBOTS}/kortex_description/arms/gen3/7dof/urdf/GEN3-7DOF-NOVISION_FOR_URDF_ARM_V12.urdf
+  --samples 200 --obstacles 1)
+clearance_check_fit_test(panda ${CLEARANCE_PANDA}/urdf/panda.urdf --srdf ${CLEARANCE_PANDA}/srdf/panda.srdf --samples 200)
