@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <stdexcept>
+#include <type_traits>
 
 #include "clearance/validation/generators.h"
 #include "clearance/validation/reference.h"
@@ -23,8 +25,8 @@ constexpr std::uint64_t kSeed = 7;
 constexpr double kRelativeTolerance = 1e-12;
 
 std::string describe(PairType type, std::uint64_t index, const GeneratedPair& pair) {
-  return std::string(validation::pair_type_name(type)) + " index " + std::to_string(index) + " family '" +
-         pair.family + "'";
+  return std::string(validation::pair_type_name(type)) + " index " + std::to_string(index) + " family '" + pair.family +
+         "'";
 }
 
 class EveryPair : public ::testing::TestWithParam<PairType> {};
@@ -41,8 +43,12 @@ TEST_P(EveryPair, ResultIsFiniteAndKeepsItsInvariant) {
     EXPECT_LE((r.p_WB - r.p_WA - r.distance * r.n_AB_W).norm(), tol);
     EXPECT_NEAR((r.p_WB - r.p_WA).norm(), std::abs(r.distance), tol);
     // Witnesses on the surfaces, judged by the independent reference.
-    EXPECT_LE(std::abs(static_cast<double>(validation::reference_point_signed_distance(pair.a, r.p_WA.cast<long double>()))), tol);
-    EXPECT_LE(std::abs(static_cast<double>(validation::reference_point_signed_distance(pair.b, r.p_WB.cast<long double>()))), tol);
+    EXPECT_LE(
+        std::abs(static_cast<double>(validation::reference_point_signed_distance(pair.a, r.p_WA.cast<long double>()))),
+        tol);
+    EXPECT_LE(
+        std::abs(static_cast<double>(validation::reference_point_signed_distance(pair.b, r.p_WB.cast<long double>()))),
+        tol);
   }
 }
 
@@ -55,14 +61,24 @@ TEST_P(EveryPair, AgreesWithTheReference) {
   }
 }
 
-TEST_P(EveryPair, SwappingTheShapesMirrorsTheResult) {
+// The reverse order against the reference in that order (its own code, not
+// the forward call swapped): the distance, and p_WA on the first argument,
+// p_WB on the second, the normal from the first to the second.
+TEST_P(EveryPair, ReverseOrderAgreesWithTheReference) {
   for (std::uint64_t i = 0; i < kPairsPerType; ++i) {
     const GeneratedPair pair = validation::generate_pair(GetParam(), kSeed, i);
     SCOPED_TRACE(describe(GetParam(), i, pair));
-    const SignedDistanceResult ab = signed_distance(pair.a, pair.b);
+    const double tol = kRelativeTolerance * pair.scale;
     const SignedDistanceResult ba = signed_distance(pair.b, pair.a);
-    EXPECT_NEAR(ab.distance, ba.distance, kRelativeTolerance * pair.scale);
-    EXPECT_LE((ba.p_WB - ba.p_WA - ba.distance * ba.n_AB_W).norm(), kRelativeTolerance * pair.scale);
+    const double expected = static_cast<double>(validation::reference_signed_distance(pair.b, pair.a).distance);
+    EXPECT_NEAR(ba.distance, expected, tol);
+    EXPECT_LE(
+        std::abs(static_cast<double>(validation::reference_point_signed_distance(pair.b, ba.p_WA.cast<long double>()))),
+        tol);
+    EXPECT_LE(
+        std::abs(static_cast<double>(validation::reference_point_signed_distance(pair.a, ba.p_WB.cast<long double>()))),
+        tol);
+    EXPECT_LE((ba.p_WB - ba.p_WA - ba.distance * ba.n_AB_W).norm(), tol);
   }
 }
 
@@ -79,14 +95,21 @@ TEST_P(EveryPair, RigidMotionLeavesTheDistanceUnchanged) {
   }
 }
 
-TEST_P(EveryPair, OverlapTestAgreesWithTheSign) {
+// overlaps() against the reference's sign (and against the margin), except
+// within rounding of the threshold, where either answer is right.
+TEST_P(EveryPair, OverlapTestAgreesWithTheReference) {
   for (std::uint64_t i = 0; i < kPairsPerType; ++i) {
     const GeneratedPair pair = validation::generate_pair(GetParam(), kSeed, i);
     SCOPED_TRACE(describe(GetParam(), i, pair));
-    const double d = signed_distance(pair.a, pair.b).distance;
-    EXPECT_EQ(overlaps(pair.a, pair.b), d < 0.0);
+    const double expected = static_cast<double>(validation::reference_signed_distance(pair.a, pair.b).distance);
+    const double tol = kRelativeTolerance * pair.scale;
+    if (std::abs(expected) > tol) {
+      EXPECT_EQ(overlaps(pair.a, pair.b), expected < 0.0);
+    }
     const double margin = 0.1 * pair.scale;
-    EXPECT_EQ(overlaps(pair.a, pair.b, margin), d < margin);
+    if (std::abs(expected - margin) > tol) {
+      EXPECT_EQ(overlaps(pair.a, pair.b, margin), expected < margin);
+    }
   }
 }
 
@@ -121,12 +144,74 @@ TEST_P(EveryPair, InflatingARoundShapeSubtractsTheInflation) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllPairTypes, EveryPair, ::testing::ValuesIn(validation::kAllPairTypes),
-                         [](const auto& info) {
-                           std::string name = validation::pair_type_name(info.param);
-                           name.erase(std::remove(name.begin(), name.end(), '-'), name.end());
-                           return name;
-                         });
+// The valid range's corners (shapes.h): the generated pairs scaled to sizes
+// of 1e4 m, or shrunk to 1e-6 m and moved out to coordinates near 1e5 m, or
+// both large and far. The distance and the witnesses keep the relative bound
+// against the exact reference.
+Shape scaled_and_moved(const Shape& shape, double s, const Eigen::Vector3d& t) {
+  return std::visit(
+      [&](const auto& x) -> Shape {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, Sphere>) {
+          return Sphere(s * x.p_WC + t, s * x.radius);
+        } else if constexpr (std::is_same_v<T, Capsule>) {
+          return Capsule(s * x.p_WP + t, s * x.p_WQ + t, s * x.radius);
+        } else if constexpr (std::is_same_v<T, Box>) {
+          Eigen::Isometry3d X = x.X_WB;
+          X.translation() = s * X.translation() + t;
+          return Box(X, s * x.half_extents);
+        } else {
+          return Halfspace(x.n_W, s * x.offset + x.n_W.dot(t));
+        }
+      },
+      shape);
+}
+
+TEST_P(EveryPair, RangeCornersAgreeWithTheReference) {
+  struct Corner {
+    const char* name;
+    double s;
+    Eigen::Vector3d t;
+  };
+  const Corner corners[] = {
+      {"sizes to 1e4 m", 1e3, Eigen::Vector3d::Zero()},
+      {"1e-6 m shapes at 1e5 m", 1e-7, Eigen::Vector3d(0.999e5, -0.999e5, 0.999e5)},
+      {"1e4 m shapes at 1e5 m", 1e3, Eigen::Vector3d(-4e4, 4e4, -4e4)},
+  };
+  int checked = 0;
+  for (const Corner& corner : corners) {
+    for (std::uint64_t i = 0; i < 500; ++i) {
+      const GeneratedPair pair = validation::generate_pair(GetParam(), kSeed, i);
+      Shape a;
+      Shape b;
+      try {
+        a = scaled_and_moved(pair.a, corner.s, corner.t);
+        b = scaled_and_moved(pair.b, corner.s, corner.t);
+      } catch (const std::invalid_argument&) {
+        continue;  // this pair leaves the range at this corner
+      }
+      ++checked;
+      SCOPED_TRACE(describe(GetParam(), i, pair) + " at corner '" + corner.name + "'");
+      const double scale = std::max(corner.s * pair.scale, corner.t.cwiseAbs().maxCoeff());
+      const double tol = kRelativeTolerance * scale;
+      const SignedDistanceResult r = signed_distance(a, b);
+      EXPECT_NEAR(r.distance, static_cast<double>(validation::reference_signed_distance(a, b).distance), tol);
+      EXPECT_LE(
+          std::abs(static_cast<double>(validation::reference_point_signed_distance(a, r.p_WA.cast<long double>()))),
+          tol);
+      EXPECT_LE(
+          std::abs(static_cast<double>(validation::reference_point_signed_distance(b, r.p_WB.cast<long double>()))),
+          tol);
+    }
+  }
+  EXPECT_GT(checked, 1000);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllPairTypes, EveryPair, ::testing::ValuesIn(validation::kAllPairTypes), [](const auto& info) {
+  std::string name = validation::pair_type_name(info.param);
+  name.erase(std::remove(name.begin(), name.end(), '-'), name.end());
+  return name;
+});
 
 TEST(SignedDistance, TwoHalfspacesAreNotAPair) {
   const Shape floor = Halfspace(Eigen::Vector3d::UnitZ(), 0.0);

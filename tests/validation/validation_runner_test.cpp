@@ -17,6 +17,11 @@ std::uint64_t scaled(std::uint64_t n) {
   return scale ? std::max<std::uint64_t>(1000, static_cast<std::uint64_t>(n * std::atof(scale))) : n;
 }
 
+// Witnesses lie on their surfaces to a few 1e-13 of the scene scale; the
+// largest, up to ~2.4e-12, are box–box near-touching contacts where a face
+// axis wins an axis tie and the incident vertex is clamped (box_box.h).
+constexpr double kWitnessRelativeTolerance = 4e-12;
+
 class ValidationPerType : public ::testing::TestWithParam<PairType> {};
 
 TEST_P(ValidationPerType, KernelsMatchTheReference) {
@@ -33,9 +38,11 @@ TEST_P(ValidationPerType, KernelsMatchTheReference) {
     samples += entry.samples;
     const EngineStats& ours = entry.engine("clearance");
     SCOPED_TRACE(std::string(pair_type_name(entry.type)) + (entry.penetrating ? " penetrating" : " separated"));
-    EXPECT_LE(ours.max_abs_error, options.tolerance_m) << "worst index " << ours.worst_index << " family '"
-                                                       << ours.worst_family << "'";
+    EXPECT_LE(ours.max_abs_error, options.tolerance_m)
+        << "worst index " << ours.worst_index << " family '" << ours.worst_family << "'";
     EXPECT_LE(ours.max_witness_error, options.tolerance_m);
+    EXPECT_LE(ours.witness_max_error, kWitnessRelativeTolerance)
+        << "worst index " << ours.witness_worst_index << " family '" << ours.witness_worst_family << "'";
     EXPECT_EQ(ours.overlap_disagreements, 0u);
     // Both states must be well represented for the test to mean anything.
     EXPECT_GT(entry.samples, options.pairs_per_type / 10);
@@ -63,7 +70,7 @@ TEST(Validation, ReportCarriesEveryEngineAndKey) {
     EXPECT_TRUE(entry.contains("type") && entry.contains("state") && entry.contains("samples"));
     for (const char* engine : {"clearance", "fcl_libccd", "fcl_indep", "ccd"}) {
       ASSERT_TRUE(entry.contains(engine)) << engine;
-      for (const char* key : {"max_abs_error", "over_1e-4", "crashes", "stalls"}) {
+      for (const char* key : {"max_abs_error", "over_1e-4", "crashes", "stalls", "witness_max_error"}) {
         EXPECT_TRUE(entry[engine].contains(key)) << engine << "." << key;
       }
     }

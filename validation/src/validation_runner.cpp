@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <thread>
@@ -32,8 +33,8 @@ double witness_error(const Shape& a, const Shape& b, const SignedDistanceResult&
   const Vec3L p_WA = to_long(r.p_WA);
   const Vec3L p_WB = to_long(r.p_WB);
   const long double d = r.distance;
-  long double error = std::max(std::abs(reference_point_signed_distance(a, p_WA)),
-                               std::abs(reference_point_signed_distance(b, p_WB)));
+  long double error =
+      std::max(std::abs(reference_point_signed_distance(a, p_WA)), std::abs(reference_point_signed_distance(b, p_WB)));
   error = std::max(error, std::abs((p_WB - p_WA).norm() - std::abs(d)));
   if (r.n_AB_W.allFinite()) {
     error = std::max(error, (p_WB - p_WA - d * to_long(r.n_AB_W)).norm());
@@ -64,8 +65,8 @@ void record_overlap(EngineStats& stats, bool engine_overlap, double reference_di
 
 }  // namespace
 
-void EngineStats::record(double error, double scale, std::uint64_t index, const char* family,
-                         double engine_distance, double reference_distance) {
+void EngineStats::record(double error, double scale, std::uint64_t index, const char* family, double engine_distance,
+                         double reference_distance) {
   ++samples;
   if (!(error <= kReportedThreshold)) ++over_1e4;  // NaN counts as over
   if (!(error <= max_abs_error)) {
@@ -76,6 +77,16 @@ void EngineStats::record(double error, double scale, std::uint64_t index, const 
     worst_reference_distance = reference_distance;
   }
   max_rel_error = std::max(max_rel_error, std::isnan(error) ? std::numeric_limits<double>::infinity() : error / scale);
+}
+
+void EngineStats::record_witness(double error, double scale, std::uint64_t index, const char* family) {
+  max_witness_error = std::max(max_witness_error, std::isnan(error) ? std::numeric_limits<double>::infinity() : error);
+  const double relative = std::isnan(error) ? std::numeric_limits<double>::infinity() : error / scale;
+  if (relative > witness_max_error || witness_worst_index < 0) {
+    witness_max_error = std::max(witness_max_error, relative);
+    witness_worst_index = static_cast<std::int64_t>(index);
+    witness_worst_family = family;
+  }
 }
 
 void EngineStats::merge(const EngineStats& o) {
@@ -92,6 +103,11 @@ void EngineStats::merge(const EngineStats& o) {
   max_rel_error = std::max(max_rel_error, o.max_rel_error);
   over_1e4 += o.over_1e4;
   max_witness_error = std::max(max_witness_error, o.max_witness_error);
+  if (o.witness_worst_index >= 0 && (o.witness_max_error > witness_max_error || witness_worst_index < 0)) {
+    witness_max_error = o.witness_max_error;
+    witness_worst_index = o.witness_worst_index;
+    witness_worst_family = o.witness_worst_family;
+  }
   overlap_samples += o.overlap_samples;
   overlap_disagreements += o.overlap_disagreements;
   crashes += o.crashes;
@@ -109,7 +125,8 @@ EngineStats& StateSummary::engine(const std::string& name) {
 bool ValidationReport::clearance_within_tolerance() const {
   for (const auto& entry : entries) {
     for (const auto& [name, stats] : entry.engines) {
-      if (name == "clearance" && (stats.max_abs_error > options.tolerance_m || stats.max_witness_error > options.tolerance_m)) {
+      if (name == "clearance" &&
+          (stats.max_abs_error > options.tolerance_m || stats.max_witness_error > options.tolerance_m)) {
         return false;
       }
     }
@@ -140,7 +157,7 @@ ValidationReport run_validation(const ValidationOptions& options, const Validati
           const SignedDistanceResult ours = signed_distance(pair.a, pair.b);
           EngineStats& stats = state.engines[0].second;
           stats.record(std::abs(ours.distance - ref), pair.scale, i, pair.family, ours.distance, ref);
-          stats.max_witness_error = std::max(stats.max_witness_error, witness_error(pair.a, pair.b, ours));
+          stats.record_witness(witness_error(pair.a, pair.b, ours), pair.scale, i, pair.family);
           record_overlap(stats, overlaps(pair.a, pair.b), ref, pair.scale);
           if (w == 0 && progress && (i % 65536) == 0) progress(type, "kernels and reference", double(i) / double(n));
         }
@@ -194,7 +211,7 @@ ValidationReport run_validation(const ValidationOptions& options, const Validati
         if (e.outcome == FclOutcome::kStall) ++s_libccd.stalls;
         if (e.outcome == FclOutcome::kOk && !has_halfspace(type)) {
           s_libccd.record(std::abs(e.result.distance - ref), pair.scale, i, pair.family, e.result.distance, ref);
-          s_libccd.max_witness_error = std::max(s_libccd.max_witness_error, witness_error(pair.a, pair.b, e.result));
+          s_libccd.record_witness(witness_error(pair.a, pair.b, e.result), pair.scale, i, pair.family);
         }
         if (e.collide_evaluated) record_overlap(s_libccd, e.collide, ref, pair.scale);
         EngineStats& s_indep = state.engine("fcl_indep");
@@ -206,13 +223,14 @@ ValidationReport run_validation(const ValidationOptions& options, const Validati
         if (u.outcome == FclOutcome::kOk) record_overlap(s_indep, u.result.distance < 0.0, ref, pair.scale);
         if (u.outcome == FclOutcome::kOk && u.result.distance >= 0.0 && ref >= 0.0 && !has_halfspace(type)) {
           s_indep.record(std::abs(u.result.distance - ref), pair.scale, i, pair.family, u.result.distance, ref);
-          s_indep.max_witness_error = std::max(s_indep.max_witness_error, witness_error(pair.a, pair.b, u.result));
+          s_indep.record_witness(witness_error(pair.a, pair.b, u.result), pair.scale, i, pair.family);
         }
       }
     }
 
     if (options.run_ccd && !pairs.empty() && !has_halfspace(type)) {
-      for (const auto& [engine, name] : {std::pair{PoolEngine::kCcdGjk, "ccd"}, std::pair{PoolEngine::kCcdMpr, "ccd_mpr"}}) {
+      for (const auto& [engine, name] :
+           {std::pair{PoolEngine::kCcdGjk, "ccd"}, std::pair{PoolEngine::kCcdMpr, "ccd_mpr"}}) {
         if (progress) progress(type, engine == PoolEngine::kCcdGjk ? "libccd GJK/EPA" : "libccd MPR", 0.0);
         FclPoolOptions ccd_options;
         ccd_options.engine = engine;
@@ -256,6 +274,11 @@ nlohmann::json to_json(const ValidationReport& report) {
       e["max_rel_error"] = s.samples > 0 ? nlohmann::json(s.max_rel_error) : nlohmann::json(nullptr);
       e["over_1e-4"] = s.over_1e4;
       e["max_witness_error"] = s.max_witness_error;
+      e["witness_max_error"] = s.witness_max_error;
+      if (s.witness_worst_index >= 0) {
+        e["witness_worst"] = {
+            {"seed", report.options.seed}, {"index", s.witness_worst_index}, {"family", s.witness_worst_family}};
+      }
       e["overlap_samples"] = s.overlap_samples;
       e["overlap_disagreements"] = s.overlap_disagreements;
       e["crashes"] = s.crashes;
@@ -302,12 +325,16 @@ std::string to_markdown(const ValidationReport& report) {
      << " of each type, FCL in child processes with a " << o.fcl_timeout_s * 1e3 << " ms limit per pair. "
      << "Errors are absolute, in metres, against the long-double reference (`validation/reference`). "
      << "Witness error: the largest of a witness's distance from its surface, "
-     << "| |p_WB − p_WA| − |distance| | and |p_WB − p_WA − distance·n|. "
+     << "| |p_WB − p_WA| − |distance| | and |p_WB − p_WA − distance·n| (in brackets relative to the scene scale, "
+     << "JSON `witness_max_error`); half the degenerate configurations are near-touching (gaps to ±1e-13 m, "
+     << "aligned and nearly aligned rotations, edge–edge and flush face–face contacts). "
      << "Run time " << std::fixed << std::setprecision(1) << report.seconds << " s.\n\n"
-     << "**clearance within " << sci(o.tolerance_m) << " m of the reference everywhere: "
-     << (report.clearance_within_tolerance() ? "yes" : "NO") << "**\n\n";
-  md << "| pair | state | samples | clearance max err (relative to scene scale) | clearance witness err | FCL libccd max err | >1e-4 | crashes | stalls "
-        "| FCL indep max err | >1e-4 | libccd GJK/EPA max err | libccd MPR max err | overlap disagreements (ours / FCL / ccd) |\n"
+     << "**clearance within " << sci(o.tolerance_m)
+     << " m of the reference everywhere: " << (report.clearance_within_tolerance() ? "yes" : "NO") << "**\n\n";
+  md << "| pair | state | samples | clearance max err (relative to scene scale) | clearance witness err | FCL libccd "
+        "max err | >1e-4 | crashes | stalls "
+        "| FCL indep max err | >1e-4 | libccd GJK/EPA max err | libccd MPR max err | overlap disagreements (ours / FCL "
+        "/ ccd) |\n"
      << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
   auto err = [](const EngineStats& s) { return s.samples > 0 ? sci(s.max_abs_error) : std::string("—"); };
   for (auto entry : report.entries) {
@@ -317,7 +344,8 @@ std::string to_markdown(const ValidationReport& report) {
     const EngineStats& gjk = entry.engine("ccd");
     const EngineStats& mpr = entry.engine("ccd_mpr");
     md << "| " << pair_type_name(entry.type) << " | " << (entry.penetrating ? "penetrating" : "separated") << " | "
-       << entry.samples << " | " << err(ours) << " (" << sci(ours.max_rel_error) << ") | " << sci(ours.max_witness_error) << " | " << err(lib) << " | "
+       << entry.samples << " | " << err(ours) << " (" << sci(ours.max_rel_error) << ") | "
+       << sci(ours.max_witness_error) << " (" << sci(ours.witness_max_error) << ") | " << err(lib) << " | "
        << lib.over_1e4 << " | " << lib.crashes << " | " << lib.stalls << " | " << err(ind) << " | " << ind.over_1e4
        << " | " << err(gjk) << " | " << err(mpr) << " | " << ours.overlap_disagreements << " / "
        << lib.overlap_disagreements << " of " << lib.overlap_samples << " / " << gjk.overlap_disagreements << " of "
@@ -327,7 +355,8 @@ std::string to_markdown(const ValidationReport& report) {
         "libccd has no separation distance and no half-space).\n\n";
   md << "## Worst cases of the other engines\n\n"
      << "Replay one with `clearance validate --seed " << o.seed << " --replay TYPE:INDEX`.\n\n"
-     << "| pair | state | engine | index | family | engine distance | reference | error |\n|---|---|---|---:|---|---:|---:|---:|\n";
+     << "| pair | state | engine | index | family | engine distance | reference | error "
+        "|\n|---|---|---|---:|---|---:|---:|---:|\n";
   for (auto entry : report.entries) {
     for (const auto& [name, s] : entry.engines) {
       if (s.worst_index < 0 || s.max_abs_error <= kReportedThreshold) continue;
@@ -384,16 +413,25 @@ std::string replay_pair(PairType type, std::uint64_t seed, std::uint64_t index) 
     const FclEvaluation e = evaluate_with_fcl(one, o).front();
     out << (solver == fcl_adapter::Solver::kLibccd ? "fcl_libccd " : "fcl_indep  ");
     switch (e.outcome) {
-      case FclOutcome::kOk: out << "distance " << e.result.distance; break;
-      case FclOutcome::kCrash: out << "crashed"; break;
-      case FclOutcome::kStall: out << "stalled"; break;
-      case FclOutcome::kSkipped: out << "distance not offered"; break;
+      case FclOutcome::kOk:
+        out << "distance " << e.result.distance;
+        break;
+      case FclOutcome::kCrash:
+        out << "crashed";
+        break;
+      case FclOutcome::kStall:
+        out << "stalled";
+        break;
+      case FclOutcome::kSkipped:
+        out << "distance not offered";
+        break;
     }
     if (e.collide_evaluated) out << ", collide " << (e.collide ? "true" : "false");
     out << "\n";
   }
   if (!has_halfspace(type)) {
-    for (const auto& [engine, name] : {std::pair{PoolEngine::kCcdGjk, "ccd GJK/EPA"}, std::pair{PoolEngine::kCcdMpr, "ccd MPR    "}}) {
+    for (const auto& [engine, name] :
+         {std::pair{PoolEngine::kCcdGjk, "ccd GJK/EPA"}, std::pair{PoolEngine::kCcdMpr, "ccd MPR    "}}) {
       FclPoolOptions o;
       o.engine = engine;
       o.workers = 1;

@@ -38,6 +38,17 @@ constexpr double kAxisTieTolerance = 1e-13;
 // composed in double are off by ~1e-16, so aligned boxes stay aligned.
 constexpr double kSupportTie = 1e-13;
 
+// In a face contact, an incident box axis along which the support set's two
+// ends differ in height by at most this fraction of the scale also counts as
+// tied (a face or edge resting on the face, tilted at rounding level): the
+// witness is then the centre of the contact set, off the incident box's
+// surface by at most twice this, instead of a clamped vertex that the axis
+// tie rule (kAxisTieTolerance) can leave beside the reference face. Larger
+// values trade that for the tied height (validation: 2.5e-13 gives witness
+// errors up to 1.4e-12 of the scale in 1 of 900 near-touching pairs, 1e-13 up
+// to 2.4e-12 in 1 of 5000, 1e-12 up to 7e-12).
+constexpr double kSupportTieHeight = 1e-13;
+
 // A face counts as reached by the other box when the other's support along
 // its normal is at least the face offset minus this fraction of the scale:
 // flush faces (support = offset) must survive rounding, and keeping an extra
@@ -238,11 +249,12 @@ Vector3d face_contact(const Vector3d& h_ref, int axis, double sign, const Matrix
   Vector3d centre = p_ri;
   Vector2d free_dirs[2];
   int free_count = 0;
+  const double tie_height = kSupportTieHeight * (h_ref.sum() + h_inc.sum() + p_ri.cwiseAbs().sum());
   for (int k = 0; k < 3; ++k) {
     if (h_inc[k] == 0.0) continue;
     const double g = -sign * R_ri(axis, k);  // incident axis k along −m
     const Vector3d offset = R_ri.col(k) * h_inc[k];
-    if (std::abs(g) <= kSupportTie && free_count < 2) {
+    if ((std::abs(g) <= kSupportTie || std::abs(g) * h_inc[k] <= tie_height) && free_count < 2) {
       free_dirs[free_count++] = Vector2d(offset[u], offset[v]);
     } else {
       centre += std::copysign(1.0, g) * offset;  // |g| > kSupportTie here (3 tied axes: impossible)
@@ -710,10 +722,11 @@ bool separated_faces_parallel(const Matrix3d& R, const Vector3d& t, const Vector
   if (best.kind == AxisKind::kEdge) return false;
   // Cheap test first: some incident axis within kSupportTie of the face plane.
   const bool face_a = best.kind == AxisKind::kFaceA;
+  const double tie_height = kSupportTieHeight * (a.sum() + b.sum() + t.cwiseAbs().sum());
   bool tied = false;
   for (int k = 0; k < 3; ++k) {
     const double g = face_a ? R(best.i, k) : R(k, best.j);
-    tied |= std::abs(g) <= kSupportTie;
+    tied |= std::abs(g) <= kSupportTie || std::abs(g) * (face_a ? b[k] : a[k]) <= tie_height;
   }
   if (!tied) return false;
   FaceContactInfo info;

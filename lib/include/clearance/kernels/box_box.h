@@ -43,9 +43,14 @@
 //    (vertex, edge or face) is projected on the face and clipped to it
 //    (Liang–Barsky for an edge, Sutherland–Hodgman on fixed arrays for a
 //    face). Edge axis: the crossing of the two support edges.
-// The invariant p_WB − p_WA = distance · n_AB_W holds to rounding, and every
-// witness lies on its box's surface to 1e-12 of the scale (validation's
-// near-touching families measure at most 7e-13, the contact tolerance).
+// Accuracy, for shapes in the valid range (shapes.h), scale = Σa + Σb + |t|₁:
+// |distance error| <= 2e-13 · scale from the contact and axis-tie
+// tolerances (validation, near-touching families included: <= 6e-13, the
+// reference seeing rotations rounded differently); p_WB − p_WA = distance ·
+// n_AB_W to rounding; every witness on its box's surface to 1e-12 · scale,
+// except near-touching aligned contacts where a face axis wins an axis tie
+// by the tie tolerance and the incident vertex is clamped onto the face:
+// up to 2.4e-12 · scale measured (4 in 20,000 near-touching pairs).
 //
 // Touching means distance 0: the boxes meet only on their surfaces.
 //

@@ -3,8 +3,11 @@
 // plane (the support point of the box along minus the half-space normal),
 // from the support function: distance = n · c − Σ |n_B[i]| h[i] − offset.
 //
-// Accuracy: |distance error| <= 4e-16 · scale, scale = |offset| + |n · c| +
-// Σ h (c the box centre), for shapes in the valid range (shapes.h).
+// Accuracy, for shapes in the valid range (shapes.h): distance and witnesses
+// within 1e-12 · scale of the exact reference (scale: the sizes, the
+// coordinates and the gap; asserted at the range's corners by
+// EveryPair.RangeCornersAgreeWithTheReference); measured: distance at most 1.2e-15 · scale,
+// witnesses 2.2e-13 (the tie: p_WB off the plane by the tied height).
 //
 // Degenerate configurations:
 // - an edge or face of the box parallel to the plane, exactly or to within

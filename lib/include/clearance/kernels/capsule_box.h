@@ -36,6 +36,11 @@
 // Touching means distance 0: a capsule resting on a face, or a zero-radius
 // capsule whose core meets the box surface only.
 //
+// Accuracy, for shapes in the valid range (shapes.h): distance and witnesses
+// within 1e-12 · scale of the exact reference (scale: the sizes, the
+// coordinates and the gap; asserted at the range's corners by
+// EveryPair.RangeCornersAgreeWithTheReference); measured at most 1.2e-13 · scale.
+//
 // Degenerate configurations and the answer given:
 // - Zero-length segment (P = Q): a sphere; the answer is the sphere–box
 //   closed form (clamp outside; inside, depth r + min_k (h_k − |c_k|)).

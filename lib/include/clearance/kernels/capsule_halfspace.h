@@ -2,8 +2,11 @@
 // Capsule–half-space signed distance: the deeper core endpoint against the
 // boundary plane, minus the radius.
 //
-// Accuracy: |distance error| <= 4e-16 · scale, scale = |offset| + |n · p| +
-// |n · q| + |q − p|₁ + radius, for shapes in the valid range (shapes.h).
+// Accuracy, for shapes in the valid range (shapes.h): distance and witnesses
+// within 1e-12 · scale of the exact reference (scale: the sizes, the
+// coordinates and the gap; asserted at the range's corners by
+// EveryPair.RangeCornersAgreeWithTheReference); measured: distance at most 6.9e-16 · scale,
+// witnesses 2.5e-13 (the tie: p_WB off the plane by the tied height).
 //
 // Degenerate configurations:
 // - core parallel to the boundary plane, exactly or with endpoint heights

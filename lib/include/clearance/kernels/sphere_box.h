@@ -3,6 +3,11 @@
 // box (clamping in the box frame outside, the nearest face inside; Ericson
 // 5.1.3) minus the radius.
 //
+// Accuracy, for shapes in the valid range (shapes.h): distance and witnesses
+// within 1e-12 · scale of the exact reference (scale: the sizes, the
+// coordinates and the gap; asserted at the range's corners by
+// EveryPair.RangeCornersAgreeWithTheReference); measured at most 9e-16 · scale.
+//
 // Degenerate configurations:
 // - centre inside the box: the nearest face gives the depth; on a tie the
 //   lowest axis index wins, then the +side of that axis.

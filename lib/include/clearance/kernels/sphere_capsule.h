@@ -2,6 +2,11 @@
 // Sphere–capsule signed distance: the sphere centre against the capsule's
 // core segment (Ericson 5.1.2), minus both radii.
 //
+// Accuracy, for shapes in the valid range (shapes.h): distance and witnesses
+// within 1e-12 · scale of the exact reference (scale: the sizes, the
+// coordinates and the gap; asserted at the range's corners by
+// EveryPair.RangeCornersAgreeWithTheReference); measured at most 4.3e-16 · scale.
+//
 // Degenerate configurations:
 // - zero-length core: the capsule is a sphere (same answer as sphere–sphere).
 // - sphere centre on the core segment: distance = -(r_A + r_B), normal a

@@ -3,6 +3,11 @@
 // boundary plane minus the radius. The normal from the sphere to the
 // half-space is always minus the half-space normal.
 //
+// Accuracy, for shapes in the valid range (shapes.h): distance and witnesses
+// within 1e-12 · scale of the exact reference (scale: the sizes, the
+// coordinates and the gap; asserted at the range's corners by
+// EveryPair.RangeCornersAgreeWithTheReference); measured at most 6.1e-16 · scale.
+//
 // Degenerate configurations: none (every pose has a unique answer).
 
 #include "clearance/geometry/shapes.h"

@@ -2,6 +2,11 @@
 // Sphere–sphere signed distance: the distance between centres minus the
 // sum of the radii (Ericson, Real-Time Collision Detection, 4.3.1).
 //
+// Accuracy, for shapes in the valid range (shapes.h): distance and witnesses
+// within 1e-12 · scale of the exact reference (scale: the sizes, the
+// coordinates and the gap; asserted at the range's corners by
+// EveryPair.RangeCornersAgreeWithTheReference); measured at most 4.1e-16 · scale.
+//
 // Degenerate configurations:
 // - coincident centres: distance = -(r_A + r_B), normal +z of the world,
 //   witnesses the centres displaced along it by the radii.

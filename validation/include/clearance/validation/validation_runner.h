@@ -5,10 +5,9 @@
 
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "clearance/validation/generators.h"
 
@@ -31,11 +30,17 @@ struct ValidationOptions {
 
 /// One engine's agreement with the reference on one pair type and state.
 struct EngineStats {
-  std::uint64_t samples = 0;          ///< pairs with a distance to compare
-  double max_abs_error = 0.0;         ///< m, |distance − reference|
-  double max_rel_error = 0.0;         ///< max_abs_error over the scene scale
-  std::uint64_t over_1e4 = 0;         ///< pairs off by more than 1e-4 m
-  double max_witness_error = 0.0;     ///< m, see witness_error()
+  std::uint64_t samples = 0;       ///< pairs with a distance to compare
+  double max_abs_error = 0.0;      ///< m, |distance − reference|
+  double max_rel_error = 0.0;      ///< max_abs_error over the scene scale
+  std::uint64_t over_1e4 = 0;      ///< pairs off by more than 1e-4 m
+  double max_witness_error = 0.0;  ///< m, see witness_error()
+  /// max_witness_error's relative twin: the largest witness error over the
+  /// pair's scene scale (a witness's distance from its shape's surface, and
+  /// the invariant's residual), judged as strictly as distances.
+  double witness_max_error = 0.0;
+  std::int64_t witness_worst_index = -1;  ///< replayable with the run's seed
+  std::string witness_worst_family;
   std::uint64_t overlap_samples = 0;  ///< pairs with an overlap answer
   std::uint64_t overlap_disagreements = 0;
   std::uint64_t crashes = 0;
@@ -47,6 +52,8 @@ struct EngineStats {
 
   void record(double error, double scale, std::uint64_t index, const char* family, double engine_distance,
               double reference_distance);
+  /// Records one pair's witness error (m; see witness_error()).
+  void record_witness(double error, double scale, std::uint64_t index, const char* family);
   void merge(const EngineStats& other);
 };
 
