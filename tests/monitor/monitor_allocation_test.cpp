@@ -56,6 +56,7 @@ TEST(MonitorAllocation, UpdateAndQueriesAllocateNothing) {
   m.closest_per_link(per_link);
   m.distance_matrices(matrices);
 
+  const int base_link = m.model().link_index("base_link");  // link 0, base_footprint, has no geometry
   double sink = 0.0;
   testing::g_allocations = 0;
   testing::g_counting = true;
@@ -68,7 +69,7 @@ TEST(MonitorAllocation, UpdateAndQueriesAllocateNothing) {
     m.closest_per_link(per_link);
     m.pairs_within(0.1, near);
     m.distance_matrices(matrices);
-    sink += static_cast<double>(near.size()) + matrices.link_obstacle(0, 0);
+    sink += static_cast<double>(near.size()) + matrices.link_obstacle(base_link, 0);
   }
   testing::g_counting = false;
   EXPECT_EQ(testing::g_allocations.load(), 0);

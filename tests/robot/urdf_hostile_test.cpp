@@ -99,10 +99,9 @@ TEST(UrdfHostile, DeepChainLoads) {
 }
 
 // The reproducer itself, without geometry, loads through the walk but then
-// meets RobotModel::find_adjacent_pairs (robot_model.cpp, not the loader),
-// which bridges every geometry-less body and grows as n^3: minutes for
-// 12,000 links. Enable once that is bounded.
-TEST(UrdfHostile, DISABLED_DeepChainReproducerLoads) {
+// meets RobotModel::find_adjacent_pairs, which must stay linear in the
+// links for a chain of bodies without geometry.
+TEST(UrdfHostile, DeepChainReproducerLoads) {
   const Clock::time_point start = Clock::now();
   const RobotModel model = load_urdf(kFindings + "deep_chain_12000.urdf");
   EXPECT_LT(seconds_since(start), kMaxSeconds);

@@ -113,8 +113,9 @@ TEST(UrdfLoader, Gen3Model) {
   EXPECT_EQ(model.joints()[model.find_joint("end_effector")].q_index, -1);
   // joint_1 origin: xyz 0 0 0.15643.
   EXPECT_EQ(j1.X_PJ.translation(), Eigen::Vector3d(0, 0, 0.15643));
-  // Adjacent pairs: the 8 parent-child pairs.
-  EXPECT_EQ(model.disabled_pairs().size(), 8u);
+  // Adjacent pairs among the 8 links with geometry (end_effector_link has
+  // none): the 7 parent-child pairs of the chain.
+  EXPECT_EQ(model.disabled_pairs().size(), 7u);
   EXPECT_TRUE(model.is_disabled(model.link_index("shoulder_link"), model.link_index("base_link")));
   EXPECT_FALSE(model.is_disabled(model.link_index("base_link"), model.link_index("forearm_link")));
 

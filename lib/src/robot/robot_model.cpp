@@ -149,52 +149,72 @@ RobotModel::RobotModel(std::string name, std::vector<Link> links, std::vector<Jo
 
 void RobotModel::find_adjacent_pairs() {
   // MoveIt's connection graph: links welded by fixed joints are one rigid
-  // body; bodies joined by a movable joint are neighbours; a body without
-  // collision geometry is bridged (its neighbours become each other's), in
-  // body order, so chains of such bodies bridge too. Two links are adjacent
-  // when their bodies are the same or neighbours.
+  // body; bodies joined by a movable joint are neighbours; bodies without
+  // collision geometry are bridged, so every two bodies with geometry joined
+  // through bare bodies only are neighbours too. In a tree that is: the
+  // bodies with geometry around one connected set of bare bodies are all
+  // each other's neighbours. Linear in the links plus the pairs found.
   const std::size_t n = links_.size();
   rigid_body_.assign(n, 0);
-  std::vector<bool> has_geometry(n, false);
   for (std::size_t l = 0; l < n; ++l) {
     const int j = links_[l].parent_joint;
     const bool welded = j >= 0 && joints_[static_cast<std::size_t>(j)].type == JointType::kFixed;
     rigid_body_[l] = welded ? rigid_body_[static_cast<std::size_t>(joints_[static_cast<std::size_t>(j)].parent_link)]
                             : static_cast<int>(l);
   }
+  std::vector<std::vector<int>> geometry_links(n);  // by body
   for (std::size_t l = 0; l < n; ++l) {
-    if (!links_[l].collisions.empty()) has_geometry[static_cast<std::size_t>(rigid_body_[l])] = true;
+    if (!links_[l].collisions.empty()) geometry_links[static_cast<std::size_t>(rigid_body_[l])].push_back(static_cast<int>(l));
   }
-  std::vector<std::vector<int>> neighbours(n);
-  auto connect = [&](int a, int b) {
-    if (a == b) return;
-    std::vector<int>& na = neighbours[static_cast<std::size_t>(a)];
-    if (std::find(na.begin(), na.end(), b) != na.end()) return;
-    na.push_back(b);
-    neighbours[static_cast<std::size_t>(b)].push_back(a);
+  auto bare = [&](int body) { return geometry_links[static_cast<std::size_t>(body)].empty(); };
+  // Connected sets of bare bodies: each bare body points at the top-most
+  // bare body of its set (parents precede children).
+  std::vector<int> bare_set(n, -1);
+  std::vector<std::pair<int, int>> body_pairs;
+  std::vector<std::vector<int>> around_set(n);  // bodies with geometry next to a bare set
+  for (const Joint& joint : joints_) {
+    if (joint.type == JointType::kFixed) continue;
+    const int parent = rigid_body_[static_cast<std::size_t>(joint.parent_link)];
+    const int child = rigid_body_[static_cast<std::size_t>(joint.child_link)];
+    if (!bare(parent) && !bare(child)) {
+      body_pairs.emplace_back(parent, child);
+    } else if (bare(parent) && bare(child)) {
+      bare_set[static_cast<std::size_t>(child)] = bare_set[static_cast<std::size_t>(parent)] >= 0
+                                                      ? bare_set[static_cast<std::size_t>(parent)]
+                                                      : parent;
+    }
+  }
+  auto set_of = [&](int body) {
+    return bare_set[static_cast<std::size_t>(body)] >= 0 ? bare_set[static_cast<std::size_t>(body)] : body;
   };
   for (const Joint& joint : joints_) {
     if (joint.type == JointType::kFixed) continue;
-    connect(rigid_body_[static_cast<std::size_t>(joint.parent_link)],
-            rigid_body_[static_cast<std::size_t>(joint.child_link)]);
+    const int parent = rigid_body_[static_cast<std::size_t>(joint.parent_link)];
+    const int child = rigid_body_[static_cast<std::size_t>(joint.child_link)];
+    if (bare(parent) != bare(child)) {
+      const int set = set_of(bare(parent) ? parent : child);
+      around_set[static_cast<std::size_t>(set)].push_back(bare(parent) ? child : parent);
+    }
   }
-  for (std::size_t body = 0; body < n; ++body) {
-    if (rigid_body_[body] != static_cast<int>(body) || has_geometry[body]) continue;
-    const std::vector<int> around = neighbours[body];  // copy: connect() grows the lists
+  for (const std::vector<int>& around : around_set) {
     for (std::size_t x = 0; x < around.size(); ++x) {
-      for (std::size_t y = x + 1; y < around.size(); ++y) connect(around[x], around[y]);
+      for (std::size_t y = x + 1; y < around.size(); ++y) body_pairs.emplace_back(around[x], around[y]);
     }
   }
   adjacent_pairs_.clear();
-  for (std::size_t a = 0; a < n; ++a) {
-    for (std::size_t b = a + 1; b < n; ++b) {
-      const int ba = rigid_body_[a], bb = rigid_body_[b];
-      const std::vector<int>& na = neighbours[static_cast<std::size_t>(ba)];
-      if (ba == bb || std::find(na.begin(), na.end(), bb) != na.end()) {
-        adjacent_pairs_.emplace_back(static_cast<int>(a), static_cast<int>(b));
-      }
+  for (const std::vector<int>& links : geometry_links) {  // one rigid body
+    for (std::size_t x = 0; x < links.size(); ++x) {
+      for (std::size_t y = x + 1; y < links.size(); ++y) adjacent_pairs_.push_back(ordered(links[x], links[y]));
     }
   }
+  for (const auto& [a, b] : body_pairs) {
+    if (a == b) continue;
+    for (int la : geometry_links[static_cast<std::size_t>(a)]) {
+      for (int lb : geometry_links[static_cast<std::size_t>(b)]) adjacent_pairs_.push_back(ordered(la, lb));
+    }
+  }
+  std::sort(adjacent_pairs_.begin(), adjacent_pairs_.end());
+  adjacent_pairs_.erase(std::unique(adjacent_pairs_.begin(), adjacent_pairs_.end()), adjacent_pairs_.end());
 }
 
 int RobotModel::find_link(const std::string& name) const noexcept {

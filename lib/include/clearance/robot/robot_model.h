@@ -141,11 +141,11 @@ class RobotModel {
   /// adjacent pairs and the extra ones (SRDF).
   const std::vector<std::pair<int, int>>& disabled_pairs() const noexcept { return disabled_pairs_; }
   bool is_disabled(int link_a, int link_b) const noexcept;
-  /// Adjacent link pairs (i < j), sorted, as MoveIt means it: links of one
-  /// rigid body (welded by fixed joints), links of two bodies joined by a
-  /// movable joint, and links of bodies joined through bodies without
-  /// collision geometry (a wheel hanging from a bare suspension link is
-  /// adjacent to the base).
+  /// Adjacent pairs (i < j) of links with collision geometry, sorted, as
+  /// MoveIt means it: links of one rigid body (welded by fixed joints),
+  /// links of two bodies joined by a movable joint, and links of bodies
+  /// joined through bodies without collision geometry (a wheel hanging from
+  /// a bare suspension link is adjacent to the base).
   const std::vector<std::pair<int, int>>& adjacent_pairs() const noexcept { return adjacent_pairs_; }
   bool is_adjacent(int link_a, int link_b) const noexcept;
   /// The pairs disabled beyond adjacency (extra_disabled_pairs: SRDF), sorted.
