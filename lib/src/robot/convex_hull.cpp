@@ -5,9 +5,10 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
-#include <map>
+#include <cstdint>
 #include <numeric>
 #include <random>
+#include <unordered_map>
 #include <utility>
 
 namespace clearance {
@@ -105,11 +106,16 @@ double convex_hull_volume(const std::vector<Eigen::Vector3d>& points) {
   // Faces are never erased (indices stay valid); edge_face maps each directed
   // edge a->b of a live face to that face.
   std::vector<char> alive(faces.size(), 1);
-  std::map<std::pair<int, int>, int> edge_face;
+  std::unordered_map<std::uint64_t, int> edge_face;
+  edge_face.reserve(8 * points.size() / 4 + 64);
+  const auto edge_key = [](int a, int b) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+  };
+  const auto twin = [&](int a, int b) { return edge_face.at(edge_key(b, a)); };
   const auto link = [&](int f) {
     const auto& v = faces[static_cast<std::size_t>(f)].v;
     for (int e = 0; e < 3; ++e)
-      edge_face[{v[static_cast<std::size_t>(e)], v[static_cast<std::size_t>((e + 1) % 3)]}] = f;
+      edge_face[edge_key(v[static_cast<std::size_t>(e)], v[static_cast<std::size_t>((e + 1) % 3)])] = f;
   };
   for (int f = 0; f < 4; ++f) link(f);
 
@@ -121,33 +127,53 @@ double convex_hull_volume(const std::vector<Eigen::Vector3d>& points) {
   std::iota(order.begin(), order.end(), 0);
   std::shuffle(order.begin(), order.end(), std::mt19937(0x5eed));
 
+  // Conflicts (Quickhull's outside sets, Barber et al. 1996): every point not
+  // yet added is listed by one live face it lies more than tol beyond, the
+  // one it lies farthest beyond among those it was tested against; conflict[p]
+  // is that face, or -1 once p is known to be inside (or on) the hull. When a
+  // face is replaced, its points are tested against the new faces only: a
+  // point beyond a replaced face and beyond none of the new ones is inside the
+  // grown hull (the replaced region lies under the new fan).
+  std::vector<int> conflict(points.size(), -1);
+  std::vector<std::vector<int>> outside(faces.size());
+  const auto height_of = [&](int f, int q) {
+    const Face& face = faces[static_cast<std::size_t>(f)];
+    return face.n.dot(at(q)) - face.offset;
+  };
+  const auto assign = [&](int q, int first_face, int end_face) {
+    int best_face = -1;
+    double best = tol;
+    for (int f = first_face; f < end_face; ++f) {
+      const double h = height_of(f, q);
+      if (h > best) {
+        best = h;
+        best_face = f;
+      }
+    }
+    conflict[static_cast<std::size_t>(q)] = best_face;
+    if (best_face >= 0) outside[static_cast<std::size_t>(best_face)].push_back(q);
+  };
+  for (const int q : order) {
+    if (q == i0 || q == i1 || q == i2 || q == i3) continue;
+    assign(q, 0, 4);
+  }
+
   std::vector<int> visible, stack, horizon_starts;
   std::vector<char> seen;
   std::vector<std::pair<int, int>> horizon;
   for (const int p : order) {
-    if (p == i0 || p == i1 || p == i2 || p == i3) continue;
-    const Eigen::Vector3d& x = at(p);
-    const auto height = [&](int f) {
-      const Face& face = faces[static_cast<std::size_t>(f)];
-      return face.n.dot(x) - face.offset;
-    };
-    int start = -1;
-    double best = tol;
-    for (int f = 0; f < static_cast<int>(faces.size()); ++f) {
-      if (alive[static_cast<std::size_t>(f)] && height(f) > best) {
-        best = height(f);
-        start = f;
-      }
-    }
+    const int start = conflict[static_cast<std::size_t>(p)];
     if (start < 0) continue;  // inside or on the hull
+    conflict[static_cast<std::size_t>(p)] = -1;
+    const auto height = [&](int f) { return height_of(f, p); };
 
-    // The region to replace: the face p lies farthest beyond and, connected
-    // to it, every face p is not clearly behind (height >= -tol; coplanar
-    // ones too). So every horizon edge borders a face p lies more than tol
-    // behind, and p is more than tol from that edge's line: no new face is a
-    // sliver with a meaningless normal (the collinear and coplanar vertices of
-    // CAD meshes would make them). Connected, so rounding cannot cut the
-    // surface elsewhere.
+    // The region to replace: the face p was found beyond and, connected to
+    // it, every face p is not clearly behind (height >= -tol; coplanar ones
+    // too). So every horizon edge borders a face p lies more than tol behind,
+    // and p is more than tol from that edge's line: no new face is a sliver
+    // with a meaningless normal (the collinear and coplanar vertices of CAD
+    // meshes would make them). Connected, so rounding cannot cut the surface
+    // elsewhere.
     seen.assign(faces.size(), 0);
     visible.clear();
     horizon.clear();
@@ -160,7 +186,7 @@ double convex_hull_volume(const std::vector<Eigen::Vector3d>& points) {
       const auto v = faces[static_cast<std::size_t>(f)].v;
       for (int e = 0; e < 3; ++e) {
         const int a = v[static_cast<std::size_t>(e)], b = v[static_cast<std::size_t>((e + 1) % 3)];
-        const int g = edge_face.at({b, a});
+        const int g = twin(a, b);
         if (seen[static_cast<std::size_t>(g)] == 1) continue;
         if (seen[static_cast<std::size_t>(g)] == 0 && height(g) >= -tol) {
           seen[static_cast<std::size_t>(g)] = 1;
@@ -175,11 +201,12 @@ double convex_hull_volume(const std::vector<Eigen::Vector3d>& points) {
       const auto& v = faces[static_cast<std::size_t>(f)].v;
       for (int e = 0; e < 3; ++e) {
         const int a = v[static_cast<std::size_t>(e)], b = v[static_cast<std::size_t>((e + 1) % 3)];
-        if (seen[static_cast<std::size_t>(edge_face.at({b, a}))] != 1) horizon.emplace_back(a, b);
+        if (seen[static_cast<std::size_t>(twin(a, b))] != 1) horizon.emplace_back(a, b);
       }
     }
     // A region pinched at a vertex would give p two edges to it; rounding
-    // could only cause that for p within ~tol of the hull, so skip p.
+    // could only cause that for p within ~tol of the hull, so skip p (the
+    // hull and every other point's conflict stay as they were).
     horizon_starts.clear();
     for (const auto& edge : horizon) horizon_starts.push_back(edge.first);
     std::sort(horizon_starts.begin(), horizon_starts.end());
@@ -188,14 +215,25 @@ double convex_hull_volume(const std::vector<Eigen::Vector3d>& points) {
       alive[static_cast<std::size_t>(f)] = 0;
       const auto& v = faces[static_cast<std::size_t>(f)].v;
       for (int e = 0; e < 3; ++e)
-        edge_face.erase({v[static_cast<std::size_t>(e)], v[static_cast<std::size_t>((e + 1) % 3)]});
+        edge_face.erase(edge_key(v[static_cast<std::size_t>(e)], v[static_cast<std::size_t>((e + 1) % 3)]));
     }
     // The region's boundary is a set of cycles, so joining each edge a->b to
     // p as (a, b, p) closes the surface again.
+    const int first_new = static_cast<int>(faces.size());
     for (const auto& [a, b] : horizon) {
       faces.push_back(make_face(points, a, b, p));
       alive.push_back(1);
+      outside.emplace_back();
       link(static_cast<int>(faces.size()) - 1);
+    }
+    const int end_new = static_cast<int>(faces.size());
+    for (const int f : visible) {
+      std::vector<int>& list = outside[static_cast<std::size_t>(f)];
+      for (const int q : list) {
+        if (conflict[static_cast<std::size_t>(q)] == f) assign(q, first_new, end_new);
+      }
+      list.clear();
+      list.shrink_to_fit();
     }
   }
 

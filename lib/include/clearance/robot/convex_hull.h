@@ -2,11 +2,14 @@
 // Volume of the convex hull of a point set (mesh vertices): the denominator of
 // a fitted primitive's tightness (issue 3: primitive volume / hull volume).
 //
-// Incremental hull (de Berg et al., Computational Geometry, 11.2, without the
-// conflict graph): start from a non-degenerate tetrahedron of extreme points;
-// add the other points in a fixed pseudo-random order, each replacing the
-// connected faces it sees (or is within tolerance of) by a fan from the
-// horizon to it. O(n * faces), ~1 s for the 80k vertices of a link mesh.
+// Incremental hull (de Berg et al., Computational Geometry, 11.2, with
+// Quickhull's outside sets for the conflicts: each point not yet added is
+// listed by one face it lies beyond): start from a non-degenerate tetrahedron
+// of extreme points; add the other points in a fixed pseudo-random order, each
+// replacing the connected faces it sees (or is within tolerance of) by a fan
+// from the horizon to it, and testing only the points of the replaced faces
+// against the new ones. Expected O(n log n): ~0.1 s for the 62k vertices of
+// the Gen3's largest link mesh (1.5 s with a scan of every face per point).
 // Setup code, not the real-time path: it allocates.
 //
 // Degenerate inputs: fewer than four points, or all points collinear or
