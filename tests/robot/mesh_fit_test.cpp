@@ -172,6 +172,34 @@ TEST(FitEnclosingParts, LongTrianglesAreCovered) {
   EXPECT_LT(whole, static_cast<int>(corners.size() / 3));
 }
 
+TEST(FitEnclosingParts, RepeatedCornersGiveTheSameParts) {
+  // An STL lists every triangle's corners anew: the L of bars as 3 points per
+  // triangle must be fitted exactly as the same triangles on shared points.
+  std::vector<Vector3d> shared;
+  add_box_surface(Vector3d(0, 0, 0), Vector3d(1, 0.2, 0.2), 4, &shared);
+  add_box_surface(Vector3d(0, 0, 0), Vector3d(0.2, 1, 0.2), 4, &shared);
+  // Triangles over consecutive points (any triangles will do for coverage).
+  std::vector<int> triangles;
+  for (int i = 0; i + 2 < static_cast<int>(shared.size()); i += 3) triangles.insert(triangles.end(), {i, i + 1, i + 2});
+  std::vector<Vector3d> repeated;
+  std::vector<int> repeated_triangles;
+  for (const int i : triangles) {
+    repeated_triangles.push_back(static_cast<int>(repeated.size()));
+    repeated.push_back(shared[static_cast<std::size_t>(i)]);
+  }
+  for (std::size_t i = 0; i < shared.size(); i += 7) {
+    repeated.push_back(shared[i]);  // and some loose repeats
+  }
+  const MeshPartsFit a = fit_enclosing_parts(shared, triangles, 0.136);
+  const MeshPartsFit b = fit_enclosing_parts(repeated, repeated_triangles, 0.136);
+  EXPECT_GE(a.parts.size(), 2u);
+  ASSERT_EQ(a.parts.size(), b.parts.size());
+  EXPECT_DOUBLE_EQ(a.volume, b.volume);
+  std::vector<Vector3d> corners;
+  for (const int i : triangles) corners.push_back(shared[static_cast<std::size_t>(i)]);
+  EXPECT_EQ(triangles_outside(corners, shapes_of(b)), 0);
+}
+
 TEST(FitEnclosingParts, OptionsAreValidated) {
   const std::vector<Vector3d> points = {Vector3d(0, 0, 0), Vector3d(1, 0, 0), Vector3d(0, 1, 0), Vector3d(0, 0, 1)};
   testing::expect_throw_naming<std::invalid_argument>(

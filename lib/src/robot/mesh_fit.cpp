@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -174,6 +175,30 @@ void subdivide(std::vector<Eigen::Vector3d>& points, std::vector<int>& triangles
   triangles = std::move(out);
 }
 
+// The points with exact repeats merged (first occurrence kept, in order)
+// and the triangles renumbered to them.
+void merge_repeated(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& triangles,
+                    std::vector<Eigen::Vector3d>& merged, std::vector<int>& merged_triangles) {
+  struct Hash {
+    std::size_t operator()(const Eigen::Vector3d& p) const {
+      std::size_t h = 0;
+      for (int k = 0; k < 3; ++k) h = h * 1000003u ^ std::hash<double>{}(p[k]);
+      return h;
+    }
+  };
+  std::unordered_map<Eigen::Vector3d, int, Hash> index;
+  index.reserve(points.size());
+  std::vector<int> to(points.size());
+  merged.clear();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto [it, added] = index.try_emplace(points[i], static_cast<int>(merged.size()));
+    if (added) merged.push_back(points[i]);
+    to[i] = it->second;
+  }
+  merged_triangles.resize(triangles.size());
+  for (std::size_t i = 0; i < triangles.size(); ++i) merged_triangles[i] = to[static_cast<std::size_t>(triangles[i])];
+}
+
 // fit_enclosing_primitive's volume, nearly, for the cut search: the same
 // boxes, and the capsules through the box centres only (no least circle).
 double estimate_volume(const std::vector<Eigen::Vector3d>& points) {
@@ -301,20 +326,43 @@ AxisPlan plan_along(const std::vector<Eigen::Vector3d>& points, const Elements& 
     const std::vector<Eigen::Vector3d> vertices = gather(points, e, m, stamp, ++mark);
     for (const Eigen::Vector3d& d : directions) {
       std::size_t best = 0;
+      double best_support = d.dot(vertices[0]);
       for (std::size_t v = 1; v < vertices.size(); ++v) {
-        if (d.dot(vertices[v]) > d.dot(vertices[best])) best = v;
+        const double s = d.dot(vertices[v]);
+        if (s > best_support) {
+          best_support = s;
+          best = v;
+        }
       }
       auto& x = extremes[static_cast<std::size_t>(b)];
       if (std::find(x.begin(), x.end(), vertices[best]) == x.end()) x.push_back(vertices[best]);
     }
   }
-  // cost[i][j]: estimated volume of one part over bins [i, j).
+  // cost[i][j]: estimated volume of one part over bins [i, j), fitted on the
+  // run's extreme vertex in each support direction (the most extreme of its
+  // bins' ones), at most directions.size() points however long the run.
   std::vector<std::vector<double>> cost(B + 1, std::vector<double>(B + 1, 0.0));
+  const std::size_t D = directions.size();
+  std::vector<Eigen::Vector3d> run_extreme(D);
+  std::vector<double> run_support(D);
+  std::vector<Eigen::Vector3d> run;
   for (int i = 0; i < B; ++i) {
-    std::vector<Eigen::Vector3d> run;
+    std::fill(run_support.begin(), run_support.end(), -kInf);
     for (int j = i + 1; j <= B; ++j) {
-      const auto& x = extremes[static_cast<std::size_t>(j - 1)];
-      run.insert(run.end(), x.begin(), x.end());
+      for (const Eigen::Vector3d& x : extremes[static_cast<std::size_t>(j - 1)]) {
+        for (std::size_t d = 0; d < D; ++d) {
+          const double s = directions[d].dot(x);
+          if (s > run_support[d]) {
+            run_support[d] = s;
+            run_extreme[d] = x;
+          }
+        }
+      }
+      run.clear();
+      for (std::size_t d = 0; d < D; ++d) {
+        if (run_support[d] == -kInf) continue;
+        if (std::find(run.begin(), run.end(), run_extreme[d]) == run.end()) run.push_back(run_extreme[d]);
+      }
       cost[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = run.empty() ? 0.0 : estimate_volume(run);
     }
   }
@@ -444,8 +492,11 @@ MeshPartsFit fit_enclosing_parts(const std::vector<Eigen::Vector3d>& points, con
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  std::vector<Eigen::Vector3d> pieces_points = points;
-  std::vector<int> pieces = triangles;
+  // Repeated vertices (an STL's corners, shared by several triangles) merged:
+  // the cut search and the part fits depend on the point set only.
+  std::vector<Eigen::Vector3d> pieces_points;
+  std::vector<int> pieces;
+  merge_repeated(points, triangles, pieces_points, pieces);
   subdivide(pieces_points, pieces, (hi - lo).maxCoeff() / kPartBins);
   const Elements e = make_elements(pieces_points, pieces);
   const std::array<Eigen::Matrix3d, 2> frames = candidate_axes(points);
@@ -466,20 +517,16 @@ MeshPartsFit fit_enclosing_parts(const std::vector<Eigen::Vector3d>& points, con
   for (const Eigen::Vector3d& a : axes) {
     plans.push_back(plan_along(pieces_points, e, a, directions, options.max_parts, stamp, mark));
   }
-  // For each count, the axis with the least estimate is fitted on every
-  // vertex; the least count that meets the goal wins, else the least volume.
+  // For each count, every axis's best cuts are fitted on every vertex; the
+  // least count that meets the goal wins, else the least volume.
   Split chosen;
   chosen.volume = result.volume;
   for (std::size_t k = 2; k <= static_cast<std::size_t>(options.max_parts); ++k) {
-    std::size_t axis = 0;
-    for (std::size_t i = 1; i < plans.size(); ++i) {
-      if (plans[i].estimate[k - 1] < plans[axis].estimate[k - 1]) axis = i;
+    for (const AxisPlan& plan : plans) {
+      Split split = fit_runs(pieces_points, e, plan, plan.runs[k - 1], stamp, mark);
+      if (split.volume < chosen.volume) chosen = std::move(split);
     }
-    Split split = fit_runs(pieces_points, e, plans[axis], plans[axis].runs[k - 1], stamp, mark);
-    if (split.volume < chosen.volume) {
-      chosen = std::move(split);
-      if (met(chosen.volume)) break;
-    }
+    if (met(chosen.volume)) break;
   }
   if (chosen.parts.empty()) return result;
   result.parts = std::move(chosen.parts);

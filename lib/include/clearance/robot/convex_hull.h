@@ -9,7 +9,8 @@
 // replacing the connected faces it sees (or is within tolerance of) by a fan
 // from the horizon to it, and testing only the points of the replaced faces
 // against the new ones. Expected O(n log n): ~0.1 s for the 62k vertices of
-// the Gen3's largest link mesh (1.5 s with a scan of every face per point).
+// the Gen3's largest link mesh (2.6 s with a scan of every face per point;
+// both on the loaded shared machine).
 // Setup code, not the real-time path: it allocates.
 //
 // Degenerate inputs: fewer than four points, or all points collinear or

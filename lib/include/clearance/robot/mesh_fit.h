@@ -71,13 +71,14 @@ struct MeshPartsFit {
 /// so, a part being convex, the whole piece), and the pieces tile the
 /// triangle. A vertex no triangle uses is given to one part alone.
 ///
-/// Parts are slabs of the pieces along one axis (the principal axes of the
-/// points and the frame's axes are tried): a piece goes to the slab holding
-/// its centroid. The cuts are placed by dynamic programming over kPartBins
-/// equal bins of the axis, each contiguous run of bins costed by the fit of
-/// its bins' extreme vertices (a cheap estimate); for each count and axis the
-/// best cuts are then fitted on every vertex of their pieces, and the least
-/// total wins. The count is the least whose summed volume is at most
+/// Repeated points (an STL's corners) are merged first. Parts are slabs of
+/// the pieces along one axis (the principal axes of the points and the
+/// frame's axes are tried): a piece goes to the slab holding its centroid.
+/// The cuts are placed by dynamic programming over kPartBins equal bins of the
+/// axis, each contiguous run of bins costed by the fit of the run's extreme
+/// vertex in each of 52 support directions (a cheap estimate); for each count
+/// and axis the best cuts are then fitted on every vertex of their pieces, and
+/// the least total wins. The count is the least whose summed volume is at most
 /// volume_target * hull_volume, or, when no count reaches it (or hull_volume
 /// <= 0), the count with the least summed volume (the fewer on a tie). One
 /// part is fit_enclosing_primitive(points) itself.
