@@ -175,6 +175,73 @@ TEST(Dmp, ZeroWeightsMatchesClosedForm) {
   }
 }
 
+// Beyond the stability bound (h = dt / tau = 0.2, three times the 0.067 of
+// the defaults) a single semi-implicit Euler step per dt grows without bound
+// (its step matrix has trace 2 - h D - h^2 K = -8.9, determinant -3.9: an
+// eigenvalue of -9.3);
+// step() sub-steps instead and follows the closed form within the bound of
+// ZeroWeightsMatchesClosedForm for the sub-step's h, reaching the goal.
+TEST(Dmp, BeyondStabilityBoundSubsteps) {
+  const DmpParameters p;
+  // Half the bound (sqrt(D^2 + 4 K) - D) / K = (2 sqrt 2 - 2) / sqrt K for D = 2 sqrt K.
+  const double bound = (2.0 * std::sqrt(2.0) - 2.0) / std::sqrt(p.K);
+  Dmp dmp(3, p);
+  EXPECT_NEAR(dmp.max_substep(), 0.5 * bound, 1e-15);
+  const Eigen::Vector3d x0(0.1, -0.4, 0.2);
+  const Eigen::Vector3d g(0.6, 0.3, 0.2);
+  const double tau = 1.5;
+  dmp.set_tau(tau);
+  dmp.reset(x0, g);
+  Dmp fine(3, p);  // the same integrator stepped by hand at the sub-step
+  fine.set_tau(tau);
+  fine.reset(x0, g);
+  const double h = 0.2;
+  const int substeps = static_cast<int>(std::ceil(h / (0.5 * bound)));
+  ASSERT_EQ(substeps, 6);
+  const double h_sub = h / substeps;
+  double worst = 0.0;
+  for (int k = 1; k <= 20; ++k) {  // 4 units of scaled time
+    ASSERT_TRUE(dmp.step(h * tau));
+    for (int i = 0; i < substeps; ++i) ASSERT_TRUE(fine.step(h_sub * tau));
+    EXPECT_LT((dmp.position() - fine.position()).norm(), 1e-12) << k;
+    for (int d = 0; d < 3; ++d) {
+      const double delta = g[d] - x0[d];
+      const double expected = g[d] + critical_error(k * h, delta, 0.0, p.K, p.alpha);
+      const double error = std::abs(dmp.position()[d] - expected);
+      worst = std::max(worst, error);
+      ASSERT_LE(error, h_sub * std::abs(delta) * std::sqrt(p.K)) << "step " << k << " dim " << d;
+    }
+  }
+  std::printf("[ figure ] h = 0.2 in 6 sub-steps: max error %.3g m against the closed form\n", worst);
+  EXPECT_LT((dmp.position() - g).norm(), kMillimetre);
+  EXPECT_NEAR(dmp.phase(), std::exp(-p.alpha * 20 * h), 1e-12);
+}
+
+// A dt needing more than kDmpMaxSubsteps sub-steps (here 1000 s for tau = 1 s)
+// is a unit error: refused in bounded time, the state kept.
+TEST(Dmp, StepFarBeyondTheBoundRefused) {
+  Dmp dmp(2);
+  dmp.reset(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(1.0, 1.0));
+  ASSERT_TRUE(dmp.step(1e-3));
+  const Eigen::VectorXd x = dmp.position();
+  const double s = dmp.phase();
+  EXPECT_GT(1e3 / dmp.max_substep(), kDmpMaxSubsteps);
+  EXPECT_FALSE(dmp.step(1e3));
+  EXPECT_FALSE(dmp.step(1e300));
+  EXPECT_EQ(dmp.position(), x);
+  EXPECT_EQ(dmp.phase(), s);
+  EXPECT_TRUE(dmp.step(kDmpMaxSubsteps * dmp.max_substep() * 0.999));  // the largest accepted, still stable
+  EXPECT_TRUE(dmp.position().allFinite());
+}
+
+TEST(Dmp, BasisFunctionsBounded) {
+  DmpParameters p;
+  p.basis_functions = kDmpMaxBasisFunctions;
+  EXPECT_EQ(Dmp(1, p).centres().size(), kDmpMaxBasisFunctions);
+  p.basis_functions = kDmpMaxBasisFunctions + 1;
+  expect_throw_naming<std::invalid_argument>([&] { Dmp(1, p); }, {"basis_functions", "1 to 1000", "1001"});
+}
+
 TEST(Dmp, ZeroWeightsUnderdampedMatchesRk4) {
   DmpParameters p;
   p.K = 100.0;

@@ -8,6 +8,11 @@
 namespace clearance {
 namespace {
 
+// Sub-steps stay at this fraction of the stability bound: at the bound the
+// step matrix has an eigenvalue of modulus 1 (no decay), at half of it the
+// error is damped and first-order accurate.
+constexpr double kSubstepFractionOfStabilityBound = 0.5;
+
 // Neighbouring Gaussians cross at half height: exp(-h (dc/2)^2) = 1/2.
 constexpr double kHalfHeightWidthFactor = 4.0 * 0.69314718055994530942;  // 4 ln 2
 
@@ -50,7 +55,21 @@ Dmp::Dmp(int dimensions, const DmpParameters& parameters) : params_(parameters) 
   if (!std::isfinite(params_.D) || params_.D < 0.0) fail("DmpParameters.D", "must be finite and >= 0");
   if (!std::isfinite(params_.alpha) || params_.alpha <= 0.0) fail("DmpParameters.alpha", "must be finite and > 0");
   const int n = params_.basis_functions;
-  if (n < 1) fail("DmpParameters.basis_functions", "must be >= 1, got " + std::to_string(n));
+  if (n < 1 || n > kDmpMaxBasisFunctions) {
+    fail("DmpParameters.basis_functions",
+         "must be from 1 to " + std::to_string(kDmpMaxBasisFunctions) + ", got " + std::to_string(n));
+  }
+
+  // Stability of semi-implicit Euler on (v, x - g) (header notes): h D < 2
+  // and h^2 K + 2 h D < 4, i.e. h below the positive root
+  // (-2 D + sqrt(4 D^2 + 16 K)) / (2 K) = (sqrt(D^2 + 4 K) - D) / K.
+  double stable = (std::sqrt(params_.D * params_.D + 4.0 * params_.K) - params_.D) / params_.K;
+  if (params_.D > 0.0) stable = std::min(stable, 2.0 / params_.D);
+  max_substep_ = kSubstepFractionOfStabilityBound * stable;
+  if (!(max_substep_ > 0.0) || !std::isfinite(max_substep_)) {
+    fail("DmpParameters.K",
+         "and D give no stable step (K = " + std::to_string(params_.K) + ", D = " + std::to_string(params_.D) + ")");
+  }
 
   c_.resize(n);
   h_.resize(n);
@@ -168,18 +187,32 @@ bool Dmp::set_goal(const Eigen::Ref<const Eigen::VectorXd>& goal) noexcept {
 bool Dmp::step(double dt, const Eigen::Ref<const Eigen::VectorXd>& coupling) noexcept {
   if (!std::isfinite(dt) || dt <= 0.0) return false;
   if (coupling.size() != x_.size() || !coupling.allFinite()) return false;
-  evaluate_forcing(s_, c_, h_, w_, f_);
-  const double h = dt / tau_;
+  const double h_total = dt / tau_;
+  // Sub-steps of at most max_substep_ (header notes); ceil of a finite ratio
+  // compared before the cast, so a huge dt cannot overflow the int.
+  const double substeps = std::ceil(h_total / max_substep_);
+  if (!(substeps <= kDmpMaxSubsteps)) return false;
+  const int n = std::max(1, static_cast<int>(substeps));
+  const double h = h_total / n;
   const double K = params_.K;
+  const double decay = std::exp(-params_.alpha * h);
   // Into scratch first: a step that would overflow is refused whole.
-  v_next_ = v_ + h * (K * (g_ - x_) - params_.D * v_ - (K * s_) * (g_ - x0_) + K * f_ + coupling);
-  x_next_ = x_ + h * v_next_;
+  v_next_ = v_;
+  x_next_ = x_;
+  double s = s_;
+  for (int i = 0; i < n; ++i) {
+    evaluate_forcing(s, c_, h_, w_, f_);
+    v_next_ += h * (K * (g_ - x_next_) - params_.D * v_next_ - (K * s) * (g_ - x0_) + K * f_ + coupling);
+    x_next_ += h * v_next_;
+    if (!v_next_.allFinite() || !x_next_.allFinite()) return false;
+    s *= decay;
+  }
   f_ = v_next_ / tau_;  // the new x'
-  if (!v_next_.allFinite() || !x_next_.allFinite() || !f_.allFinite()) return false;
+  if (!f_.allFinite()) return false;
   v_ = v_next_;
   x_ = x_next_;
   xdot_ = f_;
-  s_ *= std::exp(-params_.alpha * h);
+  s_ = s;
   return true;
 }
 

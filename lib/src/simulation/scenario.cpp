@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <initializer_list>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -27,13 +28,23 @@ class Field {
     s << ": " << (path_.empty() ? "document" : path_) << ": " << what;
     throw ScenarioError(s.str());
   }
-  bool has(const char* key) const { return node_.IsDefined() && node_.IsMap() && node_[key] && !node_[key].IsNull(); }
+  bool has(const char* key) const {
+    if (!node_.IsDefined() || !node_.IsMap()) return false;
+    const YAML::Node child = node_[key];
+    return child && !child.IsNull();
+  }
   Field operator[](const char* key) const {
-    // A missing key gives an undefined (yet valid) node: yaml-cpp's own
-    // lookup result for it throws on any later use.
-    YAML::Node child(YAML::NodeType::Undefined);
-    if (node_.IsDefined() && node_.IsMap() && node_[key]) child = node_[key];
-    return Field(child, path_.empty() ? key : path_ + "." + key, file_);
+    const std::string path = path_.empty() ? key : path_ + "." + key;
+    // Copy-construct, never assign: YAML::Node::operator= merges the whole
+    // document's node set into the target's (memory::merge), which made a
+    // lookup O(document) and loading a long list quadratic. A missing key
+    // gives an undefined (yet valid) node: yaml-cpp's own lookup result for
+    // it throws on any later use.
+    if (node_.IsDefined() && node_.IsMap()) {
+      const YAML::Node child = node_[key];
+      if (child) return Field(child, path, file_);
+    }
+    return Field(YAML::Node(YAML::NodeType::Undefined), path, file_);
   }
   Field at(std::size_t i) const { return Field(node_[i], path_ + "[" + std::to_string(i) + "]", file_); }
   std::size_t size() const { return node_.size(); }
@@ -72,9 +83,30 @@ class Field {
     return v;
   }
   double positive_or(double fallback) const { return given() ? positive() : fallback; }
-  int integer() const {
+  double non_negative() const {
     const double v = number();
-    if (v != std::floor(v) || std::abs(v) > 1e9) fail("must be an integer");
+    if (!(v >= 0.0)) fail("must be >= 0 (got " + std::to_string(v) + ")");
+    return v;
+  }
+  double non_negative_or(double fallback) const { return given() ? non_negative() : fallback; }
+  /// A coordinate of a position (m): within ±kMaxCoordinate, the shapes' range.
+  double coordinate() const {
+    const double v = number();
+    if (!(std::abs(v) <= kMaxCoordinate)) {
+      std::ostringstream s;
+      s << "must be within +-" << kMaxCoordinate << " m (got " << v << ")";
+      fail(s.str());
+    }
+    return v;
+  }
+  double coordinate_or(double fallback) const { return given() ? coordinate() : fallback; }
+  /// An integer in [low, high].
+  int integer(int low, int high) const {
+    const double v = number();
+    if (v != std::floor(v)) fail("must be an integer");
+    if (v < low || v > high) {
+      fail("must be from " + std::to_string(low) + " to " + std::to_string(high) + " (got " + node_.Scalar() + ")");
+    }
     return static_cast<int>(v);
   }
   bool boolean_or(bool fallback) const {
@@ -93,6 +125,12 @@ class Field {
     if (!node_.IsDefined()) fail("is missing");
     if (!node_.IsSequence() || node_.size() != 3) fail("must be a list of 3 numbers");
     return {at(0).number(), at(1).number(), at(2).number()};
+  }
+  /// A position (m): three coordinates, each within ±kMaxCoordinate.
+  Eigen::Vector3d position3() const {
+    if (!node_.IsDefined()) fail("is missing");
+    if (!node_.IsSequence() || node_.size() != 3) fail("must be a list of 3 numbers");
+    return {at(0).coordinate(), at(1).coordinate(), at(2).coordinate()};
   }
 
  private:
@@ -156,7 +194,7 @@ Shape read_shape(const Field& o) {
 
 BasePose read_base_pose(const Field& f) {
   f.expect_map({"x", "y", "yaw", "yaw_deg"});
-  BasePose pose{f["x"].number_or(0.0), f["y"].number_or(0.0), f["yaw"].number_or(0.0)};
+  BasePose pose{f["x"].coordinate_or(0.0), f["y"].coordinate_or(0.0), f["yaw"].number_or(0.0)};
   if (f.has("yaw_deg")) {
     if (f.has("yaw")) f.fail("give yaw or yaw_deg, not both");
     pose.yaw = f["yaw_deg"].number() * kPi / 180.0;
@@ -170,17 +208,14 @@ void read_dmp(const Field& f, DmpParameters& p) {
   p.D = f.has("D") ? f["D"].number() : 2.0 * std::sqrt(p.K);  // critically damped unless given
   if (p.D < 0) f["D"].fail("must be >= 0");
   p.alpha = f["alpha"].positive_or(p.alpha);
-  if (f.has("basis_functions")) p.basis_functions = f["basis_functions"].integer();
-  if (p.basis_functions < 1) f["basis_functions"].fail("must be >= 1");
+  if (f.has("basis_functions")) p.basis_functions = f["basis_functions"].integer(1, kDmpMaxBasisFunctions);
 }
 
 void read_obstacle_term(const Field& f, ObstacleTermParameters& p) {
   f.expect_map({"gamma", "beta", "influence_distance"});
-  p.gamma = f["gamma"].number_or(p.gamma);
-  if (p.gamma < 0) f["gamma"].fail("must be >= 0");
-  p.beta = f["beta"].number_or(p.beta);
-  if (p.beta < 0) f["beta"].fail("must be >= 0");
-  p.influence_distance = f["influence_distance"].number_or(p.influence_distance);
+  p.gamma = f["gamma"].non_negative_or(p.gamma);
+  p.beta = f["beta"].non_negative_or(p.beta);
+  p.influence_distance = f["influence_distance"].positive_or(p.influence_distance);
 }
 
 void read_arm_controller(const Field& f, ArmControllerParameters& p, double& tracking_gain) {
@@ -190,7 +225,7 @@ void read_arm_controller(const Field& f, ArmControllerParameters& p, double& tra
   p.repulsion_damping = f["repulsion_damping"].positive_or(p.repulsion_damping);
   p.repulsion_distance = f["repulsion_distance"].positive_or(p.repulsion_distance);
   p.repulsion_speed = f["repulsion_speed"].positive_or(p.repulsion_speed);
-  p.joint_limit_margin = f["joint_limit_margin"].number_or(p.joint_limit_margin);
+  p.joint_limit_margin = f["joint_limit_margin"].non_negative_or(p.joint_limit_margin);
   tracking_gain = f["tracking_gain"].positive_or(tracking_gain);
 }
 
@@ -199,7 +234,7 @@ void read_base_controller(const Field& f, BaseControllerParameters& p) {
                 "max_angular_velocity", "max_linear_acceleration", "max_angular_acceleration", "position_tolerance",
                 "angle_tolerance_deg", "final_approach_distance", "tangential_angle"});
   p.attraction_gain = f["attraction_gain"].positive_or(p.attraction_gain);
-  p.repulsion_gain = f["repulsion_gain"].number_or(p.repulsion_gain);
+  p.repulsion_gain = f["repulsion_gain"].non_negative_or(p.repulsion_gain);
   p.influence_distance = f["influence_distance"].positive_or(p.influence_distance);
   p.heading_gain = f["heading_gain"].positive_or(p.heading_gain);
   p.max_linear_velocity = f["max_linear_velocity"].positive_or(p.max_linear_velocity);
@@ -209,7 +244,8 @@ void read_base_controller(const Field& f, BaseControllerParameters& p) {
   p.position_tolerance = f["position_tolerance"].positive_or(p.position_tolerance);
   if (f.has("angle_tolerance_deg")) p.angle_tolerance = f["angle_tolerance_deg"].positive() * kPi / 180.0;
   p.final_approach_distance = f["final_approach_distance"].positive_or(p.final_approach_distance);
-  p.tangential_angle = f["tangential_angle"].number_or(p.tangential_angle);
+  p.tangential_angle = f["tangential_angle"].non_negative_or(p.tangential_angle);
+  if (!(p.tangential_angle < kPi / 2)) f["tangential_angle"].fail("must be below pi/2 rad");
 }
 
 }  // namespace
@@ -239,15 +275,17 @@ Scenario load_scenario(const std::string& path) {
     if (!fs::is_regular_file(sc.srdf)) robot["srdf"].fail("no such file: " + sc.srdf);
   }
   if (robot.has("package_paths")) {
-    robot["package_paths"].expect_sequence();
-    for (std::size_t i = 0; i < robot["package_paths"].size(); ++i) {
-      sc.package_paths.push_back(resolve(path, robot["package_paths"].at(i).text()));
+    const Field package_paths = robot["package_paths"];
+    package_paths.expect_sequence();
+    for (std::size_t i = 0; i < package_paths.size(); ++i) {
+      sc.package_paths.push_back(resolve(path, package_paths.at(i).text()));
     }
   }
   if (robot.has("arms")) {
-    robot["arms"].expect_sequence();
-    for (std::size_t i = 0; i < robot["arms"].size(); ++i) {
-      const Field a = robot["arms"].at(i);
+    const Field arms = robot["arms"];
+    arms.expect_sequence();
+    for (std::size_t i = 0; i < arms.size(); ++i) {
+      const Field a = arms.at(i);
       a.expect_map({"name", "root_link"});
       sc.monitor.arms.push_back({a["name"].text(), a["root_link"].text()});
     }
@@ -274,8 +312,10 @@ Scenario load_scenario(const std::string& path) {
         joints.fail("must be a mapping of joint name to value (rad or m)");
       }
       for (const auto& kv : joints.node()) {
+        // The value from the iterator: a lookup by name would make this
+        // quadratic in the number of joints.
         const std::string name = kv.first.as<std::string>();
-        sc.start_joints[name] = joints[name.c_str()].number();
+        sc.start_joints[name] = Field(kv.second, joints.path() + "." + name, &sc.file).number();
       }
     }
   }
@@ -294,41 +334,52 @@ Scenario load_scenario(const std::string& path) {
         p.expect_map({"waypoints", "speed", "loop"});
         if (std::holds_alternative<Halfspace>(spec.shape_W)) p.fail("a half-space cannot move");
         p["waypoints"].expect_sequence();
-        for (std::size_t k = 0; k < p["waypoints"].size(); ++k) spec.path.push_back(p["waypoints"].at(k).vector3());
+        const Field waypoints = p["waypoints"];
+        for (std::size_t k = 0; k < waypoints.size(); ++k) spec.path.push_back(waypoints.at(k).position3());
         if (spec.path.empty()) p["waypoints"].fail("needs at least one waypoint");
         spec.speed = p["speed"].positive();
         spec.loop = p["loop"].boolean_or(false);
       }
-      sc.obstacles.push_back(spec);
+      sc.obstacles.push_back(std::move(spec));
     }
   }
 
   if (doc.has("arms")) {
     const Field list = doc["arms"];
     list.expect_sequence();
+    std::map<std::string, std::size_t> first_entry;  // arm name -> index in the list
     for (std::size_t i = 0; i < list.size(); ++i) {
       const Field a = list.at(i);
       a.expect_map({"arm", "end_effector_link", "hold", "goal", "frame", "via", "duration", "dmp", "obstacle_term",
                     "controller"});
       ArmGoalSpec spec;
       spec.arm = a["arm"].text();
+      const auto [it, inserted] = first_entry.emplace(spec.arm, i);
+      if (!inserted) {
+        const Field first = list.at(it->second);
+        const int line = first.node().Mark().line;
+        a["arm"].fail("arm '" + spec.arm + "' is already given by arms[" + std::to_string(it->second) + "]" +
+                      (line >= 0 ? " (line " + std::to_string(line + 1) + ")" : "") +
+                      "; list each arm once (one goal per arm)");
+      }
       spec.end_effector_link = a["end_effector_link"].text();
       spec.hold = a["hold"].boolean_or(false);
       if (!spec.hold) {
-        spec.goal = a["goal"].vector3();
+        spec.goal = a["goal"].position3();
         const std::string frame = a["frame"].text_or("world");
         if (frame != "world" && frame != "base") a["frame"].fail("must be 'world' or 'base'");
         spec.goal_in_base_frame = frame == "base";
         if (a.has("via")) {
-          a["via"].expect_sequence();
-          for (std::size_t k = 0; k < a["via"].size(); ++k) spec.via.push_back(a["via"].at(k).vector3());
+          const Field via = a["via"];
+          via.expect_sequence();
+          for (std::size_t k = 0; k < via.size(); ++k) spec.via.push_back(via.at(k).position3());
         }
         spec.duration = a["duration"].positive_or(spec.duration);
       }
       if (a.has("dmp")) read_dmp(a["dmp"], spec.dmp);
       if (a.has("obstacle_term")) read_obstacle_term(a["obstacle_term"], spec.obstacle_term);
       if (a.has("controller")) read_arm_controller(a["controller"], spec.controller, spec.tracking_gain);
-      sc.arms.push_back(spec);
+      sc.arms.push_back(std::move(spec));
     }
   }
 

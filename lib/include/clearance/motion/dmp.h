@@ -42,6 +42,13 @@
 // determinant 1 - h D and trace 2 - h D - h^2 K, so it is stable for
 // h D < 2 and h^2 K + 2 h D < 4: with critical damping h sqrt(K) < 2 (sqrt 2 - 1),
 // h < 0.067 for the defaults. Accuracy wants h of 0.001 to 0.01.
+// Outside the bound step() sub-steps rather than oscillate: a step whose
+// h exceeds max_substep() (half the stability bound h_s, the smaller of
+// 2 / D and the positive root (sqrt(D^2 + 4 K) - D) / K of h^2 K + 2 h D = 4)
+// is taken as n = ceil(h / max_substep()) equal sub-steps of the same
+// integrator, the forcing re-evaluated at each sub-step's phase and the
+// coupling p held. More than kDmpMaxSubsteps sub-steps (dt > 1000
+// max_substep() tau, a caller's unit error) is refused: step() returns false.
 //
 // State. A fresh Dmp has zero weights, tau = 1 s, x = x0 = g = 0, v = 0, s = 1:
 // without learn() it is the pure spring-damper with the s term.
@@ -59,6 +66,13 @@ namespace clearance {
 
 /// Default stiffness K, the paper's order of magnitude.
 inline constexpr double kDmpDefaultStiffness = 150.0;
+/// Most basis functions per dimension: learn() costs N x samples and every
+/// step N exponentials, and beyond a few hundred the Gaussians are narrower
+/// than a demonstration's sampling resolves; a larger N is a mistyped file.
+inline constexpr int kDmpMaxBasisFunctions = 1000;
+/// Most sub-steps step() takes for one dt (see the header notes): bounds its
+/// time on the real-time path.
+inline constexpr int kDmpMaxSubsteps = 1000;
 
 struct DmpParameters {
   /// Stiffness K (dimensionless, see the header: K / tau^2 in 1/s^2), > 0.
@@ -69,7 +83,7 @@ struct DmpParameters {
   double D = 2.0 * std::sqrt(kDmpDefaultStiffness);
   /// Phase decay (dimensionless): s = exp(-alpha t / tau), so s(tau) = exp(-alpha). > 0.
   double alpha = 4.0;
-  /// Number N of Gaussian basis functions per dimension, >= 1.
+  /// Number N of Gaussian basis functions per dimension, 1 to kDmpMaxBasisFunctions.
   int basis_functions = 25;
 };
 
@@ -78,7 +92,8 @@ class Dmp {
   /// Sizes every vector and the scratch once, so that the real-time calls
   /// do not allocate.
   /// @throws std::invalid_argument naming the field: dimensions < 1, K <= 0,
-  ///         D < 0, alpha <= 0, basis_functions < 1, a non-finite value, or
+  ///         D < 0, alpha <= 0, basis_functions outside [1,
+  ///         kDmpMaxBasisFunctions], a non-finite value, or
   ///         alpha so large for basis_functions that the centres underflow
   ///         or a width overflows.
   Dmp(int dimensions, const DmpParameters& parameters = {});
@@ -110,10 +125,11 @@ class Dmp {
   bool set_goal(const Eigen::Ref<const Eigen::VectorXd>& goal) noexcept;
 
   /// One step of dt (s) with coupling p (unit of K (g - x), added in eq. 6 as
-  /// written above), by the integrator in the header notes. Returns false and
-  /// leaves the state unchanged for dt <= 0 or non-finite, p of the wrong
-  /// size or non-finite, or a step whose result would overflow; so the state
-  /// never turns non-finite.
+  /// written above), by the integrator in the header notes, in sub-steps of
+  /// at most max_substep() in h = dt / tau. Returns false and leaves the
+  /// state unchanged for dt <= 0 or non-finite, p of the wrong size or
+  /// non-finite, more than kDmpMaxSubsteps sub-steps, or a step whose result
+  /// would overflow; so the state never turns non-finite.
   bool step(double dt, const Eigen::Ref<const Eigen::VectorXd>& coupling) noexcept;
   /// step() with p = 0.
   bool step(double dt) noexcept;
@@ -142,6 +158,9 @@ class Dmp {
   const Eigen::VectorXd& widths() const noexcept { return h_; }
   int dimensions() const noexcept { return static_cast<int>(x_.size()); }
   const DmpParameters& parameters() const noexcept { return params_; }
+  /// The largest h = dt / tau step() integrates in one go: half the
+  /// integrator's stability bound for K and D (header notes).
+  double max_substep() const noexcept { return max_substep_; }
 
   /// f(s), one entry per dimension; s is clamped to [0, 1] (the phase's
   /// range); NaN entries for a non-finite s. Allocates the result;
@@ -172,6 +191,7 @@ class Dmp {
   Eigen::VectorXd zero_;
   double s_ = 1.0;
   double tau_ = 1.0;
+  double max_substep_ = 0.0;
 };
 
 }  // namespace clearance
