@@ -171,6 +171,41 @@ TEST(Monitor, HandModelDistancesAtZero) {
   EXPECT_NEAR(mat.base_obstacle(0, 1), 0.05, kHandTol);
 }
 
+// pairs_within with a fixed capacity (the real-time mode): out never grows,
+// keeps the closest pairs and the return value reports the truncation. Balls
+// of radius 0.1 stacked above a_link2's top end (0, 0.3, 1.0), radius 0.04,
+// at gaps 0.01 i (i = 1..20) from it; every other pair is beyond 0.21.
+TEST(Monitor, PairsWithinFixedCapacityKeepsTheClosest) {
+  Monitor m(two_arm_model(), short_arms());
+  for (int k = 0; k < 20; ++k) {
+    const int i = (k * 7) % 20 + 1;  // the gaps in a scrambled order
+    m.add_obstacle(Sphere(Vector3d(0, 0.3, 1.0 + 0.04 + 0.1 + 0.01 * i), 0.1));
+  }
+  std::vector<MonitorPair> all;
+  EXPECT_EQ(m.pairs_within(0.21, all), 20u);
+  EXPECT_EQ(all.size(), 20u);
+
+  for (std::size_t room : {0u, 1u, 5u, 20u, 32u}) {
+    SCOPED_TRACE("capacity " + std::to_string(room));
+    std::vector<MonitorPair> out;
+    out.reserve(room);
+    const std::size_t capacity = out.capacity();
+    const MonitorPair* data = out.data();
+    EXPECT_EQ(m.pairs_within(0.21, out, Monitor::OutCapacity::kFixed), 20u);
+    EXPECT_EQ(out.capacity(), capacity);  // never grown: nothing allocated
+    EXPECT_EQ(out.data(), data);
+    ASSERT_EQ(out.size(), std::min<std::size_t>(capacity, 20));
+    std::vector<double> gaps;
+    for (const MonitorPair& p : out) {
+      EXPECT_EQ(p.a.link, 2);
+      EXPECT_EQ(p.b.kind, BodyKind::kObstacle);
+      gaps.push_back(p.distance());
+    }
+    std::sort(gaps.begin(), gaps.end());
+    for (std::size_t k = 0; k < gaps.size(); ++k) EXPECT_NEAR(gaps[k], 0.01 * (k + 1), kHandTol) << k;
+  }
+}
+
 TEST(Monitor, HandModelMovesWithJointsAndBase) {
   Monitor m(two_arm_model(), short_arms());
   // a_2 = +90 deg about x turns a_link2 from +z to -y: the segment y in

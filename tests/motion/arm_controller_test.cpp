@@ -6,12 +6,16 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <random>
+#include <sstream>
+#include <string>
 
 #include "clearance/robot/urdf_loader.h"
 #include "support/allocation_counter.h"
 #include "support/expect_throw_naming.h"
 #include "support/robot_configurations.h"
+#include "support/temp_files.h"
 
 namespace clearance {
 namespace {
@@ -157,6 +161,31 @@ TEST(ArmController, BadInput) {
   EXPECT_EQ(left.step(m, q, Vector3d(NAN, 0, 0), Vector3d::Zero(), {}, 0.01, qdot), ArmStatus::kBadInput);
   EXPECT_EQ(left.step(m, q, Vector3d::Zero(), Vector3d::Zero(), {}, 0.0, qdot), ArmStatus::kBadInput);
   EXPECT_TRUE(qdot.isZero());
+}
+
+// A joint with velocity limit 0 (velocity="0", or velocity= omitted with a
+// urdfdom that defaults it to 0; ours refuses the omission): the controller
+// would clamp every command to 0 and report success while the arm stood
+// still. It is refused at construction, naming the joint.
+TEST(ArmController, ZeroVelocityLimitRefused) {
+  std::ifstream in(robot_path("gen3.urdf"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string urdf = text.str();
+  const std::string with = R"(<limit lower="-2.24" upper="2.24" effort="39" velocity="1.3963"/>)";
+  const std::size_t at = urdf.find(with);  // joint_2's limit
+  ASSERT_NE(at, std::string::npos);
+  urdf.replace(at, with.size(), R"(<limit lower="-2.24" upper="2.24" effort="39" velocity="0"/>)");
+  testing::TempDir dir;
+  const std::string path = dir.write("gen3_no_velocity.urdf", urdf);
+  MonitorOptions options;
+  options.arms.push_back({"arm", "shoulder_link"});
+  Monitor m(load_urdf(path), options);
+  const int j = m.model().find_joint("joint_2");
+  ASSERT_GE(j, 0);
+  ASSERT_EQ(m.model().joints()[static_cast<std::size_t>(j)].limits.velocity, 0.0);
+  testing::expect_throw_naming<std::invalid_argument>([&] { ArmController(m, "arm", "end_effector_link"); },
+                                                      {"arm 'arm'", "joint 'joint_2'", "velocity limit 0"});
 }
 
 TEST(ArmController, StepAllocatesNothing) {

@@ -600,14 +600,33 @@ void Monitor::closest_per_link(std::vector<MonitorPair>& out) const {
   }
 }
 
-void Monitor::pairs_within(double max_distance, std::vector<MonitorPair>& out) const {
+std::size_t Monitor::pairs_within(double max_distance, std::vector<MonitorPair>& out, OutCapacity capacity) const {
   out.clear();
+  const bool fixed = capacity == OutCapacity::kFixed;
+  const std::size_t room = out.capacity();
+  std::size_t found = 0;
+  // Once a fixed-capacity out is full it is kept as a max-heap on distance,
+  // so a closer pair replaces the farthest one held: out ends with the room
+  // closest pairs, in O(log room) per replacement and with no allocation.
+  const auto farther = [](const MonitorPair& x, const MonitorPair& y) { return x.result.distance < y.result.distance; };
+  const auto keep = [&](const MonitorPair& pair) {
+    ++found;
+    if (!fixed || out.size() < room) {
+      out.push_back(pair);
+      if (fixed && out.size() == room) std::make_heap(out.begin(), out.end(), farther);
+      return;
+    }
+    if (room == 0 || !(pair.result.distance < out.front().result.distance)) return;
+    std::pop_heap(out.begin(), out.end(), farther);
+    out.back() = pair;
+    std::push_heap(out.begin(), out.end(), farther);
+  };
   for (const RobotPair& p : robot_pairs_) {
     const std::size_t a = static_cast<std::size_t>(p.a);
     const std::size_t b = static_cast<std::size_t>(p.b);
     if (!may_be_within(element_boxes_[a], element_boxes_[b], max_distance)) continue;
     const SignedDistanceResult r = signed_distance(element_shapes_W_[a], element_shapes_W_[b]);
-    if (r.distance <= max_distance) out.push_back(robot_pair_result(p, r));
+    if (r.distance <= max_distance) keep(robot_pair_result(p, r));
   }
   for (std::size_t e = 0; e < elements_.size(); ++e) {
     const PairClass pair_class = elements_[e].arm >= 0 ? PairClass::kArmObstacle : PairClass::kBaseObstacle;
@@ -622,11 +641,12 @@ void Monitor::pairs_within(double max_distance, std::vector<MonitorPair>& out) c
       pair.b.kind = BodyKind::kObstacle;
       pair.b.obstacle = obstacle_handles_[static_cast<std::size_t>(slot)];
       pair.result = r;
-      out.push_back(pair);
+      keep(pair);
     };
     for (int slot : halfspace_slots_) consider(slot);
     tree_.query([&](const Aabb& node) { return may_be_within(box, node, max_distance); }, consider);
   }
+  return found;
 }
 
 void Monitor::distance_matrices(DistanceMatrices& out) const {

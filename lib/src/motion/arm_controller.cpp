@@ -46,7 +46,19 @@ ArmController::ArmController(const Monitor& monitor, const std::string& arm, con
   for (int l = ee_link_; l > 0 && monitor.arm_of_link(l) == arm_;) {
     const Joint& joint =
         model.joints()[static_cast<std::size_t>(model.links()[static_cast<std::size_t>(l)].parent_joint)];
-    if (joint.q_index >= 0) q_indices_.insert(q_indices_.begin(), joint.q_index);
+    if (joint.q_index >= 0) {
+      // A zero limit (velocity="0", or urdfdom's default for an omitted
+      // velocity= in versions that accept the omission) would
+      // clamp every command to 0: the arm would stand still while step()
+      // reports success. Refused here rather than treated as locked, so the
+      // file is fixed instead of a joint silently dropped from the arm.
+      if (!(joint.limits.velocity > 0.0)) {
+        throw std::invalid_argument("arm controller for arm '" + arm + "': joint '" + joint.name +
+                                    "' has velocity limit 0 (URDF <limit velocity>): it could never "
+                                    "move; give it a positive velocity limit or make it fixed");
+      }
+      q_indices_.insert(q_indices_.begin(), joint.q_index);
+    }
     l = joint.parent_link;
   }
   if (q_indices_.empty() || static_cast<int>(q_indices_.size()) > kMaxArmJoints) {

@@ -259,7 +259,11 @@ bool Simulator::step() noexcept {
   // The monitor already holds this state (placed at the end of the last
   // step, or by the constructor): the controllers' range query remains.
   const auto range_start = std::chrono::steady_clock::now();
-  monitor_->pairs_within(near_range_, near_);
+  // Fixed capacity (kNearPairCapacity, reserved at setup): step() is
+  // noexcept and must not allocate; beyond it the closest pairs are kept.
+  if (monitor_->pairs_within(near_range_, near_, Monitor::OutCapacity::kFixed) > near_.size()) {
+    ++summary_.near_pairs_truncated_steps;
+  }
   double monitor_us = micros_since(range_start);
 
   double overall = kInf;

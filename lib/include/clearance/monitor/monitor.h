@@ -207,10 +207,20 @@ class Monitor {
   /// found() is false for links without geometry or partners. out is
   /// resized to num_links (allocating only when its size differs).
   void closest_per_link(std::vector<MonitorPair>& out) const;
+  /// How pairs_within treats out's capacity.
+  enum class OutCapacity {
+    kGrow,   ///< out grows as needed (setup and reports; may allocate, may throw bad_alloc)
+    kFixed,  ///< real time: out never grows beyond out.capacity(), so nothing allocates
+  };
   /// Every checked pair at signed distance <= max_distance (m), in no
-  /// particular order. out is cleared first; it allocates only when the
-  /// pairs outgrow its capacity.
-  void pairs_within(double max_distance, std::vector<MonitorPair>& out) const;
+  /// particular order. out is cleared first. Returns how many pairs are
+  /// within max_distance. With kGrow, out holds them all (it allocates only
+  /// when the pairs outgrow its capacity). With kFixed, out keeps the
+  /// out.capacity() closest of them (ties broken arbitrarily) and the rest
+  /// are dropped: truncation is a return value greater than out.size().
+  /// kFixed neither allocates nor throws; reserve out at setup.
+  std::size_t pairs_within(double max_distance, std::vector<MonitorPair>& out,
+                           OutCapacity capacity = OutCapacity::kGrow) const;
   /// Every distance, for reports: O(links x obstacles), no broad phase.
   /// Allocates only when a matrix changes size.
   void distance_matrices(DistanceMatrices& out) const;

@@ -46,7 +46,9 @@ class ArmController {
  public:
   /// @throws std::invalid_argument naming the arm, link or field: unknown
   ///         arm or link, a link not in the arm, more than kMaxArmJoints
-  ///         movable joints of the arm up to the end effector, or a
+  ///         movable joints of the arm up to the end effector, a movable
+  ///         joint of the arm with velocity limit 0 (named: the arm could
+  ///         never move, yet step() would report kOk), or a
   ///         non-positive or non-finite parameter.
   ArmController(const Monitor& monitor, const std::string& arm, const std::string& end_effector_link,
                 const ArmControllerParameters& parameters = {});

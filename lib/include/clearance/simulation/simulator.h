@@ -42,6 +42,9 @@ struct SimulationSummary {
   double min_clearance_m = 0.0;                                  ///< over the run, every class
   std::array<double, kNumPairClasses> min_clearance_by_class{};  ///< +inf where a class has no pair
   int steps = 0;
+  /// Steps at which more pairs were within the controllers' range than the
+  /// simulator's fixed buffer holds (4096): the closest were used, the rest dropped.
+  int near_pairs_truncated_steps = 0;
   double simulated_s = 0.0;
   double monitor_us_mean = 0.0, monitor_us_max = 0.0;
   double controller_us_mean = 0.0, controller_us_max = 0.0;
