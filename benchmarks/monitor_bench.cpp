@@ -13,7 +13,7 @@
 //       distance_to_obstacles the closest arm-obstacle pair;
 //       distance_to_own_links the closest self and arm-base pairs;
 //       loop                  update_pose and the minimum of every pair class.
-//   MonitorLoop/<engine>/<obstacles>: the loop for robots/mobile_manipulator.urdf
+//   MonitorLoop/<engine>/<obstacles>: the loop for robots/mobile_manipulator.urdf (with its SRDF)
 //     (two arms on a box base) among 1 to 10,000 obstacles.
 // engine = clearance | fcl. Joint values cycle through kConfigurations
 // configurations drawn within the joint limits before timing; obstacles are
@@ -35,6 +35,7 @@
 
 #include "clearance/adapters/fcl_monitor.h"
 #include "clearance/monitor/monitor.h"
+#include "clearance/robot/srdf.h"
 #include "clearance/robot/urdf_loader.h"
 
 namespace {
@@ -237,7 +238,11 @@ LoopScene& loop_scene(int obstacles) {
   auto& slot = scenes[obstacles];
   if (!slot) {
     slot = std::make_unique<LoopScene>(
-        LoopScene{Monitor(clearance::load_urdf(robot_path("mobile_manipulator.urdf"))), {}, {}, nullptr});
+        LoopScene{Monitor(clearance::apply_srdf(clearance::load_urdf(robot_path("mobile_manipulator.urdf")),
+                                                robot_path("mobile_manipulator.srdf"))),
+                  {},
+                  {},
+                  nullptr});
     std::mt19937_64 rng(kSeed + static_cast<std::uint64_t>(obstacles));
     slot->monitor.reserve_obstacles(obstacles);
     for (int i = 0; i < obstacles; ++i) slot->monitor.add_obstacle(room_obstacle(rng));

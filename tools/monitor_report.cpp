@@ -85,7 +85,8 @@ MonitorReport monitor_report(const json& raw, const std::string& plot_file) {
   }
 
   md << "\n## Monitor: the loop among obstacles\n\n"
-     << "`robots/mobile_manipulator.urdf` (two Gen3 arms on a box base, 19 links, 119 robot pairs): update and the "
+     << "`robots/mobile_manipulator.urdf` with its SRDF (two Gen3 arms on a torso lift, a box base with wheels, casters "
+        "and a pan-tilt head; 31 links, 25 joints): update and the "
         "minimum of all five pair classes, per loop. Obstacles: spheres, capsules and boxes of 2–40 cm in a 10 × 10 × "
         "2 m room, none within 1.3 m of the base centre. Median CPU µs per loop.\n\n"
      << "| obstacles | clearance µs | fcl µs | fcl / clearance |\n|--:|--:|--:|--:|\n";
