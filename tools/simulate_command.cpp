@@ -88,6 +88,7 @@ json summary_json(const Simulator& sim, const SimulationSummary& s) {
               {"min_clearance_m", number_or_null(s.min_clearance_m)},
               {"min_clearance_by_class_m", by_class},
               {"steps", s.steps},
+              {"near_pairs_truncated_steps", s.near_pairs_truncated_steps},
               {"simulated_s", s.simulated_s},
               {"dt_s", sc.dt},
               {"monitor_us", {{"mean", s.monitor_us_mean}, {"max", s.monitor_us_max}}},
