@@ -72,11 +72,11 @@ struct CollisionMatrix {
 ///         always_fraction outside (0, 1], never_margin negative or not finite.
 CollisionMatrix compute_collision_matrix(const RobotModel& model, const CollisionMatrixOptions& options = {});
 
-/// Writes an SRDF holding a <disable_collisions link1 link2 reason> for
+/// Writes an SRDF holding a `<disable_collisions link1 link2 reason>` for
 /// every disabled pair of `matrix`. With `merge_with` (an SRDF path), the
 /// output is that file with the new elements appended (its own elements,
-/// <disable_collisions> included, kept as written); otherwise a new
-/// <robot name="..."> document.
+/// `<disable_collisions>` included, kept as written); otherwise a new
+/// `<robot name="...">` document.
 /// @throws SrdfError naming the file: the input cannot be read or parsed,
 ///         or the output cannot be written.
 void write_collision_matrix_srdf(const std::string& out_path, const RobotModel& model, const CollisionMatrix& matrix,

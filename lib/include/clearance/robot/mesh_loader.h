@@ -48,12 +48,12 @@ constexpr int kMaxXmlDepth = 100;
 /// multiplied component-wise by `scale`. A negative scale component mirrors
 /// the mesh.
 ///
-/// COLLADA (.dae, or any file whose head holds "<COLLADA"): coordinates are
-/// as written in the file times its <asset><unit meter="..."> (1 if absent),
-/// node transforms applied; the <up_axis> is ignored (assimp's conversion to
+/// COLLADA (.dae, or any file whose head holds `<COLLADA`): coordinates are
+/// as written in the file times its `<asset><unit meter="...">` (1 if absent),
+/// node transforms applied; the `<up_axis>` is ignored (assimp's conversion to
 /// Y up is discarded), as ROS's geometric_shapes and RViz do. Before assimp
 /// sees the file it is pre-scanned with tinyxml2: the nesting depth, the unit,
-/// and every index list (<p>, <vcount>, <v>, <h>, <ph>) must hold plain
+/// and every index list (`<p>`, `<vcount>`, `<v>`, `<h>`, `<ph>`) must hold plain
 /// non-negative integers below 2^31 (assimp 5.2 loops forever on "1e308").
 ///
 /// Every mesh goes through assimp's aiProcess_ValidateDataStructure and

@@ -56,7 +56,7 @@ const char* geometry_source_name(GeometrySource source) noexcept;
 ///
 /// A mesh may be fitted with several primitives (fit_enclosing_parts): it then
 /// becomes part_count consecutive elements of its link, parts 0..part_count-1,
-/// named "<name>#<part>", each with the same mesh_file, mesh_scale and
+/// named `NAME#PART`, each with the same mesh_file, mesh_scale and
 /// mesh_vertices. Each part's primitive_volume is its own shape's; the
 /// whole-mesh volumes (source_volume, mesh_hull_volume, mesh_aabb_volume) are
 /// shared out in proportion to the parts' primitive volumes, so that they sum

@@ -58,8 +58,8 @@ RobotModel with_disabled_collisions(const RobotModel& model, const std::vector<D
 RobotModel apply_srdf(const RobotModel& model, const std::string& srdf_path, const SrdfOptions& options = {},
                       std::vector<DisabledCollision>* skipped = nullptr);
 
-/// One line per skipped pair: "FILE:LINE: <disable_collisions link1=.. link2=..>
-/// names a link the robot lacks", for warnings.
+/// One line per skipped pair, for warnings:
+/// `FILE:LINE: <disable_collisions link1=.. link2=..> names a link the robot lacks`.
 std::string describe_skipped(const std::vector<DisabledCollision>& skipped);
 
 /// Link pairs (i < j, sorted) checked for self-collision: both links have at
