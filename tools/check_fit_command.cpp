@@ -40,7 +40,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -59,6 +58,7 @@
 #include "clearance/adapters/fcl_mesh.h"
 #include "clearance/monitor/monitor.h"
 #include "clearance/robot/mesh_loader.h"
+#include "clearance/robot/urdf_loader.h"
 #include "commands.h"
 #include "progress_bar.h"
 #include "robot_args.h"
@@ -66,7 +66,6 @@
 namespace clearance::tools {
 namespace {
 
-namespace fs = std::filesystem;
 using nlohmann::json;
 
 // A pair we call colliding whose reference geometry is at least this far
@@ -121,38 +120,6 @@ struct LinkReference {
   std::string unavailable;  // why a visual mesh could not be read, when it could not
 };
 
-// "package://NAME/rest", "file:///abs", absolute, or relative to the URDF's
-// folder, resolved as load_urdf does (urdf_loader.h).
-std::string resolve_mesh_path(const std::string& filename, const RobotArgs& args) {
-  const std::string package_scheme = "package://", file_scheme = "file://";
-  if (filename.rfind(package_scheme, 0) == 0) {
-    const std::string rest = filename.substr(package_scheme.size());
-    const std::size_t slash = rest.find('/');
-    const std::string package = rest.substr(0, slash);
-    const std::string relative = slash == std::string::npos ? std::string() : rest.substr(slash + 1);
-    std::vector<std::string> roots = args.package_paths;
-    if (const char* env = std::getenv("ROS_PACKAGE_PATH")) {
-      std::stringstream list(env);
-      for (std::string root; std::getline(list, root, ':');) {
-        if (!root.empty()) roots.push_back(root);
-      }
-    }
-    for (const std::string& root : roots) {
-      std::error_code ec;
-      for (const fs::path& package_dir : {fs::path(root) / package, fs::path(root)}) {
-        if (package_dir == fs::path(root) && fs::path(root).filename() != package) continue;
-        const fs::path candidate = package_dir / relative;
-        if (fs::is_regular_file(candidate, ec)) return candidate.string();
-      }
-    }
-    throw std::invalid_argument(args.urdf + ": mesh '" + filename + "' not found in the package paths");
-  }
-  fs::path path =
-      filename.rfind(file_scheme, 0) == 0 ? fs::path(filename.substr(file_scheme.size())) : fs::path(filename);
-  if (path.is_relative()) path = fs::path(args.urdf).parent_path() / path;
-  return path.string();
-}
-
 Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
   double x = 0, y = 0, z = 0, w = 1;
   pose.rotation.getQuaternion(x, y, z, w);
@@ -185,7 +152,8 @@ class ReferenceBuilder {
       }
       case urdf::Geometry::MESH: {
         const auto& m = static_cast<const urdf::Mesh&>(geometry);
-        out.mesh = &mesh(resolve_mesh_path(m.filename, args_), Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z));
+        out.mesh = &mesh(resolve_mesh_filename(m.filename, args_.urdf, UrdfOptions{args_.package_paths}, where),
+                         Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z));
         out.geometry = out.mesh->geometry;
         break;
       }

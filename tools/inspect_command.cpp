@@ -2,10 +2,12 @@
 // joints and limits, the fitted collision primitives with their tightness,
 // and the link pairs left for self-collision checking.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -155,26 +157,19 @@ void print_grouping(const Monitor& monitor) {
     }
     std::printf("  arm '%s': %s\n", monitor.arm_names()[a].c_str(), names(arm).c_str());
   }
-  const auto pairs = monitor.checked_link_pairs();
-  std::array<int, kNumPairClasses> per_class{};
-  std::vector<PairClass> classes;
-  for (const auto& [a, b] : pairs) {
-    const int arm_a = monitor.arm_of_link(a), arm_b = monitor.arm_of_link(b);
-    PairClass c = PairClass::kSelf;
-    if (arm_a >= 0 && arm_b >= 0 && arm_a != arm_b) {
-      c = PairClass::kArmArm;
-    } else if ((arm_a < 0) != (arm_b < 0)) {
-      c = PairClass::kArmBase;
-    }
-    ++per_class[static_cast<std::size_t>(c)];
-    classes.push_back(c);
+  // The monitor's own classes, one per link pair (its element pairs share it).
+  std::map<std::pair<int, int>, PairClass> pairs;
+  for (const RobotElementPair& p : monitor.robot_element_pairs()) {
+    pairs[std::minmax(p.a.link, p.b.link)] = p.pair_class;
   }
+  std::array<int, kNumPairClasses> per_class{};
+  for (const auto& entry : pairs) ++per_class[static_cast<std::size_t>(entry.second)];
   std::printf("\nlink pairs checked by the monitor: %zu (self %d, arm_arm %d, arm_base %d)\n", pairs.size(),
               per_class[0], per_class[1], per_class[2]);
-  for (std::size_t i = 0; i < pairs.size(); ++i) {
-    std::printf("  %-9s %-28s %s\n", pair_class_name(classes[i]),
-                links[static_cast<std::size_t>(pairs[i].first)].name.c_str(),
-                links[static_cast<std::size_t>(pairs[i].second)].name.c_str());
+  for (const auto& [links_ab, pair_class] : pairs) {
+    std::printf("  %-9s %-28s %s\n", pair_class_name(pair_class),
+                links[static_cast<std::size_t>(links_ab.first)].name.c_str(),
+                links[static_cast<std::size_t>(links_ab.second)].name.c_str());
   }
 }
 

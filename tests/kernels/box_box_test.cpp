@@ -602,7 +602,7 @@ double SceneScale(const Box& a, const Box& b) {
 // A witness may sit off its surface by rounding of coordinates of that size.
 double WitnessTol(double scale) { return 1e-12 * scale; }
 
-// Fuzz finding (../shared/fuzz-findings/box_box_witness.cpp): boxes with the
+// Fuzz finding (the hostile-input round's box_box_witness case): boxes with the
 // same rotation in edge-to-edge contact, penetrating by 4.4e-13 m; p_WB was
 // 0.22 m outside box B (the contact strip's area centroid, lost to
 // cancellation). The exact distance is the long-double reference's.

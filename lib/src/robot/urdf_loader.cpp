@@ -360,46 +360,7 @@ class Loader {
   }
 
   std::string resolve(const std::string& filename, const std::string& where) const {
-    const std::string package_scheme = "package://", file_scheme = "file://";
-    if (filename.empty()) fail(where + ": mesh filename is empty");
-    if (filename.rfind(package_scheme, 0) == 0) {
-      const std::string rest = filename.substr(package_scheme.size());
-      const std::size_t slash = rest.find('/');
-      const std::string package = rest.substr(0, slash);
-      const std::string relative = slash == std::string::npos ? std::string() : rest.substr(slash + 1);
-      std::vector<std::string> roots = options_.package_paths;
-      if (const char* env = std::getenv("ROS_PACKAGE_PATH")) {
-        std::stringstream list(env);
-        for (std::string root; std::getline(list, root, ':');) {
-          if (!root.empty()) roots.push_back(root);
-        }
-      }
-      bool package_found = false;
-      std::string searched;
-      for (const std::string& root : roots) {
-        searched += (searched.empty() ? "" : ", ") + root;
-        std::error_code ec;
-        for (const fs::path& package_dir : {fs::path(root) / package, fs::path(root)}) {
-          if (package_dir == fs::path(root) && fs::path(root).filename() != package) continue;
-          if (!fs::is_directory(package_dir, ec)) continue;
-          package_found = true;
-          const fs::path candidate = package_dir / relative;
-          if (fs::is_regular_file(candidate, ec)) return candidate.string();
-        }
-      }
-      if (!package_found) {
-        fail(where + ": unknown package '" + package + "' in mesh filename '" + filename +
-             "' (package roots searched: " + (searched.empty() ? std::string("none") : searched) +
-             "; set UrdfOptions::package_paths or ROS_PACKAGE_PATH)");
-      }
-      fail(where + ": mesh file not found: '" + filename + "' (package '" + package + "' found, file missing)");
-    }
-    fs::path path =
-        filename.rfind(file_scheme, 0) == 0 ? fs::path(filename.substr(file_scheme.size())) : fs::path(filename);
-    if (path.is_relative()) path = fs::path(path_).parent_path() / path;
-    std::error_code ec;
-    if (!fs::is_regular_file(path, ec)) fail(where + ": mesh file not found: '" + path.string() + "'");
-    return path.string();
+    return resolve_mesh_filename(filename, path_, options_, where);
   }
 
   // The mesh fitted with one primitive or several (fit_enclosing_parts): one
@@ -466,6 +427,59 @@ class Loader {
 };
 
 }  // namespace
+
+namespace {
+[[noreturn]] void fail_resolving(const std::string& urdf_path, const std::string& what) {
+  throw UrdfError("load_urdf: " + urdf_path + ": " + what);
+}
+}  // namespace
+
+std::string resolve_mesh_filename(const std::string& filename, const std::string& urdf_path, const UrdfOptions& options,
+                                  const std::string& where) {
+  const std::string package_scheme = "package://", file_scheme = "file://";
+  if (filename.empty()) fail_resolving(urdf_path, where + ": mesh filename is empty");
+  if (filename.rfind(package_scheme, 0) == 0) {
+    const std::string rest = filename.substr(package_scheme.size());
+    const std::size_t slash = rest.find('/');
+    const std::string package = rest.substr(0, slash);
+    const std::string relative = slash == std::string::npos ? std::string() : rest.substr(slash + 1);
+    std::vector<std::string> roots = options.package_paths;
+    if (const char* env = std::getenv("ROS_PACKAGE_PATH")) {
+      std::stringstream list(env);
+      for (std::string root; std::getline(list, root, ':');) {
+        if (!root.empty()) roots.push_back(root);
+      }
+    }
+    bool package_found = false;
+    std::string searched;
+    for (const std::string& root : roots) {
+      searched += (searched.empty() ? "" : ", ") + root;
+      std::error_code ec;
+      for (const fs::path& package_dir : {fs::path(root) / package, fs::path(root)}) {
+        if (package_dir == fs::path(root) && fs::path(root).filename() != package) continue;
+        if (!fs::is_directory(package_dir, ec)) continue;
+        package_found = true;
+        const fs::path candidate = package_dir / relative;
+        if (fs::is_regular_file(candidate, ec)) return candidate.string();
+      }
+    }
+    if (!package_found) {
+      fail_resolving(urdf_path,
+                     where + ": unknown package '" + package + "' in mesh filename '" + filename +
+                         "' (package roots searched: " + (searched.empty() ? std::string("none") : searched) +
+                         "; set UrdfOptions::package_paths or ROS_PACKAGE_PATH)");
+    }
+    fail_resolving(urdf_path,
+                   where + ": mesh file not found: '" + filename + "' (package '" + package + "' found, file missing)");
+  }
+  fs::path path =
+      filename.rfind(file_scheme, 0) == 0 ? fs::path(filename.substr(file_scheme.size())) : fs::path(filename);
+  if (path.is_relative()) path = fs::path(urdf_path).parent_path() / path;
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec))
+    fail_resolving(urdf_path, where + ": mesh file not found: '" + path.string() + "'");
+  return path.string();
+}
 
 RobotModel load_urdf(const std::string& path, const UrdfOptions& options) {
   RobotModel model = Loader(path, options).load();

@@ -74,4 +74,12 @@ struct UrdfOptions {
 ///         non-finite mesh scale component, invalid limits.
 RobotModel load_urdf(const std::string& path, const UrdfOptions& options = {});
 
+/// The file a URDF mesh filename names, by the rules in the header notes
+/// ("package://", "file://", absolute, or relative to the folder of the URDF
+/// at `urdf_path`), for tools that read a URDF's meshes themselves.
+/// @throws UrdfError naming the URDF and `where` (the link and element):
+///         empty filename, unknown package, file missing.
+std::string resolve_mesh_filename(const std::string& filename, const std::string& urdf_path, const UrdfOptions& options,
+                                  const std::string& where);
+
 }  // namespace clearance
