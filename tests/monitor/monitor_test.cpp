@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
 #include <set>
 #include <thread>
@@ -14,6 +15,7 @@
 
 #include "clearance/robot/urdf_loader.h"
 #include "support/expect_throw_naming.h"
+#include "support/monitor_oracle.h"
 #include "support/monitor_scenes.h"
 #include "support/robot_configurations.h"
 
@@ -21,13 +23,15 @@ namespace clearance {
 namespace {
 
 using Eigen::Vector3d;
-using testing::brute_force_minimums;
 using testing::expect_throw_naming;
 using testing::random_obstacle;
 
 constexpr double kPi = 3.14159265358979323846;
 // Hand-derived distances go through a few rotations and square roots.
 constexpr double kHandTol = 1e-12;
+// The oracle places the shapes by its own forward kinematics: the same poses
+// up to rounding in a chain of about ten transforms, metres from the origin.
+constexpr double kOracleTol = 1e-10;
 
 std::string robot_path(const std::string& file) { return std::string(CLEARANCE_PROJECT_DIR) + "/robots/" + file; }
 
@@ -232,25 +236,87 @@ TEST(Monitor, HandModelMovesWithJointsAndBase) {
   EXPECT_TRUE(base.result.n_AB_W.isApprox(Vector3d::UnitY(), kHandTol));
 }
 
+// The grouping of dual_arm_box.urdf as its link names state it.
+const std::vector<std::string> kDualArmPrefixes = {"left_", "right_"};
+
+// The monitor's link pairs and classes, as (a, b, class) with a < b.
+std::set<std::tuple<int, int, PairClass>> monitor_link_pairs(const Monitor& m) {
+  std::set<std::tuple<int, int, PairClass>> out;
+  for (const RobotElementPair& p : m.robot_element_pairs()) {
+    out.insert({std::min(p.a.link, p.b.link), std::max(p.a.link, p.b.link), p.pair_class});
+  }
+  return out;
+}
+
+std::set<std::tuple<int, int, PairClass>> oracle_link_pair_set(const std::vector<testing::OracleLinkPair>& pairs) {
+  std::set<std::tuple<int, int, PairClass>> out;
+  for (const testing::OracleLinkPair& p : pairs) out.insert({p.link_a, p.link_b, p.pair_class});
+  return out;
+}
+
 TEST(Monitor, MobileManipulatorGroupsAndPairs) {
   const Monitor m(load_urdf(robot_path("dual_arm_box.urdf")));
   ASSERT_EQ(m.arm_names(), (std::vector<std::string>{"left", "right"}));
   EXPECT_EQ(m.base_links(), std::vector<int>{0});
-  std::array<int, kNumPairClasses> per_class{};
-  for (const auto& [a, b] : m.checked_link_pairs()) ++per_class[static_cast<int>(testing::expected_class(m, a, b))];
-  // Each arm: 8 links with geometry in a chain, C(8, 2) - 7 adjacent = 21
-  // pairs; arm-arm 8 x 8 less the two arm bases (both fixed to base_link,
-  // one rigid body) and each arm base against the other arm's shoulder
-  // (joined through the fixed mounts: adjacent); arm-base: base_link
-  // against the 6 links per arm beyond the shoulder.
+  const std::vector<int> arms = testing::arms_by_prefix(m.model(), kDualArmPrefixes);
+  for (int l = 0; l < m.model().num_links(); ++l) EXPECT_EQ(m.arm_of_link(l), arms[l]) << m.model().links()[l].name;
+  // The oracle's pairs against the hand count: each arm: 8 links with
+  // geometry in a chain, C(8, 2) - 7 adjacent = 21 pairs; arm-arm 8 x 8
+  // less the two arm bases (both fixed to base_link, one rigid body) and
+  // each arm base against the other arm's shoulder (joined through the
+  // fixed mounts: adjacent); arm-base: base_link against the 6 links per
+  // arm beyond the shoulder.
+  const auto oracle = testing::oracle_link_pairs(m.model(), arms);
+  const auto per_class = testing::oracle_pair_counts(oracle);
   EXPECT_EQ(per_class[static_cast<int>(PairClass::kSelf)], 42);
   EXPECT_EQ(per_class[static_cast<int>(PairClass::kArmArm)], 61);
   EXPECT_EQ(per_class[static_cast<int>(PairClass::kArmBase)], 12);
+  // The monitor's pairs and classes are the oracle's, one element per link here.
+  EXPECT_EQ(monitor_link_pairs(m), oracle_link_pair_set(oracle));
+  EXPECT_EQ(m.num_robot_pairs(), 42 + 61 + 12);
   const int left_base = m.model().link_index("left_base_link");
   const int right_base = m.model().link_index("right_base_link");
   const auto pairs = m.checked_link_pairs();
   EXPECT_EQ(std::count(pairs.begin(), pairs.end(), std::make_pair(left_base, right_base)), 0);
   EXPECT_EQ(m.body_name(m.closest().a).rfind("link ", 0), 0u);
+
+  // With adjacent pairs kept: the 7 chain neighbours per arm, each arm base
+  // against the other shoulder, and base_link against both shoulders.
+  MonitorOptions all;
+  all.check_adjacent_links = true;
+  const Monitor with_adjacent(load_urdf(robot_path("dual_arm_box.urdf")), all);
+  const auto oracle_all = testing::oracle_link_pairs(with_adjacent.model(), arms, true);
+  const auto all_per_class = testing::oracle_pair_counts(oracle_all);
+  EXPECT_EQ(all_per_class[static_cast<int>(PairClass::kSelf)], 42 + 14);
+  EXPECT_EQ(all_per_class[static_cast<int>(PairClass::kArmArm)], 61 + 2);
+  EXPECT_EQ(all_per_class[static_cast<int>(PairClass::kArmBase)], 12 + 2);
+  EXPECT_EQ(monitor_link_pairs(with_adjacent), oracle_link_pair_set(oracle_all));
+}
+
+// The hand model's pairs through the oracle: the hand-stated list of
+// GroupsAndPairsOfHandModel, and all six with adjacent pairs kept.
+TEST(Monitor, OracleAgreesOnHandModel) {
+  const RobotModel model = two_arm_model();
+  const std::vector<int> arms = testing::arms_by_prefix(model, {"a_", "b_"});
+  EXPECT_EQ(arms, (std::vector<int>{-1, 0, 0, 1}));
+  std::vector<std::pair<int, int>> got;
+  for (const auto& p : testing::oracle_link_pairs(model, arms)) got.push_back({p.link_a, p.link_b});
+  EXPECT_EQ(got, (std::vector<std::pair<int, int>>{{0, 2}, {1, 3}, {2, 3}}));
+  EXPECT_EQ(testing::oracle_link_pairs(model, arms, true).size(), 6u);
+  // Its distances at q = 0 are HandModelDistancesAtZero's hand values.
+  const std::vector<Shape> obstacles = {Sphere(Vector3d(0, 0.3, 1.2), 0.1), Halfspace(Vector3d::UnitZ(), -0.15)};
+  const auto best =
+      testing::oracle_minimums(model, arms, Eigen::Vector3d::Zero(), Eigen::Isometry3d::Identity(), obstacles);
+  EXPECT_EQ(best[static_cast<int>(PairClass::kSelf)], std::numeric_limits<double>::infinity());
+  EXPECT_NEAR(best[static_cast<int>(PairClass::kArmArm)], 0.5, kHandTol);
+  EXPECT_NEAR(best[static_cast<int>(PairClass::kArmBase)], 0.46, kHandTol);
+  EXPECT_NEAR(best[static_cast<int>(PairClass::kArmObstacle)], 0.06, kHandTol);
+  EXPECT_NEAR(best[static_cast<int>(PairClass::kBaseObstacle)], 0.05, kHandTol);
+  // a_2 = +90 deg about x and the base at (2, -1), yaw 90 deg
+  // (HandModelMovesWithJointsAndBase): a_link2's end 0.2 from b_link1's top.
+  const auto moved = testing::oracle_minimums(model, arms, Eigen::Vector3d(0.0, kPi / 2, 0.0),
+                                              testing::oracle_base_pose(2.0, -1.0, kPi / 2), {});
+  EXPECT_NEAR(moved[static_cast<int>(PairClass::kArmArm)], 0.2 - 0.09, kHandTol);
 }
 
 TEST(Monitor, ExplicitArms) {
@@ -306,11 +372,14 @@ TEST(Monitor, BadInputIsNamed) {
 }
 
 // Random scenes: every query equals checking every pair, including after
-// obstacles move, change type, and are removed.
+// obstacles move, change type, and are removed. The pairs, grouping, link
+// poses and element shapes come from the oracle (support/monitor_oracle.h),
+// the obstacles from the test's own record of what it added.
 TEST(Monitor, BroadPhaseEqualsEveryPair) {
   const double scale = std::getenv("CLEARANCE_TEST_SCALE") ? std::atof(std::getenv("CLEARANCE_TEST_SCALE")) : 1.0;
   const int scenes = std::max(10, static_cast<int>(150 * scale));
   Monitor m(load_urdf(robot_path("dual_arm_box.urdf")));
+  const std::vector<int> arms = testing::arms_by_prefix(m.model(), kDualArmPrefixes);
   std::mt19937_64 rng(7);
   std::vector<MonitorPair> per_link;
   std::vector<MonitorPair> near;
@@ -318,60 +387,82 @@ TEST(Monitor, BroadPhaseEqualsEveryPair) {
   for (int scene = 0; scene < scenes; ++scene) {
     SCOPED_TRACE("scene " + std::to_string(scene));
     m.clear_obstacles();
+    std::map<int, Shape> added;  // by handle id: what the monitor was given
+    auto add = [&](const Shape& s) { added[m.add_obstacle(s).id] = s; };
+    auto move = [&](ObstacleHandle h, const Shape& s) {
+      m.move_obstacle(h, s);
+      added[h.id] = s;
+    };
     const int count = std::uniform_int_distribution<int>(0, 400)(rng);
     const Vector3d centre(0, 0, 0.7);
-    for (int i = 0; i < count; ++i) m.add_obstacle(random_obstacle(rng, centre, 1.2));
-    if (scene % 3 == 0) m.add_obstacle(Halfspace(Vector3d(0.1, 0, 1), -0.05));
+    for (int i = 0; i < count; ++i) add(random_obstacle(rng, centre, 1.2));
+    if (scene % 3 == 0) add(Halfspace(Vector3d(0.1, 0, 1), -0.05));
     // Move a third, remove a fifth, turn one into a half-space and back.
     const std::vector<ObstacleHandle> handles = m.obstacle_handles();
     for (std::size_t i = 0; i < handles.size(); ++i) {
-      if (i % 3 == 0) m.move_obstacle(handles[i], random_obstacle(rng, centre, 1.2));
-      if (i % 5 == 1) m.remove_obstacle(handles[i]);
+      if (i % 3 == 0) move(handles[i], random_obstacle(rng, centre, 1.2));
+      if (i % 5 == 1) {
+        m.remove_obstacle(handles[i]);
+        added.erase(handles[i].id);
+      }
     }
     if (m.num_obstacles() > 2) {
       const ObstacleHandle h = m.obstacle_handles()[1];
-      m.move_obstacle(h, Halfspace(Vector3d(0, 1, 0), -2.0));
-      if (scene % 2 == 0) m.move_obstacle(h, random_obstacle(rng, centre, 1.2));
+      move(h, Halfspace(Vector3d(0, 1, 0), -2.0));
+      if (scene % 2 == 0) move(h, random_obstacle(rng, centre, 1.2));
     }
-    ASSERT_EQ(m.update(testing::random_q(m.model(), rng), BasePose{0.1 * scene, -0.05 * scene, 0.3 * scene}),
-              KinematicsStatus::kOk);
+    const Eigen::VectorXd q = testing::random_q(m.model(), rng);
+    const BasePose base{0.1 * scene, -0.05 * scene, 0.3 * scene};
+    ASSERT_EQ(m.update(q, base), KinematicsStatus::kOk);
+    std::vector<Shape> obstacles;
+    for (const auto& [id, s] : added) obstacles.push_back(s);
+    ASSERT_EQ(static_cast<int>(obstacles.size()), m.num_obstacles());
 
-    const auto brute = brute_force_minimums(m);
+    const auto oracle =
+        testing::oracle_distances(m.model(), arms, q, testing::oracle_base_pose(base.x, base.y, base.yaw), obstacles);
+    const auto brute = testing::oracle_minimums(oracle);
     const ClassMinimums got = m.closest_by_class();
     double overall = std::numeric_limits<double>::infinity();
     for (int c = 0; c < kNumPairClasses; ++c) {
-      // The same kernel on the same shapes: bit-identical.
-      EXPECT_EQ(got[static_cast<std::size_t>(c)].distance(), brute[static_cast<std::size_t>(c)])
-          << pair_class_name(static_cast<PairClass>(c));
-      EXPECT_EQ(got[static_cast<std::size_t>(c)].found(), std::isfinite(brute[static_cast<std::size_t>(c)]));
-      overall = std::min(overall, brute[static_cast<std::size_t>(c)]);
+      const double want = brute[static_cast<std::size_t>(c)];
+      const double have = got[static_cast<std::size_t>(c)].distance();
+      if (std::isfinite(want)) {
+        EXPECT_NEAR(have, want, kOracleTol) << pair_class_name(static_cast<PairClass>(c));
+      } else {
+        EXPECT_EQ(have, want) << pair_class_name(static_cast<PairClass>(c));
+      }
+      EXPECT_EQ(got[static_cast<std::size_t>(c)].found(), std::isfinite(want));
+      overall = std::min(overall, want);
     }
-    EXPECT_EQ(m.closest().distance(), overall);
+    EXPECT_NEAR(m.closest().distance(), overall, kOracleTol);
 
-    // Per link and within a range, against the matrices (every pair, no broad phase).
-    DistanceMatrices mat;
-    m.distance_matrices(mat);
+    // Per link and within a range, against the oracle's every pair.
+    const std::vector<double> want_per_link = testing::oracle_per_link_minimums(m.model(), oracle);
     m.closest_per_link(per_link);
     for (int l = 0; l < m.model().num_links(); ++l) {
-      double want = std::numeric_limits<double>::infinity();
-      if (mat.link_obstacle.cols() > 0) want = mat.link_obstacle.row(l).minCoeff();
-      want = std::min(want, mat.link_link.row(l).minCoeff());
-      EXPECT_EQ(per_link[static_cast<std::size_t>(l)].distance(), want) << m.model().links()[l].name;
-      if (per_link[static_cast<std::size_t>(l)].found()) {
-        EXPECT_EQ(per_link[static_cast<std::size_t>(l)].a.link, l);
+      const double want = want_per_link[static_cast<std::size_t>(l)];
+      const MonitorPair& have = per_link[static_cast<std::size_t>(l)];
+      if (std::isfinite(want)) {
+        EXPECT_NEAR(have.distance(), want, kOracleTol) << m.model().links()[l].name;
+      } else {
+        EXPECT_FALSE(have.found()) << m.model().links()[l].name;
+      }
+      if (have.found()) {
+        EXPECT_EQ(have.a.link, l);
       }
     }
     for (double range : {-0.01, 0.0, 0.05, 0.3}) {
       m.pairs_within(range, near);
-      long want = 0;
-      for (Eigen::Index r = 0; r < mat.link_obstacle.rows(); ++r) {
-        // Links have one element each here, so entries are pair distances.
-        for (Eigen::Index o = 0; o < mat.link_obstacle.cols(); ++o) want += mat.link_obstacle(r, o) <= range;
-        for (Eigen::Index o = r + 1; o < mat.link_link.cols(); ++o) want += mat.link_link(r, o) <= range;
+      // Pairs within the tolerance of the range may fall either side.
+      long surely = 0, maybe = 0;
+      for (const testing::OracleDistance& d : oracle) {
+        surely += d.distance <= range - kOracleTol;
+        maybe += d.distance <= range + kOracleTol;
       }
-      EXPECT_EQ(static_cast<long>(near.size()), want) << "range " << range;
+      EXPECT_GE(static_cast<long>(near.size()), surely) << "range " << range;
+      EXPECT_LE(static_cast<long>(near.size()), maybe) << "range " << range;
       for (const MonitorPair& p : near) EXPECT_LE(p.distance(), range);
-      compared += want;
+      compared += surely;
     }
   }
   std::cout << "scenes " << scenes << ", pairs in ranges compared " << compared << "\n";
