@@ -128,6 +128,30 @@ TEST(UrdfHostile, MeshFindingsNameFileLinkAndCause) {
   for (const Finding& f : findings) expect_refused(kFindings + f.file, f.words);
 }
 
+// Cylinders far outside the shapes' valid range (shapes.h: sizes to 1e4 m):
+// accepted before, the 1e308 one as a capsule with an infinite core that hid
+// an overlapping pair (+inf instead of -0.08 m), the 1e100 one with a
+// distance of +2.90 m for the same overlap.
+TEST(UrdfHostile, HugeCylinderRefusedNamingTheLink) {
+  const std::vector<Finding> findings = {
+      {"cylinder_1e308.urdf", {"link 'a'", "cylinder length", "over the limit of 20000 m"}},
+      {"cylinder_1e308_missed_collision.urdf", {"link 'left_a'", "cylinder length", "over the limit of 20000 m"}},
+      {"cylinder_1e100_wrong_distance.urdf", {"link 'left_a'", "cylinder length", "1e+100"}},
+  };
+  for (const Finding& f : findings) expect_refused(kFindings + f.file, f.words);
+}
+
+// A shape placed beyond the coordinate range by its origin: the shape's own
+// range error, with the link named.
+TEST(UrdfHostile, FarOriginRefusedNamingTheLink) {
+  TempDir dir;
+  const std::string path = dir.write(
+      "far.urdf",
+      "<robot name=\"far\"><link name=\"a\"><collision><origin xyz=\"1e6 0 0\"/>"
+      "<geometry><sphere radius=\"0.1\"/></geometry></collision></link></robot>");
+  expect_refused(path, {"link 'a' collision 0", "Sphere.centre", "within +-100000 m"});
+}
+
 // mk_sparse_solid_3g.sh: a 3 GiB "solid" STL, sparse here too, refused by
 // its size before anything reads it.
 TEST(UrdfHostile, HugeMeshRefusedBySize) {

@@ -229,7 +229,17 @@ class Loader {
     const int index = static_cast<int>(links_.size());
     for (std::size_t i = 0; i < urdf_link->collision_array.size(); ++i) {
       const std::string fallback = link.name + "/collision_" + std::to_string(i);
-      for (CollisionElement& part : collision(*urdf_link, *urdf_link->collision_array[i], fallback)) {
+      std::vector<CollisionElement> parts;
+      try {
+        parts = collision(*urdf_link, *urdf_link->collision_array[i], fallback);
+      } catch (const UrdfError&) {
+        throw;
+      } catch (const std::invalid_argument& e) {
+        // A shape constructor's range check (shapes.h): an origin beyond
+        // kMaxCoordinate, say. Its message names the field, not the link.
+        fail("link '" + link.name + "' collision " + std::to_string(i) + ": " + e.what());
+      }
+      for (CollisionElement& part : parts) {
         link.collisions.push_back(std::move(part));  // a mesh may become several parts
       }
     }
@@ -285,12 +295,21 @@ class Loader {
     return out;
   }
 
+  // `max` (m) is the shapes' valid range (shapes.h): kMaxShapeSize for a
+  // radius, twice it for a full length (box size, cylinder length). Beyond
+  // it the kernels' error bound does not hold (a 1e100 m cylinder gave a
+  // wrong distance, 1e308 an infinite core that hid a collision).
   static void check_dimension(double value, const std::string& field, const std::string& where,
-                              const std::function<void(const std::string&)>& on_error) {
+                              const std::function<void(const std::string&)>& on_error, double max) {
     if (!std::isfinite(value)) on_error(where + ": " + field + " is not finite");
     if (value <= 0.0) {
       std::ostringstream text;
       text << where << ": " << field << " is zero or negative (" << value << ")";
+      on_error(text.str());
+    }
+    if (value > max) {
+      std::ostringstream text;
+      text << where << ": " << field << " is " << value << " m, over the limit of " << max << " m";
       on_error(text.str());
     }
   }
@@ -321,7 +340,7 @@ class Loader {
     switch (c.geometry->type) {
       case urdf::Geometry::SPHERE: {
         const auto& s = static_cast<const urdf::Sphere&>(*c.geometry);
-        check_dimension(s.radius, "sphere radius", where, on_error);
+        check_dimension(s.radius, "sphere radius", where, on_error, kMaxShapeSize);
         out.source = GeometrySource::kSphere;
         out.shape_L = Sphere(X_LC.translation(), s.radius);
         out.source_volume = shape_volume(out.shape_L);
@@ -329,9 +348,9 @@ class Loader {
       }
       case urdf::Geometry::BOX: {
         const auto& b = static_cast<const urdf::Box&>(*c.geometry);
-        check_dimension(b.dim.x, "box size x", where, on_error);
-        check_dimension(b.dim.y, "box size y", where, on_error);
-        check_dimension(b.dim.z, "box size z", where, on_error);
+        check_dimension(b.dim.x, "box size x", where, on_error, 2.0 * kMaxShapeSize);
+        check_dimension(b.dim.y, "box size y", where, on_error, 2.0 * kMaxShapeSize);
+        check_dimension(b.dim.z, "box size z", where, on_error, 2.0 * kMaxShapeSize);
         out.source = GeometrySource::kBox;
         out.shape_L = Box(X_LC, 0.5 * Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z));
         out.source_volume = shape_volume(out.shape_L);
@@ -339,8 +358,8 @@ class Loader {
       }
       case urdf::Geometry::CYLINDER: {
         const auto& cyl = static_cast<const urdf::Cylinder&>(*c.geometry);
-        check_dimension(cyl.radius, "cylinder radius", where, on_error);
-        check_dimension(cyl.length, "cylinder length", where, on_error);
+        check_dimension(cyl.radius, "cylinder radius", where, on_error, kMaxShapeSize);
+        check_dimension(cyl.length, "cylinder length", where, on_error, 2.0 * kMaxShapeSize);
         out.source = GeometrySource::kCylinder;
         const Eigen::Vector3d half(0.0, 0.0, 0.5 * cyl.length);
         out.shape_L = Capsule(X_LC * (-half), X_LC * half, cyl.radius);

@@ -70,7 +70,9 @@ struct UrdfOptions {
 ///         reachable from the root (naming them and their joint cycle);
 ///         unsupported joint type (floating, planar), unknown
 ///         package, mesh missing, unreadable or refused by load_mesh (with
-///         its reason), zero, negative or non-finite dimension, zero or
+///         its reason), zero, negative or non-finite dimension or one over the shapes'
+///         range (a radius over kMaxShapeSize, a box size or cylinder length over
+///         twice it; a shape beyond kMaxCoordinate, naming the link), zero or
 ///         non-finite mesh scale component, invalid limits.
 RobotModel load_urdf(const std::string& path, const UrdfOptions& options = {});
 
