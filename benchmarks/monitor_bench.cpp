@@ -15,6 +15,10 @@
 //       loop                  update_pose and the minimum of every pair class.
 //   MonitorLoop/<engine>/<obstacles>: the loop for robots/mobile_manipulator.urdf (with its SRDF)
 //     (two arms on a box base) among 1 to 10,000 obstacles.
+//   MovingObstacles/<engine>/<obstacles>: the same loop while every obstacle
+//     moves (tracked objects): each cycle first moves all obstacles along
+//     circles of kOrbitRadius, kOrbitFrames steps a lap (about 2 mm a step;
+//     fcl: setTransform + computeAABB each, then the manager's update()).
 // engine = clearance | fcl. Joint values cycle through kConfigurations
 // configurations drawn within the joint limits before timing; obstacles are
 // spheres, capsules and boxes (2–40 cm) in a 10 x 10 x 2 m room around the
@@ -258,6 +262,67 @@ LoopScene& loop_scene(int obstacles) {
 
 void BM_MonitorLoop(benchmark::State& state, bool fcl, int obstacles) { run_loop(state, loop_scene(obstacles), fcl); }
 
+// --- Moving obstacles.
+
+constexpr int kOrbitFrames = 64;
+constexpr double kOrbitRadius = 0.02;
+
+struct MovingScene {
+  LoopScene loop;
+  std::vector<std::vector<Shape>> frames;  // frames[k][i]: obstacle i at step k
+};
+
+MovingScene& moving_scene(int obstacles) {
+  static std::map<int, std::unique_ptr<MovingScene>> scenes;
+  auto& slot = scenes[obstacles];
+  if (!slot) {
+    const LoopScene& still = loop_scene(obstacles);
+    slot = std::make_unique<MovingScene>(MovingScene{LoopScene{still.monitor, still.q, still.base, nullptr}, {}});
+    std::mt19937_64 rng(kSeed);
+    std::uniform_real_distribution<double> phase(0.0, 2.0 * M_PI);
+    const std::vector<clearance::ObstacleHandle>& handles = slot->loop.monitor.obstacle_handles();
+    std::vector<double> phases(handles.size());
+    for (double& p : phases) p = phase(rng);
+    slot->frames.resize(kOrbitFrames);
+    for (int k = 0; k < kOrbitFrames; ++k) {
+      for (std::size_t i = 0; i < handles.size(); ++i) {
+        const double a = phases[i] + 2.0 * M_PI * k / kOrbitFrames;
+        const Eigen::Isometry3d X(Eigen::Translation3d(kOrbitRadius * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0)));
+        slot->frames[static_cast<std::size_t>(k)].push_back(
+            clearance::transformed(X, still.monitor.obstacle(handles[i])));
+      }
+    }
+    slot->loop.fcl = std::make_unique<FclMonitor>(slot->loop.monitor);
+  }
+  return *slot;
+}
+
+void BM_MovingObstacles(benchmark::State& state, bool fcl, int obstacles) {
+  MovingScene& s = moving_scene(obstacles);
+  Monitor& monitor = s.loop.monitor;
+  const std::vector<clearance::ObstacleHandle>& handles = monitor.obstacle_handles();
+  std::size_t i = 0;
+  double closest = 0.0;
+  for (auto _ : state) {
+    const std::size_t k = i++;
+    const std::vector<Shape>& frame = s.frames[k % s.frames.size()];
+    for (std::size_t o = 0; o < handles.size(); ++o) monitor.move_obstacle(handles[o], frame[o]);
+    monitor.update(s.loop.q[k % s.loop.q.size()], s.loop.base[k % s.loop.base.size()]);
+    clearance::ClassMinimums m;
+    if (fcl) {
+      s.loop.fcl->move_obstacles(monitor);
+      s.loop.fcl->sync(monitor);
+      m = s.loop.fcl->closest_by_class();
+    } else {
+      m = monitor.closest_by_class();
+    }
+    closest = m[0].distance();
+    benchmark::DoNotOptimize(m);
+  }
+  benchmark::DoNotOptimize(std::as_const(closest));
+  state.counters["obstacles"] = monitor.num_obstacles();
+}
+
 void register_all() {
   for (const bool fcl : {false, true}) {
     const std::string engine = fcl ? "fcl" : "clearance";
@@ -279,6 +344,14 @@ void register_all() {
           "MonitorLoop/" + std::string(fcl ? "fcl" : "clearance") + "/" + std::to_string(obstacles);
       benchmark::RegisterBenchmark(
           name.c_str(), [fcl, obstacles](benchmark::State& state) { BM_MonitorLoop(state, fcl, obstacles); });
+    }
+  }
+  for (const int obstacles : {100, 1000}) {
+    for (const bool fcl : {false, true}) {
+      const std::string name =
+          "MovingObstacles/" + std::string(fcl ? "fcl" : "clearance") + "/" + std::to_string(obstacles);
+      benchmark::RegisterBenchmark(
+          name.c_str(), [fcl, obstacles](benchmark::State& state) { BM_MovingObstacles(state, fcl, obstacles); });
     }
   }
 }

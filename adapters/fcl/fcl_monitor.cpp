@@ -277,6 +277,16 @@ void FclMonitor::sync(const Monitor& monitor) {
 
 void FclMonitor::sync_obstacles(const Monitor& monitor) { impl_->rebuild_obstacles(monitor); }
 
+void FclMonitor::move_obstacles(const Monitor& monitor) {
+  Impl& m = *impl_;
+  for (std::size_t i = 0; i < m.obstacle_objects.size(); ++i) {
+    fcl::CollisionObjectd& object = *m.obstacle_objects[i];
+    object.setTransform(make_pose(monitor.obstacle(m.obstacle_handles[i])));
+    object.computeAABB();
+  }
+  m.manager->update();
+}
+
 MonitorPair FclMonitor::closest(PairClass pair_class) const {
   MonitorPair best;
   best.pair_class = pair_class;

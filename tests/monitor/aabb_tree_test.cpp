@@ -9,7 +9,10 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <limits>
 #include <set>
+#include <stdexcept>
+#include <vector>
 
 namespace clearance {
 namespace {
@@ -22,12 +25,18 @@ Aabb random_box(std::mt19937_64& rng, double spread) {
   return {c - h, c + h};
 }
 
-// Height of a balanced tree with n leaves plus the slack the tree allows.
-int height_bound(int n) { return static_cast<int>(std::ceil(std::log2(std::max(n, 2)))) + AabbTree::kHeightSlack; }
+// The height bound of an AVL tree with n leaves (Knuth, TAOCP 6.2.3):
+// h < 1.4405 log2(n + 2) - 0.3277.
+int height_bound(int n) { return static_cast<int>(std::floor(1.4405 * std::log2(n + 2.0) - 0.3277)); }
 
-TEST(AabbTree, QueriesMatchBruteForceThroughEdits) {
+class AabbTreeEdits : public ::testing::TestWithParam<double> {};
+
+// With a margin the tree holds fat boxes; the visitor then tests the tight
+// box, as the monitor does, and must find the same leaves.
+TEST_P(AabbTreeEdits, QueriesMatchBruteForceThroughEdits) {
+  const double margin = GetParam();
   std::mt19937_64 rng(3);
-  AabbTree tree;
+  AabbTree tree(margin);
   std::map<int, Aabb> live;  // payload -> box
   std::map<int, int> leaf_of;
   int next_payload = 0;
@@ -49,11 +58,19 @@ TEST(AabbTree, QueriesMatchBruteForceThroughEdits) {
       if (r <= 2) {
         it->second = random_box(rng, 2.0);
         tree.move(leaf_of[it->first], it->second);
+      } else if (r <= 5) {
+        // A small motion: with a margin, mostly inside the fat box.
+        std::uniform_real_distribution<double> jitter(-0.01, 0.01);
+        const Eigen::Vector3d step(jitter(rng), jitter(rng), jitter(rng));
+        it->second = {it->second.lower + step, it->second.upper + step};
+        tree.move(leaf_of[it->first], it->second);
       }
       ++it;
     }
     ASSERT_EQ(tree.size(), static_cast<int>(live.size()));
+    ASSERT_TRUE(tree.is_consistent()) << "round " << round;
     EXPECT_LE(tree.height(), height_bound(tree.size()));
+    for (const auto& [payload, box] : live) ASSERT_TRUE(tree.box(leaf_of[payload]).contains(box)) << payload;
 
     const Aabb probe = random_box(rng, 2.0);
     for (double range : {0.0, 0.1, 0.5}) {
@@ -63,7 +80,9 @@ TEST(AabbTree, QueriesMatchBruteForceThroughEdits) {
       }
       std::set<int> got;
       tree.query([&](const Aabb& node) { return may_be_within(probe, node, range); },
-                 [&](int payload) { got.insert(payload); });
+                 [&](int payload) {
+                   if (may_be_within(probe, live.at(payload), range)) got.insert(payload);
+                 });
       EXPECT_EQ(got, want) << "round " << round << " range " << range;
     }
     // Nearest box by gap: branch and bound visits a leaf with the least gap.
@@ -82,18 +101,51 @@ TEST(AabbTree, QueriesMatchBruteForceThroughEdits) {
   }
 }
 
+INSTANTIATE_TEST_SUITE_P(Margins, AabbTreeEdits, ::testing::Values(0.0, 0.05));
+
 TEST(AabbTree, SortedInsertionStaysShallow) {
-  // Boxes along a line, inserted in order: the worst case for insertion
-  // without rebalancing; the rebuild keeps the height bounded.
+  // Boxes along a line, inserted in order, then removed from one end: the
+  // worst cases for insertion and removal without rebalancing.
   AabbTree tree;
+  std::vector<int> leaves;
   for (int i = 0; i < 5000; ++i) {
     const Eigen::Vector3d c(0.01 * i, 0, 0);
-    tree.insert({c.array() - 0.004, c.array() + 0.004}, i);
+    leaves.push_back(tree.insert({c.array() - 0.004, c.array() + 0.004}, i));
     ASSERT_LE(tree.height(), height_bound(tree.size())) << i;
   }
+  ASSERT_TRUE(tree.is_consistent());
+  for (int i = 0; i < 4000; ++i) {
+    tree.remove(leaves[static_cast<std::size_t>(i)]);
+    ASSERT_LE(tree.height(), height_bound(tree.size())) << i;
+  }
+  ASSERT_TRUE(tree.is_consistent());
   tree.clear();
   EXPECT_EQ(tree.size(), 0);
   EXPECT_EQ(tree.height(), -1);
+}
+
+// A move inside the fat box leaves the tree alone; one beyond it, or one that
+// leaves the fat box more than four margins too loose, re-inserts the leaf.
+TEST(AabbTree, FatBoxesAbsorbSmallMoves) {
+  AabbTree tree(0.1);
+  const Aabb box{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1)};
+  const int leaf = tree.insert(box, 7);
+  tree.insert({Eigen::Vector3d(3, 0, 0), Eigen::Vector3d(4, 1, 1)}, 8);
+  EXPECT_TRUE(tree.box(leaf).lower.isApprox(Eigen::Vector3d::Constant(-0.1)));
+  EXPECT_TRUE(tree.box(leaf).upper.isApprox(Eigen::Vector3d::Constant(1.1)));
+  const Eigen::Vector3d small(0.05, -0.05, 0.09);
+  EXPECT_FALSE(tree.move(leaf, {box.lower + small, box.upper + small}));
+  EXPECT_TRUE(tree.box(leaf).lower.isApprox(Eigen::Vector3d::Constant(-0.1)));
+  const Eigen::Vector3d large(0.11, 0, 0);
+  EXPECT_TRUE(tree.move(leaf, {box.lower + large, box.upper + large}));
+  EXPECT_NEAR(tree.box(leaf).lower.x(), 0.01, 1e-15);
+  // Shrunk to a point in the middle: more than 0.4 m of slack on each side.
+  const Eigen::Vector3d middle(0.61, 0.5, 0.5);
+  EXPECT_TRUE(tree.move(leaf, {middle, middle}));
+  EXPECT_TRUE(tree.is_consistent());
+  EXPECT_EQ(tree.payload(leaf), 7);
+  EXPECT_THROW(AabbTree(-1.0), std::invalid_argument);
+  EXPECT_THROW(AabbTree(std::numeric_limits<double>::quiet_NaN()), std::invalid_argument);
 }
 
 }  // namespace

@@ -2,8 +2,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace clearance {
+
+AabbTree::AabbTree(double margin) : margin_(margin) {
+  if (!(margin >= 0.0) || !std::isfinite(margin)) {
+    throw std::invalid_argument("AabbTree: margin must be finite and >= 0, got " + std::to_string(margin));
+  }
+}
+
+Aabb AabbTree::fattened(const Aabb& box) const noexcept {
+  return {box.lower.array() - margin_, box.upper.array() + margin_};
+}
 
 void AabbTree::reserve(int leaves) {
   const std::size_t nodes = 2 * static_cast<std::size_t>(std::max(leaves, 1));
@@ -51,11 +63,10 @@ int AabbTree::insert(const Aabb& box, int payload) {
   if (leaves_scratch_.capacity() < static_cast<std::size_t>(leaf_count_ + 1)) {
     leaves_scratch_.reserve(2 * static_cast<std::size_t>(leaf_count_ + 1));
   }
-  node(leaf).box = box;
+  node(leaf).box = fattened(box);
   node(leaf).payload = payload;
   insert_leaf(leaf);
   ++leaf_count_;
-  rebuild_if_too_tall();
   return leaf;
 }
 
@@ -65,11 +76,18 @@ void AabbTree::remove(int leaf) noexcept {
   --leaf_count_;
 }
 
-void AabbTree::move(int leaf, const Aabb& box) noexcept {
+bool AabbTree::move(int leaf, const Aabb& box) noexcept {
+  const Aabb& fat = node(leaf).box;
+  // A box that shrank (or a fast mover's) would keep a loose fat box: bound
+  // the looseness to four margins a side.
+  const double loose = 4.0 * margin_;
+  const bool fits = fat.contains(box) && ((box.lower - fat.lower).array() <= loose).all() &&
+                    ((fat.upper - box.upper).array() <= loose).all();
+  if (fits) return false;
   remove_leaf(leaf);
-  node(leaf).box = box;
+  node(leaf).box = fattened(box);
   insert_leaf(leaf);
-  rebuild_if_too_tall();
+  return true;
 }
 
 void AabbTree::clear() noexcept {
@@ -115,15 +133,9 @@ void AabbTree::insert_leaf(int leaf) noexcept {
   node(parent).parent = old_parent;
   node(parent).left = sibling;
   node(parent).right = leaf;
+  replace_child(old_parent, sibling, parent);
   node(sibling).parent = parent;
   node(leaf).parent = parent;
-  if (old_parent == kNone) {
-    root_ = parent;
-  } else if (node(old_parent).left == sibling) {
-    node(old_parent).left = parent;
-  } else {
-    node(old_parent).right = parent;
-  }
   refit_upwards(parent);
 }
 
@@ -135,36 +147,98 @@ void AabbTree::remove_leaf(int leaf) noexcept {
   const int parent = node(leaf).parent;
   const int grandparent = node(parent).parent;
   const int sibling = node(parent).left == leaf ? node(parent).right : node(parent).left;
-  if (grandparent == kNone) {
-    root_ = sibling;
-    node(sibling).parent = kNone;
-  } else {
-    if (node(grandparent).left == parent) {
-      node(grandparent).left = sibling;
-    } else {
-      node(grandparent).right = sibling;
-    }
-    node(sibling).parent = grandparent;
-    refit_upwards(grandparent);
-  }
+  replace_child(grandparent, parent, sibling);
+  node(sibling).parent = grandparent;
   free_node(parent);
+  refit_upwards(grandparent);
+}
+
+void AabbTree::update_from_children(int id) noexcept {
+  Node& n = node(id);
+  const Node& l = node(n.left);
+  const Node& r = node(n.right);
+  n.box = l.box.merged(r.box);
+  n.height = 1 + std::max(l.height, r.height);
 }
 
 void AabbTree::refit_upwards(int id) noexcept {
   while (id != kNone) {
-    Node& n = node(id);
-    const Node& l = node(n.left);
-    const Node& r = node(n.right);
-    n.box = l.box.merged(r.box);
-    n.height = 1 + std::max(l.height, r.height);
-    id = n.parent;
+    id = balance(id);
+    update_from_children(id);
+    id = node(id).parent;
   }
 }
 
-void AabbTree::rebuild_if_too_tall() noexcept {
-  if (leaf_count_ < 2) return;
-  const int balanced = static_cast<int>(std::ceil(std::log2(static_cast<double>(leaf_count_))));
-  if (height() > balanced + kHeightSlack) rebuild();
+void AabbTree::replace_child(int parent, int old_child, int new_child) noexcept {
+  if (parent == kNone) {
+    root_ = new_child;
+  } else if (node(parent).left == old_child) {
+    node(parent).left = new_child;
+  } else {
+    node(parent).right = new_child;
+  }
+}
+
+// One AVL rotation at `a` when its subtrees' heights differ by two (an edit
+// changes a subtree's height by at most one, so never more). The taller
+// child c takes a's place; of c's children, the taller stays with c and the
+// shorter moves to a. Children are unordered, so this single rotation does
+// what an ordered AVL tree needs a double rotation for, and both a and c end
+// balanced. Returns the node now at a's place.
+int AabbTree::balance(int a) noexcept {
+  Node& na = node(a);
+  if (na.is_leaf()) return a;
+  const int skew = node(na.right).height - node(na.left).height;
+  if (skew >= -1 && skew <= 1) return a;
+  const bool right_taller = skew > 1;
+  const int c = right_taller ? na.right : na.left;
+  Node& nc = node(c);
+  const int f = nc.left;
+  const int g = nc.right;
+  const int taller = node(f).height >= node(g).height ? f : g;
+  const int shorter = taller == f ? g : f;
+  // c replaces a under a's parent; a becomes c's child in place of `shorter`.
+  nc.parent = na.parent;
+  replace_child(na.parent, a, c);
+  na.parent = c;
+  nc.left = a;
+  nc.right = taller;
+  if (right_taller) {
+    na.right = shorter;
+  } else {
+    na.left = shorter;
+  }
+  node(shorter).parent = a;
+  update_from_children(a);
+  update_from_children(c);
+  return c;
+}
+
+bool AabbTree::is_consistent() const noexcept {
+  if (root_ == kNone) return leaf_count_ == 0;
+  if (node(root_).parent != kNone) return false;
+  int leaves = 0;
+  std::array<int, kMaxDepth + 1> stack;
+  int top = 0;
+  stack[top++] = root_;
+  while (top > 0) {
+    const int id = stack[--top];
+    const Node& n = node(id);
+    if (n.is_leaf()) {
+      if (n.height != 0 || n.right != kNone) return false;
+      ++leaves;
+      continue;
+    }
+    const Node& l = node(n.left);
+    const Node& r = node(n.right);
+    if (l.parent != id || r.parent != id) return false;
+    if (n.height != 1 + std::max(l.height, r.height) || std::abs(l.height - r.height) > 1) return false;
+    if (!n.box.contains(l.box) || !n.box.contains(r.box)) return false;
+    if (top + 2 > kMaxDepth + 1) return false;
+    stack[top++] = n.left;
+    stack[top++] = n.right;
+  }
+  return leaves == leaf_count_;
 }
 
 void AabbTree::rebuild() noexcept {

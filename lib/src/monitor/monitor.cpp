@@ -146,6 +146,11 @@ Eigen::Isometry3d BasePose::to_isometry() const noexcept {
 }
 
 Monitor::Monitor(RobotModel model, MonitorOptions options) : model_(std::move(model)), state_(model_) {
+  if (!(options.obstacle_box_margin >= 0.0) || !std::isfinite(options.obstacle_box_margin)) {
+    throw std::invalid_argument("monitor: MonitorOptions::obstacle_box_margin must be finite and >= 0 m, got " +
+                                std::to_string(options.obstacle_box_margin));
+  }
+  tree_ = AabbTree(options.obstacle_box_margin);
   group_links(options);
   list_pairs(options);
   element_shapes_W_.resize(elements_.size());
@@ -469,6 +474,8 @@ void Monitor::closest_obstacle(int e, PairClass pair_class, MonitorPair& best) c
   const Shape& shape = element_shapes_W_[ei];
   const Aabb& box = element_boxes_[ei];
   auto consider = [&](int slot) {
+    // The tree holds grown boxes: the tight one prunes better.
+    if (!may_be_closer_than(box, obstacle_boxes_[static_cast<std::size_t>(slot)], best.result.distance)) return;
     const SignedDistanceResult r = signed_distance(shape, obstacles_[static_cast<std::size_t>(slot)]);
     if (r.distance < best.result.distance) {
       best.pair_class = pair_class;
@@ -633,6 +640,7 @@ std::size_t Monitor::pairs_within(double max_distance, std::vector<MonitorPair>&
     const Shape& shape = element_shapes_W_[e];
     const Aabb& box = element_boxes_[e];
     auto consider = [&](int slot) {
+      if (!may_be_within(box, obstacle_boxes_[static_cast<std::size_t>(slot)], max_distance)) return;
       const SignedDistanceResult r = signed_distance(shape, obstacles_[static_cast<std::size_t>(slot)]);
       if (!(r.distance <= max_distance)) return;
       MonitorPair pair;

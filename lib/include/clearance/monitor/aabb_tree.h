@@ -1,13 +1,17 @@
 #pragma once
 // Dynamic bounding-volume hierarchy of axis-aligned boxes, the monitor's
 // broad phase over obstacles (the structure of Box2D's b2DynamicTree and
-// FCL's DynamicAABBTreeCollisionManager, without their fattened boxes).
+// FCL's DynamicAABBTreeCollisionManager).
 //
 // Leaves are inserted by the surface-area heuristic and removed by promoting
-// their sibling; a moved leaf is removed and re-inserted. When the tree grows
-// taller than kHeightSlack above the balanced height it is rebuilt top-down
-// (median split on the longest axis), so a traversal stack of kMaxDepth
-// entries always suffices. Leaf ids stay valid until the leaf is removed.
+// their sibling. Each leaf holds its box grown by a margin (a "fat" box): a
+// move whose new box still fits inside the fat one changes nothing, so small
+// motions cost O(1); a larger move is a remove and a re-insert. After every
+// insert and remove, AVL rotations on the path to the root keep the two
+// subtrees of every node within one level of each other, so the height stays
+// below 1.45 log2(n + 2) and every edit costs O(log n): no edit ever rebuilds
+// the tree, and a traversal stack of kMaxDepth entries always suffices.
+// Leaf ids stay valid until the leaf is removed.
 //
 // Allocation: insert() may grow the node pool; remove(), move() and every
 // traversal allocate nothing once the pool holds as many nodes as the tree
@@ -26,25 +30,36 @@ class AabbTree {
  public:
   static constexpr int kNone = -1;
   static constexpr int kMaxDepth = 128;
-  static constexpr int kHeightSlack = 8;
+
+  /// `margin` (m, >= 0, finite): how far each leaf's box is grown.
+  explicit AabbTree(double margin = 0.0);
 
   /// Room for `leaves` leaves without growing the pools.
   void reserve(int leaves);
-  /// Adds a leaf holding `box` and `payload`; returns its id.
+  /// Adds a leaf holding `box` (grown by the margin) and `payload`;
+  /// returns its id.
   int insert(const Aabb& box, int payload);
   /// Removes the leaf `leaf`.
   void remove(int leaf) noexcept;
-  /// Gives the leaf a new box.
-  void move(int leaf, const Aabb& box) noexcept;
+  /// Gives the leaf a new box. Returns false when the leaf's fat box still
+  /// holds `box` and is not too loose for it (grown by at most four margins
+  /// on any side), and nothing changed; true when the leaf was re-inserted.
+  bool move(int leaf, const Aabb& box) noexcept;
   void set_payload(int leaf, int payload) noexcept { nodes_[static_cast<std::size_t>(leaf)].payload = payload; }
-  /// Rebuilds the whole tree top-down; leaf ids are kept.
+  /// Rebuilds the whole tree top-down (O(n log n), for setup: a tighter
+  /// tree after many edits); leaf ids are kept.
   void rebuild() noexcept;
   void clear() noexcept;
 
   int size() const noexcept { return leaf_count_; }
   /// Longest root-to-leaf path in edges; 0 for a single leaf, -1 when empty.
   int height() const noexcept { return root_ == kNone ? -1 : node(root_).height; }
+  double margin() const noexcept { return margin_; }
+  /// The leaf's fat box: its last inserted box grown by the margin.
   const Aabb& box(int leaf) const noexcept { return node(leaf).box; }
+  /// Checks the structure (links, boxes holding their children, heights,
+  /// balance); for tests.
+  bool is_consistent() const noexcept;
   int payload(int leaf) const noexcept { return node(leaf).payload; }
 
   /// Branch and bound. `key(box)` is a lower bound on what a node's leaves
@@ -80,8 +95,11 @@ class AabbTree {
   void insert_leaf(int leaf) noexcept;
   void remove_leaf(int leaf) noexcept;
   void refit_upwards(int id) noexcept;
+  int balance(int id) noexcept;
+  void replace_child(int parent, int old_child, int new_child) noexcept;
+  void update_from_children(int id) noexcept;
+  Aabb fattened(const Aabb& box) const noexcept;
   int build(int begin, int end) noexcept;
-  void rebuild_if_too_tall() noexcept;
 
   std::vector<Node> nodes_;
   std::vector<int> leaves_scratch_;  // rebuild()'s working list, sized with the pool
@@ -89,6 +107,7 @@ class AabbTree {
   int free_list_ = kNone;
   int free_count_ = 0;
   int leaf_count_ = 0;
+  double margin_ = 0.0;
 };
 
 template <typename Key, typename Prune, typename VisitLeaf>

@@ -45,8 +45,12 @@
 // run concurrently with queries.
 //
 // Broad phase: obstacles other than half-spaces live in a dynamic AABB tree
-// (monitor/aabb_tree.h); a query descends it by branch and bound (minimum)
-// or pruning (range). Results are those of checking every pair.
+// (monitor/aabb_tree.h) of boxes grown by MonitorOptions::obstacle_box_margin;
+// a query descends it by branch and bound (minimum) or pruning (range), and
+// tests each obstacle's tight box before its kernel. Results are those of
+// checking every pair. Adding, moving or removing one obstacle costs
+// O(log n) at worst (balanced by rotations, never rebuilt), and a move that
+// stays inside its grown box O(1).
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -141,6 +145,10 @@ struct MonitorOptions {
   /// Check adjacent link pairs too (RobotModel::adjacent_pairs); links of
   /// one rigid body and SRDF pairs stay skipped.
   bool check_adjacent_links = false;
+  /// How far (m, finite, >= 0) each obstacle's box in the broad phase is
+  /// grown, so that moves within it leave the tree alone. Larger margins
+  /// make moves cheaper and queries prune less; answers do not depend on it.
+  double obstacle_box_margin = 0.02;
 };
 
 /// The matrices of the system we grow from, signed distances in metres.
@@ -159,6 +167,8 @@ class Monitor {
  public:
   /// Groups the links, lists the pairs to check and places the robot at
   /// its home configuration and base pose (0, 0, 0).
+  /// @throws std::invalid_argument naming the field: obstacle_box_margin
+  ///         negative or not finite.
   /// @throws std::invalid_argument naming the arm or link: an arm whose
   ///         root link does not exist, is the root, or lies inside another
   ///         arm; duplicate or empty arm names; arms the automatic rule
@@ -171,7 +181,9 @@ class Monitor {
   /// @throws std::invalid_argument naming the obstacle's field if invalid.
   ObstacleHandle add_obstacle(const Shape& shape_W);
   /// Replaces the obstacle's shape (any type). Allocates nothing unless a
-  /// half-space becomes a bounded shape or the other way round.
+  /// half-space becomes a bounded shape or the other way round. O(log n)
+  /// in the number of obstacles at worst; O(1) while the new shape's box
+  /// stays inside the old one grown by obstacle_box_margin.
   /// @throws std::invalid_argument for an unknown handle or invalid shape.
   void move_obstacle(ObstacleHandle handle, const Shape& shape_W);
   /// @throws std::invalid_argument for an unknown handle.

@@ -71,6 +71,12 @@ class FclMonitor {
   /// @throws std::invalid_argument if the monitor's robot has a different
   ///         number of links than the mirrored one.
   void sync_obstacles(const Monitor& monitor);
+  /// The per-cycle work for moving obstacles, FCL's way: sets each mirrored
+  /// obstacle's pose from the monitor (setTransform + computeAABB) and
+  /// refits the manager (update()). Precondition: since the last
+  /// sync_obstacles the monitor's obstacles were only moved rigidly (same
+  /// handles, order, types and sizes); not checked, as this is the timed path.
+  void move_obstacles(const Monitor& monitor);
 
   /// The closest pair over every class (half-spaces skipped).
   MonitorPair closest() const;
