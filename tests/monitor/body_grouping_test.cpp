@@ -5,10 +5,12 @@
 
 #include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "clearance/monitor/monitor.h"
 #include "support/expect_throw_naming.h"
+#include "support/monitor_oracle.h"
 
 namespace clearance {
 namespace {
@@ -61,6 +63,14 @@ bool adjacent(const RobotModel& m, const std::string& a, const std::string& b) {
   return m.is_adjacent(m.link_index(a), m.link_index(b));
 }
 
+// The monitor oracle's adjacency (support/monitor_oracle.h), held to the same
+// hand answers so that the oracle the broad-phase tests use is checked too.
+bool oracle_adjacent(const RobotModel& m, const std::string& a, const std::string& b) {
+  const int i = m.link_index(a);
+  const int j = m.link_index(b);
+  return testing::oracle_adjacent_pairs(m).count({std::min(i, j), std::max(i, j)}) > 0;
+}
+
 constexpr JointType kFixed = JointType::kFixed;
 constexpr JointType kPrismatic = JointType::kPrismatic;
 constexpr JointType kContinuous = JointType::kContinuous;
@@ -98,8 +108,25 @@ TEST(Adjacency, ThroughLinksWithoutGeometryAndFixedJoints) {
   // base's other neighbours included (MoveIt bridges a bare link's
   // neighbours, not the whole robot).
   EXPECT_FALSE(adjacent(m, "wheel", "blade_a"));
+  // The oracle on the same answers.
+  EXPECT_TRUE(oracle_adjacent(m, "base", "wheel"));
+  EXPECT_TRUE(oracle_adjacent(m, "base", "plate"));
+  EXPECT_TRUE(oracle_adjacent(m, "base", "column"));
+  EXPECT_TRUE(oracle_adjacent(m, "plate", "column"));
+  EXPECT_TRUE(oracle_adjacent(m, "blade_a", "blade_b"));
+  EXPECT_TRUE(oracle_adjacent(m, "base", "blade_a"));
+  EXPECT_TRUE(oracle_adjacent(m, "base", "tip"));
+  EXPECT_TRUE(oracle_adjacent(m, "base", "upper"));
+  EXPECT_TRUE(oracle_adjacent(m, "upper", "lower"));
+  EXPECT_FALSE(oracle_adjacent(m, "base", "lower"));
+  EXPECT_FALSE(oracle_adjacent(m, "wheel", "column"));
+  EXPECT_FALSE(oracle_adjacent(m, "upper", "blade_a"));
+  EXPECT_FALSE(oracle_adjacent(m, "wheel", "blade_a"));
   EXPECT_EQ(m.rigid_body_of(m.link_index("plate")), m.link_index("base"));
   EXPECT_EQ(m.rigid_body_of(m.link_index("column")), m.link_index("column"));
+  const std::vector<int> bodies = testing::oracle_rigid_bodies(m);
+  EXPECT_EQ(bodies[static_cast<std::size_t>(m.link_index("plate"))], m.link_index("base"));
+  EXPECT_EQ(bodies[static_cast<std::size_t>(m.link_index("column"))], m.link_index("column"));
 }
 
 // A ROS mobile manipulator: base_footprint root welded to base_link, two
@@ -152,6 +179,24 @@ TEST(BodyGrouping, RosMobileManipulator) {
   }
 }
 
+// The ROS layout's grouping as its names state it, and its pairs by the
+// oracle (bare suspensions, a welded footprint, fixed arm mounts).
+TEST(BodyGrouping, RosMobileManipulatorPairsAreTheOracles) {
+  const Monitor m(build(ros_layout()));
+  const std::vector<int> arms =
+      testing::arms_by_prefix(m.model(), {"left_arm_|left_link_|left_finger_", "right_arm_|right_link_|right_finger_"});
+  for (int l = 0; l < m.model().num_links(); ++l) {
+    EXPECT_EQ(m.arm_of_link(l), arms[static_cast<std::size_t>(l)])
+        << m.model().links()[static_cast<std::size_t>(l)].name;
+  }
+  std::set<std::tuple<int, int, PairClass>> want, got;
+  for (const auto& p : testing::oracle_link_pairs(m.model(), arms)) want.insert({p.link_a, p.link_b, p.pair_class});
+  for (const RobotElementPair& p : m.robot_element_pairs()) {
+    got.insert({std::min(p.a.link, p.b.link), std::max(p.a.link, p.b.link), p.pair_class});
+  }
+  EXPECT_EQ(got, want);
+}
+
 TEST(BodyGrouping, SingleArmOnItsBase) {
   std::vector<Spec> s = {{"base", ""}};
   std::string parent = "base";
@@ -166,10 +211,8 @@ TEST(BodyGrouping, SingleArmOnItsBase) {
 }
 
 TEST(BodyGrouping, HeadAndWheelsAloneMakeNoArm) {
-  const Monitor m(build({{"base", ""},
-                         {"pan", "base", kRevolute},
-                         {"tilt", "pan", kRevolute},
-                         {"wheel", "base", kContinuous}}));
+  const Monitor m(
+      build({{"base", ""}, {"pan", "base", kRevolute}, {"tilt", "pan", kRevolute}, {"wheel", "base", kContinuous}}));
   EXPECT_TRUE(m.arm_names().empty());
   EXPECT_EQ(m.base_links().size(), 4u);
 }
@@ -184,9 +227,9 @@ TEST(BodyGrouping, UndecidableLayoutThrowsNamingTheLinks) {
       parent = side + "_" + std::to_string(i);
     }
   }
-  expect_throw_naming<std::invalid_argument>([&] { Monitor(build(s)); },
-                                             {"'waist_1'", "'chest'", "'left_1'", "'right_1'", "MonitorOptions::arms",
-                                              "--arm NAME=ROOT_LINK"});
+  expect_throw_naming<std::invalid_argument>(
+      [&] { Monitor(build(s)); },
+      {"'waist_1'", "'chest'", "'left_1'", "'right_1'", "MonitorOptions::arms", "--arm NAME=ROOT_LINK"});
   // Said explicitly, it loads.
   MonitorOptions options;
   options.arms = {{"left", "left_1"}, {"right", "right_1"}};
@@ -204,6 +247,17 @@ TEST(BodyGrouping, AdjacentPairsCheckedOnlyWhenAsked) {
   options.check_adjacent_links = true;
   const Monitor all(build(s), options);
   EXPECT_EQ(all.checked_link_pairs().size(), 6u);
+  // The oracle: the same counts, and the monitor's very pairs.
+  const std::vector<int> one_arm = testing::arms_by_prefix(skipped.model(), {"a|b|c"});
+  auto link_pairs = [](const std::vector<testing::OracleLinkPair>& pairs) {
+    std::vector<std::pair<int, int>> out;
+    for (const auto& p : pairs) out.push_back({p.link_a, p.link_b});
+    return out;
+  };
+  EXPECT_EQ(link_pairs(testing::oracle_link_pairs(skipped.model(), one_arm)),
+            (std::vector<std::pair<int, int>>{{0, 2}, {0, 3}, {1, 3}}));
+  EXPECT_EQ(link_pairs(testing::oracle_link_pairs(skipped.model(), one_arm)), skipped.checked_link_pairs());
+  EXPECT_EQ(link_pairs(testing::oracle_link_pairs(all.model(), one_arm, true)), all.checked_link_pairs());
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <random>
 #include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "clearance/kernels/signed_distance.h"
@@ -16,6 +17,8 @@
 #include "clearance/robot/collision_matrix.h"
 #include "clearance/robot/srdf.h"
 #include "clearance/robot/urdf_loader.h"
+#include "support/monitor_oracle.h"
+#include "support/monitor_scenes.h"
 
 namespace clearance {
 namespace {
@@ -38,9 +41,9 @@ TEST(MobileManipulator, TwoArmsAndTheBaseSide) {
   const Monitor m(default_robot());
   ASSERT_EQ(m.arm_names(), (std::vector<std::string>{"left", "right"}));
   const std::set<std::string> base = link_names(m, m.base_links());
-  for (const char* link : {"base_footprint", "base_link", "torso_link", "head_pan_link", "head_tilt_link",
-                           "left_wheel_link", "right_wheel_link", "left_suspension_link", "front_caster_wheel_link",
-                           "rear_caster_swivel_link"}) {
+  for (const char* link :
+       {"base_footprint", "base_link", "torso_link", "head_pan_link", "head_tilt_link", "left_wheel_link",
+        "right_wheel_link", "left_suspension_link", "front_caster_wheel_link", "rear_caster_swivel_link"}) {
     EXPECT_TRUE(base.count(link)) << link;
   }
   for (const char* side : {"left", "right"}) {
@@ -95,6 +98,96 @@ TEST(MobileManipulator, HomeHasNoCollisionAndNoFrozenNearPair) {
   for (std::size_t i = 0; i < near.size(); ++i) {
     if (near[i].b.kind != BodyKind::kLink) continue;
     EXPECT_GT(hi[i] - lo[i], 1e-3) << m.body_name(near[i].a) << " - " << m.body_name(near[i].b);
+  }
+}
+
+// The arms as the URDF's link names state them: each arm's base link to its
+// end effector (robots/README.md); the wheels and suspensions, though named
+// left_ and right_, are the base's.
+std::vector<std::string> arm_prefixes() {
+  std::vector<std::string> out;
+  for (const std::string side : {"left_", "right_"}) {
+    std::string p;
+    for (const char* link :
+         {"base_link", "shoulder_link", "half_arm_1_link", "half_arm_2_link", "forearm_link", "spherical_wrist_1_link",
+          "spherical_wrist_2_link", "bracelet_link", "end_effector_link"}) {
+      p += (p.empty() ? "" : "|") + side + link;
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+// The pair list from the oracle (support/monitor_oracle.h), which re-derives
+// rigid bodies and adjacency from the joints: 24 links with geometry make
+// C(24, 2) = 276 pairs, 32 of them adjacent and 106 more disabled as Never
+// by the SRDF, 138 left; collision-matrix, a separate implementation, gave
+// the same split (robots/README.md: self 17, arm_arm 58, arm_base 63).
+TEST(MobileManipulator, PairsAreTheOraclesWithTheSrdf) {
+  const Monitor m(default_robot());
+  const RobotModel& model = m.model();
+  const std::vector<int> arms = testing::arms_by_prefix(model, arm_prefixes());
+  for (int l = 0; l < model.num_links(); ++l) {
+    EXPECT_EQ(m.arm_of_link(l), arms[static_cast<std::size_t>(l)]) << model.links()[static_cast<std::size_t>(l)].name;
+  }
+  int with_geometry = 0;
+  for (const Link& link : model.links()) with_geometry += !link.collisions.empty();
+  EXPECT_EQ(with_geometry, 24);
+  EXPECT_EQ(testing::oracle_adjacent_pairs(model).size(), 32u);
+  // The SRDF's 138 entries: its 32 Adjacent ones and 106 Never.
+  EXPECT_EQ(model.extra_disabled_pairs().size(), 138u);
+  const auto oracle = testing::oracle_link_pairs(model, arms);
+  EXPECT_EQ(oracle.size(), 138u);
+  const auto per_class = testing::oracle_pair_counts(oracle);
+  EXPECT_EQ(per_class[static_cast<int>(PairClass::kSelf)], 17);
+  EXPECT_EQ(per_class[static_cast<int>(PairClass::kArmArm)], 58);
+  EXPECT_EQ(per_class[static_cast<int>(PairClass::kArmBase)], 63);
+
+  std::set<std::tuple<int, int, PairClass>> want, got;
+  for (const auto& p : oracle) {
+    const auto& la = model.links()[static_cast<std::size_t>(p.link_a)].collisions;
+    const auto& lb = model.links()[static_cast<std::size_t>(p.link_b)].collisions;
+    for (std::size_t ea = 0; ea < la.size(); ++ea) {
+      for (std::size_t eb = 0; eb < lb.size(); ++eb) {
+        want.insert({p.link_a * 100 + static_cast<int>(ea), p.link_b * 100 + static_cast<int>(eb), p.pair_class});
+      }
+    }
+  }
+  for (const RobotElementPair& p : m.robot_element_pairs()) {
+    const int a = p.a.link * 100 + p.a.element;
+    const int b = p.b.link * 100 + p.b.element;
+    got.insert({std::min(a, b), std::max(a, b), p.pair_class});
+  }
+  EXPECT_EQ(static_cast<std::size_t>(m.num_robot_pairs()), got.size());
+  EXPECT_EQ(got, want);
+}
+
+// Random configurations, base poses and obstacles: the monitor's class
+// minimums are the oracle's (own kinematics, own element placement, own pairs).
+TEST(MobileManipulator, ClassMinimumsAreTheOracles) {
+  // The oracle's shapes differ from the monitor's by rounding in their poses.
+  constexpr double kOracleTol = 1e-10;
+  Monitor m(default_robot());
+  const std::vector<int> arms = testing::arms_by_prefix(m.model(), arm_prefixes());
+  std::mt19937_64 rng(5);
+  for (int scene = 0; scene < 40; ++scene) {
+    SCOPED_TRACE("scene " + std::to_string(scene));
+    m.clear_obstacles();
+    std::vector<Shape> obstacles;
+    for (int i = 0; i < 30; ++i) {
+      obstacles.push_back(testing::random_obstacle(rng, Eigen::Vector3d(0.3 * scene, 0, 0.8), 1.0));
+      m.add_obstacle(obstacles.back());
+    }
+    const Eigen::VectorXd q = random_q(m.model(), rng);
+    const BasePose base{0.3 * scene, 0.1, 0.7 * scene};
+    ASSERT_EQ(m.update(q, base), KinematicsStatus::kOk);
+    const auto want =
+        testing::oracle_minimums(m.model(), arms, q, testing::oracle_base_pose(base.x, base.y, base.yaw), obstacles);
+    const ClassMinimums got = m.closest_by_class();
+    for (int c = 0; c < kNumPairClasses; ++c) {
+      EXPECT_NEAR(got[static_cast<std::size_t>(c)].distance(), want[static_cast<std::size_t>(c)], kOracleTol)
+          << pair_class_name(static_cast<PairClass>(c));
+    }
   }
 }
 
