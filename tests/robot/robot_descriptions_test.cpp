@@ -18,6 +18,7 @@
 #include <map>
 #include <random>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "clearance/robot/kinematics.h"
@@ -132,7 +133,8 @@ double worst_triangle_excess(const std::vector<Eigen::Vector3d>& vertices, const
   for (std::size_t t = 0; t + 2 < vertices.size(); t += 3) {
     double least = INFINITY;
     for (const Shape& c : shapes) {
-      least = std::min(least, std::max({excess(c, vertices[t]), excess(c, vertices[t + 1]), excess(c, vertices[t + 2])}));
+      least =
+          std::min(least, std::max({excess(c, vertices[t]), excess(c, vertices[t + 1]), excess(c, vertices[t + 2])}));
     }
     worst = std::max(worst, least);
   }
@@ -145,32 +147,112 @@ void print_capsule(const char* label, const Capsule& c) {
               shape_volume(c));
 }
 
+// Volumes by hand from a shape's parameters (not shape_volume): a capsule is
+// a cylinder of its core's length plus a ball, a box 8 times its half extents.
+double hand_volume(const Shape& shape) {
+  constexpr double kPi = 3.14159265358979323846;
+  if (const auto* c = std::get_if<Capsule>(&shape)) {
+    return kPi * c->radius * c->radius * ((c->p_WQ - c->p_WP).norm() + 4.0 / 3.0 * c->radius);
+  }
+  if (const auto* s = std::get_if<Sphere>(&shape)) return 4.0 / 3.0 * kPi * std::pow(s->radius, 3);
+  const Box& b = std::get<Box>(shape);
+  return 8.0 * b.half_extents.prod();
+}
+
+// Volume a closed triangle soup encloses, by the divergence theorem: the sum
+// of the signed tetrahedra (origin, v0, v1, v2) over outward-wound triangles.
+double divergence_volume(const std::vector<Eigen::Vector3d>& triangle_vertices) {
+  double six_v = 0.0;
+  for (std::size_t t = 0; t + 2 < triangle_vertices.size(); t += 3) {
+    six_v += triangle_vertices[t].dot(triangle_vertices[t + 1].cross(triangle_vertices[t + 2]));
+  }
+  return std::abs(six_v) / 6.0;
+}
+
+// Largest excess of any vertex over a shape (m): <= 0 iff it holds them all.
+double worst_vertex_excess(const std::vector<Eigen::Vector3d>& vertices, const Shape& shape) {
+  double worst = -INFINITY;
+  for (const Eigen::Vector3d& v : vertices) worst = std::max(worst, excess(shape, v));
+  return worst;
+}
+
 // The numbers robots/gen3.urdf's collision geometry was written from: per
 // link the fit_enclosing_capsule of the real mesh (and the URDF lines), the
-// fit_enclosing_box for comparison, and the best two-capsule split.
+// fit_enclosing_box for comparison, and the best two-capsule split. Each fit
+// is checked against the mesh itself, read from the STL without assimp (the
+// Gen3's collision origins are all identity with scale 1, so the STL's
+// coordinates are the link frame's): every vertex inside by point-in-shape
+// algebra (mesh_vertices.h), volumes by hand formula, and the volumes ordered
+// as containment demands: the mesh's own (divergence theorem on the STL's
+// triangles) <= its convex hull's <= every enclosing primitive's.
 TEST(Gen3Description, FitOfRealMeshes) {
+  // Volumes from float vertices summed over ~1e5 triangles.
+  constexpr double kVolumeRelTol = 1e-9;
   const RobotModel real = load_urdf(kRealGen3, UrdfOptions{{kRobots}});
   std::printf("fit_enclosing_capsule on the real Gen3 meshes (link frame, m, m^3):\n");
+  int meshes = 0;
   for (const Link& link : real.links()) {
-    for (const CollisionElement& c : link.collisions) {
+    for (std::size_t i = 0; i < link.collisions.size(); ++i) {
+      const CollisionElement& c = link.collisions[i];
       if (c.part_index != 0) continue;  // the parts of one multi-primitive fit share the mesh
+      ++meshes;
+      SCOPED_TRACE(link.name);
+      ASSERT_EQ(c.source, GeometrySource::kMesh);
+      ASSERT_EQ(c.mesh_scale, Eigen::Vector3d::Ones());
       const std::vector<Eigen::Vector3d> vertices = read_binary_stl(c.mesh_file);
+      ASSERT_EQ(static_cast<int>(vertices.size()) % 3, 0);
+      const double mesh_volume = divergence_volume(vertices);
+      EXPECT_GT(mesh_volume, 0.0);
+      // The whole mesh's volumes, shared out over its parts.
+      double source_volume = 0.0, hull_volume = 0.0;
+      for (int k = 0; k < c.part_count; ++k) {
+        source_volume += link.collisions[i + static_cast<std::size_t>(k)].source_volume;
+        hull_volume += link.collisions[i + static_cast<std::size_t>(k)].mesh_hull_volume;
+      }
+      EXPECT_NEAR(source_volume, mesh_volume, kVolumeRelTol * mesh_volume);
+      EXPECT_GE(hull_volume, mesh_volume * (1.0 - kVolumeRelTol));
+
+      // The loaded model's primitives: every vertex inside one of the parts
+      // (how the parts share a triangle crossing them is mesh_fit_test's).
+      std::vector<Shape> parts;
+      for (int k = 0; k < c.part_count; ++k) parts.push_back(link.collisions[i + static_cast<std::size_t>(k)].shape_L);
+      double worst_outside_parts = -INFINITY;
+      for (const Eigen::Vector3d& v : vertices) {
+        double least = INFINITY;
+        for (const Shape& part : parts) least = std::min(least, excess(part, v));
+        worst_outside_parts = std::max(worst_outside_parts, least);
+      }
+      EXPECT_LE(worst_outside_parts, 0.0);
+      double parts_volume = 0.0;
+      for (int k = 0; k < c.part_count; ++k) {
+        const CollisionElement& part = link.collisions[i + static_cast<std::size_t>(k)];
+        EXPECT_NEAR(part.primitive_volume, hand_volume(part.shape_L), kVolumeRelTol * hand_volume(part.shape_L));
+        parts_volume += hand_volume(part.shape_L);
+      }
+
       const Capsule capsule = fit_enclosing_capsule(vertices);
       const Box box = fit_enclosing_box(vertices);
-      const CapsulePair pair = best_capsule_pair(vertices, capsule);
-      EXPECT_LE(worst_triangle_excess(vertices, {capsule}), 0.0) << link.name;
-      EXPECT_LE(worst_triangle_excess(vertices, {pair.capsules.begin(), pair.capsules.end()}), 0.0) << link.name;
-      // fit_enclosing_primitive is the smaller of the two.
       const MeshFit fit = fit_enclosing_primitive(vertices);
-      EXPECT_EQ(fit.best_capsule_volume, shape_volume(capsule)) << link.name;
-      EXPECT_EQ(fit.best_box_volume, shape_volume(box)) << link.name;
-      EXPECT_EQ(fit.volume, std::min(shape_volume(capsule), shape_volume(box))) << link.name;
-      const double capsule_volume = shape_volume(capsule);
-      std::printf("  %s: capsule volume %.4e, mesh encloses %.4e, tightness %.2f; box %.4e (tightness %.2f); "
-                  "best two capsules %.4e (%.0f%% of one)%s\n",
-                  link.name.c_str(), capsule_volume, c.source_volume, capsule_volume / c.source_volume,
-                  shape_volume(box), shape_volume(box) / c.source_volume, pair.volume,
-                  100.0 * pair.volume / capsule_volume, pair.volume <= kSplitGain * capsule_volume ? ": SPLIT" : "");
+      const CapsulePair pair = best_capsule_pair(vertices, capsule);
+      for (const Shape& one : {Shape(capsule), Shape(box), fit.shape}) {
+        EXPECT_LE(worst_vertex_excess(vertices, one), 0.0) << shape_name(one);
+        // A convex shape holding every vertex holds the hull.
+        EXPECT_LE(hull_volume, hand_volume(one) * (1.0 + kVolumeRelTol)) << shape_name(one);
+      }
+      EXPECT_LE(worst_triangle_excess(vertices, {pair.capsules.begin(), pair.capsules.end()}), 0.0);
+      // fit_enclosing_primitive reports its shape's volume and is the smaller of the two.
+      const double capsule_volume = hand_volume(capsule);
+      const double box_volume = hand_volume(box);
+      EXPECT_NEAR(fit.volume, hand_volume(fit.shape), kVolumeRelTol * fit.volume);
+      EXPECT_NEAR(fit.best_capsule_volume, capsule_volume, kVolumeRelTol * capsule_volume);
+      EXPECT_NEAR(fit.best_box_volume, box_volume, kVolumeRelTol * box_volume);
+      EXPECT_NEAR(fit.volume, std::min(capsule_volume, box_volume), kVolumeRelTol * fit.volume);
+      std::printf(
+          "  %s: capsule volume %.4e, mesh encloses %.4e, tightness %.2f; box %.4e (tightness %.2f); "
+          "best two capsules %.4e (%.0f%% of one)%s; loaded %d part(s) %.4e over hull %.4e\n",
+          link.name.c_str(), capsule_volume, mesh_volume, capsule_volume / mesh_volume, box_volume,
+          box_volume / mesh_volume, pair.volume, 100.0 * pair.volume / capsule_volume,
+          pair.volume <= kSplitGain * capsule_volume ? ": SPLIT" : "", c.part_count, parts_volume, hull_volume);
       print_capsule("capsule", capsule);
       for (const Capsule& half : pair.capsules) print_capsule("split  ", half);
       if (pair.volume <= kSplitGain * capsule_volume) {
@@ -180,6 +262,7 @@ TEST(Gen3Description, FitOfRealMeshes) {
       }
     }
   }
+  EXPECT_EQ(meshes, 8);  // base to bracelet: one mesh each in the published URDF
 }
 
 TEST(RobotDescriptions, Load) {
@@ -275,9 +358,10 @@ TEST(RobotDescriptions, Gen3PrimitivesEncloseRealMeshes) {
       }
       EXPECT_LE(worst, 0.0) << link.name;
       EXPECT_GE(worst, -4.0 * kWriteMargin) << link.name;
-      std::printf("  %-24s %zu capsule(s), volume %.4e m^3, mesh %.4e m^3, tightness %.2f, closest vertex %.2e m "
-                  "inside\n",
-                  link.name.c_str(), shapes.size(), volume, mesh_volume, volume / mesh_volume, -worst);
+      std::printf(
+          "  %-24s %zu capsule(s), volume %.4e m^3, mesh %.4e m^3, tightness %.2f, closest vertex %.2e m "
+          "inside\n",
+          link.name.c_str(), shapes.size(), volume, mesh_volume, volume / mesh_volume, -worst);
     }
   }
   EXPECT_EQ(meshes, 8);
