@@ -73,8 +73,32 @@ def test_fcl_refuses_unsafe_pairs():
 
 
 def test_submodules_import():
+    """Both import spellings work, each submodule exposes its documented
+    functions, and a call through each gives a hand-derived answer."""
     import clearance.reference as reference
-    from clearance.fcl import distance
+    from clearance.fcl import collide, distance
 
-    assert reference.signed_distance is clearance.reference.signed_distance
-    assert callable(distance)
+    assert {"signed_distance", "point_signed_distance"} <= set(dir(reference))
+    assert {"distance", "collide"} <= set(dir(clearance.fcl))
+
+    # Unit ball at the origin, ball of radius 0.5 at x = 3: 3 - 1 - 0.5 apart,
+    # witnesses on the x axis, normal +x.
+    ball = clearance.Sphere([0, 0, 0], 1.0)
+    other = clearance.Sphere([3, 0, 0], 0.5)
+    r = reference.signed_distance(ball, other)
+    assert r.distance == pytest.approx(1.5, abs=1e-12)
+    np.testing.assert_allclose(r.p_WA, [1, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(r.p_WB, [2.5, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(r.n_AB_W, [1, 0, 0], atol=1e-12)
+    # A 2 x 4 x 6 box at the origin: 2 above its top face, 0.5 inside its +x face.
+    box = clearance.Box((np.eye(3), [0, 0, 0]), [1, 2, 3])
+    assert reference.point_signed_distance(box, [0, 0, 5]) == pytest.approx(2.0, abs=1e-12)
+    assert reference.point_signed_distance(box, [0.5, 0, 0]) == pytest.approx(-0.5, abs=1e-12)
+
+    # FCL: a capsule on the z axis (core 0..2, radius 0.5) and a ball of
+    # radius 0.5 at (3, 0, 1) beside the core's middle: 3 - 0.5 - 0.5.
+    capsule = clearance.Capsule([0, 0, 0], [0, 0, 2], 0.5)
+    assert distance(capsule, clearance.Sphere([3, 0, 1], 0.5)).distance == pytest.approx(2.0, abs=FCL_TOLERANCE)
+    # Unit balls 1.5 apart overlap, 2.5 apart do not.
+    assert collide(ball, clearance.Sphere([1.5, 0, 0], 1.0))
+    assert not collide(ball, clearance.Sphere([2.5, 0, 0], 1.0))
