@@ -28,10 +28,11 @@ declare -A max_len=([urdf]=65536 [mesh]=16384 [scenario]=16384 [kernels]=512 [mo
 
 targets=()
 for h in "${harnesses[@]}"; do targets+=("${h}_fuzzer"); done
+mkdir -p "$build"
 start=$(date +%s)
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCLEARANCE_FUZZ=ON \
-  -DCLEARANCE_BUILD_TESTS=OFF -DCLEARANCE_BUILD_BENCHMARKS=OFF -DCLEARANCE_BUILD_PYTHON=OFF > "$build.configure.log" \
-  || { cat "$build.configure.log"; exit 1; }
+  -DCLEARANCE_BUILD_TESTS=OFF -DCLEARANCE_BUILD_BENCHMARKS=OFF -DCLEARANCE_BUILD_PYTHON=OFF > "$build/configure.log" \
+  || { cat "$build/configure.log"; exit 1; }
 cmake --build "$build" -j"$(nproc)" --target "${targets[@]}"
 echo "fuzz: built in $(( $(date +%s) - start )) s"
 
@@ -60,7 +61,7 @@ for h in "${harnesses[@]}"; do
   execs="$(sed -nE 's/^stat::average_exec_per_sec: *([0-9]+).*/\1/p' "$log" | tail -1)"
   runs="$(sed -nE 's/^stat::number_of_executed_units: *([0-9]+).*/\1/p' "$log" | tail -1)"
   files=$(find "$scratch/$h" -type f | wc -l)
-  bytes=$(du -sk "$scratch/$h" | cut -f1)
+  bytes=$(find "$scratch/$h" -type f -printf '%s\n' | awk '{ s += $1 } END { printf "%.0f", s / 1024 }')
   line="$(printf '%-9s %8s execs/s %10s runs  cov %6s  ft %7s  corpus %5s files %6s KiB' "$h" "${execs:-?}" \
     "${runs:-?}" "${cov:-?}" "${ft:-?}" "$files" "$bytes")"
   if [ "$rc" -ne 0 ]; then

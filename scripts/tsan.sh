@@ -26,10 +26,11 @@ targets=()
 for s in "${sources[@]}"; do targets+=("$(basename "$s" .cpp)"); done
 echo "tsan: ${targets[*]}"
 
+mkdir -p "$build"
 start=$(date +%s)
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCLEARANCE_TSAN=ON \
-  -DCLEARANCE_BUILD_BENCHMARKS=OFF -DCLEARANCE_BUILD_PYTHON=OFF > "$build.configure.log" \
-  || { cat "$build.configure.log"; exit 1; }
+  -DCLEARANCE_BUILD_BENCHMARKS=OFF -DCLEARANCE_BUILD_PYTHON=OFF > "$build/configure.log" \
+  || { cat "$build/configure.log"; exit 1; }
 cmake --build "$build" -j"$(nproc)" --target "${targets[@]}"
 echo "tsan: built in $(( $(date +%s) - start )) s"
 
