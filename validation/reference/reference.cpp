@@ -350,6 +350,23 @@ struct Axis {
 // cross product of two directions or of one direction with a world axis, or
 // any world axis. Extra candidates are harmless: each unit u gives an upper
 // bound, so the enumeration minimum is exact.
+// a·b − c·d with one rounding (Kahan's difference of products through fma):
+// the cross product of nearly parallel directions is short, and a plain
+// long-double cross product's absolute rounding (~1e-19) would turn its
+// direction by 1e-19 / |u| rad, the overlap along it by that times the
+// scale (1e-11 m for edges parallel to 1e-9 rad).
+long double difference_of_products(long double a, long double b, long double c, long double d) {
+  const long double w = c * d;
+  const long double e = std::fma(-c, d, w);
+  const long double f = std::fma(a, b, -w);
+  return f + e;
+}
+
+Vec3L accurate_cross(const Vec3L& x, const Vec3L& y) {
+  return Vec3L(difference_of_products(x[1], y[2], x[2], y[1]), difference_of_products(x[2], y[0], x[0], y[2]),
+               difference_of_products(x[0], y[1], x[1], y[0]));
+}
+
 Axis min_overlap_axis(const Core& a, const Core& b) {
   std::array<Vec3L, 6> dirs;
   int n = 0;
@@ -371,7 +388,7 @@ Axis min_overlap_axis(const Core& a, const Core& b) {
     }
   };
   for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j) consider(dirs[i].cross(dirs[j]));
+    for (int j = i + 1; j < n; ++j) consider(accurate_cross(dirs[i], dirs[j]));
   for (int i = 0; i < n; ++i) consider(dirs[i]);
   for (int i = 0; i < n; ++i)
     for (int w = 0; w < 3; ++w) consider(dirs[i].cross(Vec3L::Unit(w)));

@@ -76,7 +76,12 @@ void EngineStats::record(double error, double scale, std::uint64_t index, const 
     worst_engine_distance = engine_distance;
     worst_reference_distance = reference_distance;
   }
-  max_rel_error = std::max(max_rel_error, std::isnan(error) ? std::numeric_limits<double>::infinity() : error / scale);
+  const double relative = std::isnan(error) ? std::numeric_limits<double>::infinity() : error / scale;
+  if (relative > max_rel_error || relative_worst_index < 0) {
+    max_rel_error = std::max(max_rel_error, relative);
+    relative_worst_index = static_cast<std::int64_t>(index);
+    relative_worst_family = family;
+  }
 }
 
 void EngineStats::record_witness(double error, double scale, std::uint64_t index, const char* family) {
@@ -100,7 +105,11 @@ void EngineStats::merge(const EngineStats& o) {
       worst_reference_distance = o.worst_reference_distance;
     }
   }
-  max_rel_error = std::max(max_rel_error, o.max_rel_error);
+  if (o.relative_worst_index >= 0 && (o.max_rel_error > max_rel_error || relative_worst_index < 0)) {
+    max_rel_error = o.max_rel_error;
+    relative_worst_index = o.relative_worst_index;
+    relative_worst_family = o.relative_worst_family;
+  }
   over_1e4 += o.over_1e4;
   max_witness_error = std::max(max_witness_error, o.max_witness_error);
   if (o.witness_worst_index >= 0 && (o.witness_max_error > witness_max_error || witness_worst_index < 0)) {
@@ -274,6 +283,10 @@ nlohmann::json to_json(const ValidationReport& report) {
       e["max_rel_error"] = s.samples > 0 ? nlohmann::json(s.max_rel_error) : nlohmann::json(nullptr);
       e["over_1e-4"] = s.over_1e4;
       e["max_witness_error"] = s.max_witness_error;
+      if (s.relative_worst_index >= 0) {
+        e["relative_worst"] = {
+            {"seed", report.options.seed}, {"index", s.relative_worst_index}, {"family", s.relative_worst_family}};
+      }
       e["witness_max_error"] = s.witness_max_error;
       if (s.witness_worst_index >= 0) {
         e["witness_worst"] = {

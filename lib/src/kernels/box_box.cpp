@@ -30,8 +30,12 @@ constexpr double kContactTolerance = 1e-13;
 
 // An edge cross axis must beat the best face axis by this fraction of the
 // scale to win: a face-edge tie (an edge of B lying flat on a face of A) is
-// then answered by the face, whose witness clipping handles the tie.
-constexpr double kAxisTieTolerance = 1e-13;
+// then answered by the face, whose witness clipping handles the tie. Kept
+// small, so that a nearly tied edge axis that is truly deeper by more than
+// rounding wins, and the face's witness (clipped onto the face) is never far
+// off the other box: validation of 600,000 box pairs (3 seeds) gives witness
+// errors up to 2.4e-12 of the scale at 1e-13, 6.5e-13 at 1e-14, 8.8e-13 at 3e-15.
+constexpr double kAxisTieTolerance = 1e-14;
 
 // A box axis within this cosine of perpendicular to the contact normal makes
 // the support set extend along it (edge or face, not a vertex). Rotations
@@ -44,9 +48,9 @@ constexpr double kSupportTie = 1e-13;
 // witness is then the centre of the contact set, off the incident box's
 // surface by at most twice this, instead of a clamped vertex that the axis
 // tie rule (kAxisTieTolerance) can leave beside the reference face. Larger
-// values trade that for the tied height (validation: 2.5e-13 gives witness
-// errors up to 1.4e-12 of the scale in 1 of 900 near-touching pairs, 1e-13 up
-// to 2.4e-12 in 1 of 5000, 1e-12 up to 7e-12).
+// values trade that for the tied height (with kAxisTieTolerance at 1e-13,
+// validation gave witness errors up to 1.4e-12 of the scale at 2.5e-13,
+// 2.4e-12 at 1e-13, 7e-12 at 1e-12).
 constexpr double kSupportTieHeight = 1e-13;
 
 // A face counts as reached by the other box when the other's support along

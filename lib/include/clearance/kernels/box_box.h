@@ -57,7 +57,7 @@
 // Degenerate configurations and the answer given:
 // - Equal overlaps (ties between axes): the first wins in the order A's faces
 //   x, y, z, then B's faces x, y, z, then cross axes (i, j) in row order; a
-//   cross axis must beat the best face by 1e-13 · scale (so a B edge lying
+//   cross axis must beat the best face by 1e-14 · scale (so a B edge lying
 //   on an A face is answered by the face: depth too large by at most that).
 //   The normal points along +u when t · u = 0.
 // - Identical coincident boxes: depth 2 · min h, along A's axis of smallest

@@ -32,7 +32,9 @@ struct ValidationOptions {
 struct EngineStats {
   std::uint64_t samples = 0;       ///< pairs with a distance to compare
   double max_abs_error = 0.0;      ///< m, |distance − reference|
-  double max_rel_error = 0.0;      ///< max_abs_error over the scene scale
+  double max_rel_error = 0.0;      ///< the largest error over the pair's scene scale
+  std::int64_t relative_worst_index = -1;  ///< the pair giving max_rel_error
+  std::string relative_worst_family;
   std::uint64_t over_1e4 = 0;      ///< pairs off by more than 1e-4 m
   double max_witness_error = 0.0;  ///< m, see witness_error()
   /// max_witness_error's relative twin: the largest witness error over the
