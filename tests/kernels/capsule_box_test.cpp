@@ -6,11 +6,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "support/random_motion.h"
 
 namespace clearance {
 namespace {
@@ -346,6 +349,32 @@ TEST(CapsuleBox, NamedConfigurationsUnderRigidMotions) {
 }
 
 // The documented tie-breaks, in the axis-aligned pose where they are exact.
+// A core parallel to a face only to rounding (a forearm above a table at any
+// yaw) keeps the witness of the exactly parallel one: tilts of 1e-16 rad
+// either way, separated, touching and penetrating, under random rotations.
+TEST(CapsuleBox, RoundingTiltKeepsTheWitness) {
+  std::mt19937_64 rng(11);
+  const Vector3d h(0.5, 0.3, 0.2);
+  for (int trial = 0; trial < 300; ++trial) {
+    Isometry3d X = testing::random_isometry(rng, 0.0);
+    const Eigen::Matrix3d R = X.linear();
+    const Box box(X, h);
+    const double gap = std::array<double, 3>{0.01, 0.0, -0.01}[static_cast<std::size_t>(trial % 3)];
+    // Along the box's x, above its z face, the core x in [-0.4, 0.8].
+    const Vector3d centre = R.col(2) * (h.z() + 0.05 + gap) + 0.2 * R.col(0);
+    Vector3d exact_witness = Vector3d::Zero();
+    for (const double tilt : {0.0, 1e-16, -1e-16, 3e-16}) {
+      const Vector3d d = (R.col(0) + tilt * R.col(2)).normalized();
+      const SignedDistanceResult r = signed_distance(Capsule(centre - 0.6 * d, centre + 0.6 * d, 0.05), box);
+      if (tilt == 0.0) {
+        exact_witness = r.p_WB;
+      } else {
+        EXPECT_LT((r.p_WB - exact_witness).norm(), 1e-12) << "trial " << trial << " tilt " << tilt;
+      }
+    }
+  }
+}
+
 TEST(CapsuleBox, TieBreaks) {
   const Vector3d h123(1, 2, 3);
   Box box;
@@ -382,10 +411,19 @@ TEST(CapsuleBox, TieBreaks) {
     EXPECT_EQ(r.p_WB, Vector3d(1, 2, 0));
   }
   {
-    // Separated, parallel above the top face: the minimiser nearest P.
+    // Separated, parallel above the top face: every core point is closest;
+    // the middle of the run is taken.
     const SignedDistanceResult r = signed_distance(Capsule({-0.5, 0, 4}, {0.5, 0, 4}, 0.25), box);
-    EXPECT_EQ(r.p_WB, Vector3d(-0.5, 0, 3));
-    EXPECT_EQ(r.p_WA, Vector3d(-0.5, 0, 3.75));
+    EXPECT_EQ(r.p_WB, Vector3d(0, 0, 3));
+    EXPECT_EQ(r.p_WA, Vector3d(0, 0, 3.75));
+  }
+  {
+    // Parallel above the top face, partly beyond it (x in [0.5, 3] against
+    // h_x = 1): the closest run is x in [0.5, 1], its middle 0.75.
+    const SignedDistanceResult r = signed_distance(Capsule({0.5, 0, 4}, {3, 0, 4}, 0.25), box);
+    EXPECT_DOUBLE_EQ(r.distance, 0.75);
+    EXPECT_NEAR(r.p_WB.x(), 0.75, 1e-15);
+    EXPECT_EQ(r.p_WB.z(), 3.0);
   }
 }
 

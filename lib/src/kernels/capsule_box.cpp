@@ -135,6 +135,38 @@ inline double interior_minimiser(const double p[3], const double d[3], const dou
 // a core nearly parallel to an edge (flat g, but g(t*) well computed).
 // Returns false only when the gap underflows to zero: the caller then takes
 // the separating axis' normal (out.distance = −r and p_BB are set).
+// The closest core points are not unique when the segment runs parallel
+// (|d_k| <= kParallelTolerance · |d|) to every face it is outside of at
+// x(t_star): g is then flat, to rounding, over the parameters where the other
+// coordinates stay within their slabs, and a rounding-level tilt would move
+// t_star to either end of that run. Returns true and the run's midpoint in
+// t_mid in that case, so the witness stays put. The distance reported is
+// still the minimum's; the witnesses there are off their surfaces by at most
+// kParallelTolerance · |d|.
+inline bool tied_run_midpoint(const double p[3], const double d[3], const double h[3], double t_star,
+                              double* t_mid) noexcept {
+  const double tie_sq = kParallelTolerance * kParallelTolerance * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  double t0 = 0.0;
+  double t1 = 1.0;
+  bool flat_outside = false;
+  for (int k = 0; k < 3; ++k) {
+    const bool parallel = d[k] * d[k] <= tie_sq;
+    const double excess = std::abs(p[k] + t_star * d[k]) - h[k];
+    // A crossing coordinate at its bound (to rounding) ends the run there;
+    // one clearly outside makes g curve at t_star: the minimiser is unique.
+    if (!parallel && excess > kParallelTolerance * (std::abs(p[k]) + std::abs(d[k]) + h[k])) return false;
+    const bool outside = excess > 0.0;
+    if (parallel) {
+      flat_outside = flat_outside || outside;
+    } else {
+      clip_to_slab(p[k], d[k], h[k], t0, t1);
+    }
+  }
+  if (!flat_outside || !(t1 > t0)) return false;
+  *t_mid = 0.5 * (t0 + t1);
+  return true;
+}
+
 inline bool separated_core(const double p[3], const double q[3], const double d[3], const double h[3],
                            double radius, double max_change, BoxFrameResult& out) noexcept {
   const double slope_0 = half_slope(p, d, h, 0.0);
@@ -142,8 +174,24 @@ inline bool separated_core(const double p[3], const double q[3], const double d[
   double e[3];
   double direction[3];
   double length_sq = 0.0;
-  if (slope_0 < 0.0 && half_slope(p, d, h, 1.0) > 0.0) {
-    const double t_star = interior_minimiser(p, d, h);
+  const bool interior = slope_0 < 0.0 && half_slope(p, d, h, 1.0) > 0.0;
+  const double t_end = slope_0 < 0.0 ? 1.0 : 0.0;
+  const double t_star = interior ? interior_minimiser(p, d, h) : t_end;
+  double t_tied = 0.0;
+  double tied_core_distance = -1.0;  // the minimum's, when the witness moves to the run's middle
+  if (tied_run_midpoint(p, d, h, t_star, &t_tied)) {
+    double min_sq = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double x = p[k] + t_star * d[k];
+      min_sq += (clamp_to(x, h[k]) - x) * (clamp_to(x, h[k]) - x);
+      s[k] = p[k] + t_tied * d[k];
+      out.p_BB[k] = clamp_to(s[k], h[k]);
+      e[k] = out.p_BB[k] - s[k];
+      direction[k] = e[k];
+      length_sq += e[k] * e[k];
+    }
+    tied_core_distance = std::sqrt(min_sq);
+  } else if (interior) {
     for (int k = 0; k < 3; ++k) {
       s[k] = t_star == 1.0 ? q[k] : p[k] + t_star * d[k];
       out.p_BB[k] = clamp_to(s[k], h[k]);
@@ -217,7 +265,7 @@ inline bool separated_core(const double p[3], const double q[3], const double d[
     out.n_AB_B[k] = direction[k] * inv;
     core_distance += e[k] * out.n_AB_B[k];
   }
-  out.distance = core_distance - radius;
+  out.distance = (tied_core_distance >= 0.0 ? tied_core_distance : core_distance) - radius;
   return true;
 }
 

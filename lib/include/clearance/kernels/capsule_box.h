@@ -47,8 +47,12 @@
 // - Segment parallel to a face (|d_k| <= 1e-13 |d|) with the core meeting
 //   the box through that face: p_WB is the midpoint of the part of the
 //   segment that lies over the face, pushed onto the face.
-// - Segment parallel to a face or an edge, core separated: the closest points
-//   are not unique; the witness is the minimiser nearest P (smallest t).
+// - Segment parallel to a face or an edge (|d_k| <= 1e-13 |d| for every
+//   coordinate outside the box at the minimiser), core separated: the closest
+//   points are not unique, and a rounding-level tilt would pick either end of
+//   them; the witness is the middle of the run of segment parameters over
+//   which the other coordinates stay within the box's slabs; the distance is
+//   the minimum's, the witnesses within 1e-13 |d| of their surfaces.
 // - Segment nearly parallel to a box axis (|e_i × d|² <= 1e-30 |d|²): that
 //   cross axis is skipped; depth too large by at most angle · |d|.
 // - Equal overlaps (a segment through the centre of a cube, along an axis;
