@@ -32,6 +32,11 @@ target_compile_definitions(clearance_core INTERFACE ${CLEARANCE_CODEGEN_DEFINITI
 set_target_properties(clearance_core PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME core)
 include(${CMAKE_CURRENT_SOURCE_DIR}/robot.cmake)
 
+# clearance::perception (point-cloud obstacle sets) and
+# clearance::perception_io (PCD, PLY and OctoMap files), when present.
+include(${CMAKE_CURRENT_SOURCE_DIR}/perception.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/perception_io.cmake OPTIONAL)
+
 # clearance::monitor: the robot among obstacles, on clearance::urdf's model.
 add_library(clearance_monitor src/monitor/aabb_tree.cpp src/monitor/monitor.cpp)
 add_library(clearance::monitor ALIAS clearance_monitor)
