@@ -23,3 +23,14 @@ install(TARGETS clearance_fcl clearance_ccd
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/fcl/include/ ${CMAKE_CURRENT_SOURCE_DIR}/ccd/include/
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
   FILES_MATCHING PATTERN "*.h")
+
+# Bullet 3 mirror of our shapes (GJK/EPA), a second peer for the validation
+# and kernel_bench. Debian's double-precision build: its flags
+# (BT_USE_DOUBLE_PRECISION) come from pkg-config and stay PRIVATE, as Bullet
+# headers stay out of bullet_adapter.h; not installed (a test peer only).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+add_library(clearance_bullet bullet/bullet_adapter.cpp)
+add_library(clearance::bullet ALIAS clearance_bullet)
+target_include_directories(clearance_bullet PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/bullet/include>)
+target_link_libraries(clearance_bullet PUBLIC clearance::core PRIVATE PkgConfig::BULLET)

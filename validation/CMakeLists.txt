@@ -5,9 +5,10 @@ add_library(clearance::reference ALIAS clearance_reference)
 target_include_directories(clearance_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(clearance_reference PUBLIC clearance::core)
 
-# Generators, FCL child-process pool and the validation runner.
+# Generators, the child-process pool (FCL, libccd, Bullet) and the validation runner.
 file(GLOB CLEARANCE_VALIDATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(clearance_validation ${CLEARANCE_VALIDATION_SOURCES})
 add_library(clearance::validation ALIAS clearance_validation)
 target_include_directories(clearance_validation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(clearance_validation PUBLIC clearance::reference clearance::fcl clearance::ccd nlohmann_json::nlohmann_json)
+target_link_libraries(clearance_validation PUBLIC clearance::reference clearance::fcl clearance::ccd clearance::bullet
+  nlohmann_json::nlohmann_json)
