@@ -71,6 +71,8 @@ include(GNUInstallDirs)
 add_subdirectory(lib)
 add_subdirectory(adapters)
 add_subdirectory(validation)
+# The browser viewer (clearance::viewer): pages for `clearance view` and `simulate`.
+add_subdirectory(web)
 add_subdirectory(tools)
 
 if(CLEARANCE_BUILD_TESTS)

@@ -79,3 +79,6 @@ clearance_check_fit_test(gen3
   ${CLEARANCE_PUBLISHED_ROBOTS}/kortex_description/arms/gen3/7dof/urdf/GEN3-7DOF-NOVISION_FOR_URDF_ARM_V12.urdf
   --samples 200 --obstacles 1)
 clearance_check_fit_test(panda ${CLEARANCE_PANDA}/urdf/panda.urdf --srdf ${CLEARANCE_PANDA}/srdf/panda.srdf --samples 200)
+
+# The browser viewer: pages in headless Chromium, bad input.
+add_subdirectory(viewer)

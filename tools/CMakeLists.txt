@@ -2,7 +2,7 @@ file(GLOB CLEARANCE_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*
 add_executable(clearance ${CLEARANCE_TOOL_SOURCES})
 # check-fit reads the URDF's visual meshes with urdfdom (lib/robot.cmake makes its targets global).
 target_link_libraries(clearance PRIVATE clearance::validation clearance::urdf clearance::simulation CLI11::CLI11
-  urdfdom::urdfdom_model)
+  urdfdom::urdfdom_model clearance::viewer)
 # Where `clearance bench` finds its plotting script when run from the build tree.
 target_compile_definitions(clearance PRIVATE CLEARANCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

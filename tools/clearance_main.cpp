@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   clearance::tools::add_simulate_command(app, exit_code);
   clearance::tools::add_collision_matrix_command(app, exit_code);
   clearance::tools::add_check_fit_command(app, exit_code);
+  clearance::tools::add_view_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

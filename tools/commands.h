@@ -20,5 +20,7 @@ void add_inspect_command(CLI::App& app, int& exit_code);
 void add_collision_matrix_command(CLI::App& app, int& exit_code);
 /// `clearance check-fit`: the fitted primitives against the real meshes in FCL on random configurations.
 void add_check_fit_command(CLI::App& app, int& exit_code);
+/// `clearance view`: a self-contained HTML page for a robot or a simulation run.
+void add_view_command(CLI::App& app, int& exit_code);
 
 }  // namespace clearance::tools

@@ -14,6 +14,7 @@
 #include "clearance/simulation/simulator.h"
 #include "commands.h"
 #include "data_paths.h"
+#include "scene_page.h"
 
 namespace clearance::tools {
 namespace {
@@ -144,7 +145,18 @@ int run(const SimulateArgs& args) {
   const std::string csv = (fs::path(args.out_dir) / "trajectory.csv").string();
   const std::string summary = (fs::path(args.out_dir) / "summary.json").string();
   write_csv(sim, csv);
-  write_file(summary, summary_json(sim, s).dump(2) + "\n");
+  const json summary_content = summary_json(sim, s);
+  write_file(summary, summary_content.dump(2) + "\n");
+  // The browser page (web/): the log replayed through a monitor, in one file.
+  const std::string page = (fs::path(args.out_dir) / "scene.html").string();
+  bool page_written = false;
+  if (viewer::bundle_available()) {
+    viewer::write_page(page, viewer::simulation_page(sim.scenario(), viewer::TrajectoryLog{sim.columns(), sim.log()},
+                                                     summary_content));
+    page_written = true;
+  } else {
+    std::cerr << "clearance simulate: no scene.html: this clearance was built without the viewer's script\n";
+  }
 
   std::cout << "scenario " << s.scenario << ": " << (s.reached_goal ? "reached its goals" : "did not reach its goals")
             << ", " << (s.collided ? "collided (" + s.collision_pair + ")" : "no collision") << ", min clearance "
@@ -161,6 +173,7 @@ int run(const SimulateArgs& args) {
   std::cout << "wrote " << csv << ", " << summary;
   if (!args.no_plots && status == 0) std::cout << " and the plots path.png, clearance.png, potential.png, velocity.png";
   std::cout << " in " << args.out_dir << "\n";
+  if (page_written) std::cout << "open " << page << " in a browser: the run in 3-D, its timeline and clearance plot\n";
   return status;
 }
 
