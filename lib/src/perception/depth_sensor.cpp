@@ -1,11 +1,13 @@
 #include "clearance/perception/depth_sensor.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include "clearance/geometry/bounding_sphere.h"
 #include "clearance/perception/ray_cast.h"
 
 namespace clearance {
@@ -53,38 +55,29 @@ void require_range(const char* sensor, const RangeSpec& r) {
   }
 }
 
-/// What one beam returns (see the header): the first hit from min_range on,
-/// its range perturbed by the noise, or NaN.
-struct BeamCaster {
-  const Shape* shapes;
-  std::size_t count;
-  const RangeSpec& range;
-  std::mt19937_64& rng;
-  std::normal_distribution<double>& normal;
-
-  bool operator()(const Eigen::Vector3d& p_WS, const Eigen::Vector3d& d_W, Eigen::Vector3d* p_W,
-                  double* measured) const noexcept {
-    const Ray ray{p_WS + range.min_range * d_W, d_W};
-    const RayHit h = ray_cast_first(shapes, count, ray, range.max_range - range.min_range);
-    // A hit at 0: the beam starts inside a shape, too close to measure.
-    if (h.hit && h.distance > 0.0) {
-      if (range.noise_sigma == 0.0) {
-        *p_W = h.p_WH;
-        if (measured != nullptr) *measured = range.min_range + h.distance;
-        return true;
-      }
-      const double r = range.min_range + h.distance + range.noise_sigma * normal(rng);
-      if (r >= range.min_range && r <= range.max_range) {
-        *p_W = p_WS + r * d_W;
-        if (measured != nullptr) *measured = r;
-        return true;
-      }
+/// What a beam whose nearest hit from min_range on lies `distance` (m) along
+/// it (+inf: none) returns (see the header): writes the point and the range,
+/// or NaNs; *p_W holds the exact hit point on entry when distance is finite.
+bool finish_beam(const RangeSpec& range, double distance, const Eigen::Vector3d& p_WS, const Eigen::Vector3d& d_W,
+                 std::mt19937_64& rng, std::normal_distribution<double>& normal, Eigen::Vector3d* p_W,
+                 double* measured) noexcept {
+  // A hit at 0: the beam starts inside a shape, too close to measure.
+  if (distance > 0.0 && distance <= range.max_range - range.min_range) {
+    if (range.noise_sigma == 0.0) {
+      if (measured != nullptr) *measured = range.min_range + distance;
+      return true;
     }
-    *p_W = Eigen::Vector3d::Constant(kNaN);
-    if (measured != nullptr) *measured = kNaN;
-    return false;
+    const double r = range.min_range + distance + range.noise_sigma * normal(rng);
+    if (r >= range.min_range && r <= range.max_range) {
+      *p_W = p_WS + r * d_W;
+      if (measured != nullptr) *measured = r;
+      return true;
+    }
   }
-};
+  *p_W = Eigen::Vector3d::Constant(kNaN);
+  if (measured != nullptr) *measured = kNaN;
+  return false;
+}
 
 template <class Vector>
 void fit(Vector* v, std::size_t n) {
@@ -108,6 +101,8 @@ DepthCamera::DepthCamera(const DepthCameraSpec& spec, const Eigen::Isometry3d& X
   require_pose(kName, "X_WC", X_WC);
   X_WC_ = X_WC;
   focal_ = 0.5 * spec.width / std::tan(0.5 * spec.horizontal_fov);
+  d_W_.resize(ray_count());
+  nearest_.resize(ray_count());
 }
 
 void DepthCamera::set_pose(const Eigen::Isometry3d& X_WC) {
@@ -122,17 +117,71 @@ Eigen::Vector3d DepthCamera::ray_direction_C(int u, int v) const noexcept {
   return d.normalized();
 }
 
+bool DepthCamera::pixel_window(const Shape& shape, Window* window) const noexcept {
+  *window = {0, spec_.width - 1, 0, spec_.height - 1};
+  const BoundingSphere ball = bounding_sphere_of(shape);
+  if (!std::isfinite(ball.radius)) return true;  // a half-space: every pixel
+  const Eigen::Vector3d c_C = X_WC_.inverse() * ball.centre;
+  const double r = ball.radius;
+  // Beyond the range, or wholly behind the image plane z_C = 0 (every beam
+  // has z_C > 0): no beam meets it.
+  if (c_C.norm() - r > spec_.range.max_range || c_C.z() + r < 0.0) return false;
+  // Reaching the plane z_C = 0: every pixel (a conservative answer).
+  if (!(c_C.z() > 1.01 * r)) return true;
+  // The ball's shadow on the x–z plane is the disc of radius r at (c_x,
+  // c_z): a beam (x, y, 1) meets the ball only if (x, 1) meets the disc,
+  // i.e. atan(x) is within asin(r / |(c_x, c_z)|) of atan2(c_x, c_z); the
+  // same for y. The window adds a pixel of margin on each side for rounding.
+  const auto range = [&](double c_lateral, int pixels, int* lo, int* hi) {
+    const double centre_angle = std::atan2(c_lateral, c_C.z());
+    const double half_angle = std::asin(std::min(1.0, r / std::hypot(c_lateral, c_C.z())));
+    const double offset = 0.5 * pixels - 0.5;
+    const double first = focal_ * std::tan(centre_angle - half_angle) + offset - 1.0;
+    const double last = focal_ * std::tan(centre_angle + half_angle) + offset + 1.0;
+    if (last < 0.0 || first > pixels - 1) return false;
+    *lo = std::max(0, static_cast<int>(std::floor(std::max(first, 0.0))));
+    *hi = std::min(pixels - 1, static_cast<int>(std::ceil(std::min(last, pixels - 1.0))));
+    return true;
+  };
+  return range(c_C.x(), spec_.width, &window->u_first, &window->u_last) &&
+         range(c_C.y(), spec_.height, &window->v_first, &window->v_last);
+}
+
 std::size_t DepthCamera::scan(const Shape* shapes, std::size_t count, Eigen::Vector3d* p_W, double* ranges) noexcept {
-  const BeamCaster cast{shapes, count, spec_.range, rng_, normal_};
+  // Shape by shape over the pixels its bounding ball may cover, each beam
+  // keeping its nearest hit (a later shape replaces it only when strictly
+  // nearer: the lowest index wins ties, as in ray_cast_first), then the
+  // returns in beam order with their noise.
   const Eigen::Matrix3d& R_WC = X_WC_.linear();
   const Eigen::Vector3d p_WC = X_WC_.translation();
-  std::size_t returns = 0;
-  std::size_t i = 0;
-  for (int v = 0; v < spec_.height; ++v) {
+  const RangeSpec& range = spec_.range;
+  const double reach = range.max_range - range.min_range;
+  const std::size_t n = ray_count();
+  for (std::size_t i = 0, v = 0; v < static_cast<std::size_t>(spec_.height); ++v) {
     for (int u = 0; u < spec_.width; ++u, ++i) {
-      const Eigen::Vector3d d_W = R_WC * ray_direction_C(u, v);
-      if (cast(p_WC, d_W, p_W + i, ranges == nullptr ? nullptr : ranges + i)) ++returns;
+      d_W_[i] = R_WC * ray_direction_C(u, static_cast<int>(v));
+      nearest_[i] = std::numeric_limits<double>::infinity();
     }
+  }
+  for (std::size_t k = 0; k < count; ++k) {
+    Window w;
+    if (!pixel_window(shapes[k], &w)) continue;
+    for (int v = w.v_first; v <= w.v_last; ++v) {
+      for (int u = w.u_first; u <= w.u_last; ++u) {
+        const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(spec_.width) + u;
+        const Ray ray{p_WC + range.min_range * d_W_[i], d_W_[i]};
+        const RayHit h = ray_cast(shapes[k], ray, std::min(nearest_[i], reach));
+        if (h.hit && h.distance < nearest_[i]) {
+          nearest_[i] = h.distance;
+          p_W[i] = h.p_WH;
+        }
+      }
+    }
+  }
+  std::size_t returns = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double* measured = ranges == nullptr ? nullptr : ranges + i;
+    if (finish_beam(range, nearest_[i], p_WC, d_W_[i], rng_, normal_, p_W + i, measured)) ++returns;
   }
   return returns;
 }
@@ -186,13 +235,20 @@ Eigen::Vector3d PlanarLidar::ray_direction_L(int i) const noexcept {
 }
 
 std::size_t PlanarLidar::scan(const Shape* shapes, std::size_t count, Eigen::Vector3d* p_W, double* ranges) noexcept {
-  const BeamCaster cast{shapes, count, spec_.range, rng_, normal_};
   const Eigen::Matrix3d& R_WL = X_WL_.linear();
   const Eigen::Vector3d p_WL = X_WL_.translation();
+  const RangeSpec& range = spec_.range;
   std::size_t returns = 0;
   for (int i = 0; i < spec_.beam_count; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
-    if (cast(p_WL, R_WL * ray_direction_L(i), p_W + k, ranges == nullptr ? nullptr : ranges + k)) ++returns;
+    const Eigen::Vector3d d_W = R_WL * ray_direction_L(i);
+    const RayHit h =
+        ray_cast_first(shapes, count, {p_WL + range.min_range * d_W, d_W}, range.max_range - range.min_range);
+    const double distance = h.hit ? h.distance : std::numeric_limits<double>::infinity();
+    if (h.hit) p_W[k] = h.p_WH;
+    if (finish_beam(range, distance, p_WL, d_W, rng_, normal_, p_W + k, ranges == nullptr ? nullptr : ranges + k)) {
+      ++returns;
+    }
   }
   return returns;
 }

@@ -35,7 +35,11 @@
 // vector is smaller than ray_count()). scan() advances the sensor's noise
 // generator, so one sensor object is used by one thread at a time; the
 // shapes are only read. The shapes must be valid (clearance::validate).
-// Cost: ray_count() times the shape count ray casts a scan.
+// Cost: a camera casts each shape's beams only over the pixels its bounding
+// ball may cover (every pixel for a half-space or a shape reaching the image
+// plane), with the answer of ray_cast_first over all shapes for every beam;
+// a lidar casts every beam against every shape. A camera holds two scratch
+// buffers of ray_count() entries (32 bytes a pixel), sized at construction.
 
 #include <Eigen/Geometry>
 #include <cstddef>
@@ -129,11 +133,23 @@ class DepthCamera {
   void reseed(std::uint64_t seed) noexcept;
 
  private:
+  /// Pixels [u_first, u_last] x [v_first, v_last].
+  struct Window {
+    int u_first, u_last, v_first, v_last;
+  };
+  /// The pixels whose beams may meet `shape` (a superset, from its bounding
+  /// ball); false when none may.
+  bool pixel_window(const Shape& shape, Window* window) const noexcept;
+
   DepthCameraSpec spec_;
   Eigen::Isometry3d X_WC_;
   double focal_ = 0.0;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_;
+  // Per-scan scratch, one entry per beam: its world direction and the
+  // distance of its nearest hit so far.
+  std::vector<Eigen::Vector3d> d_W_;
+  std::vector<double> nearest_;
 };
 
 /// Planar lidar parameters.
