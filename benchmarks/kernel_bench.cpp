@@ -1,4 +1,5 @@
-// Timing of clearance's signed-distance kernels against FCL 0.7 and libccd.
+// Timing of clearance's signed-distance kernels against FCL 0.7, libccd and
+// Bullet 3.24 (double precision).
 //
 // Cases are named Kernel/<pair>/<state>/<engine>:
 //   pair   = pair_type_name (sphere-sphere, ..., box-halfspace);
@@ -11,19 +12,25 @@
 //                               gjk_intersect when separated (no distance);
 //            ccd_mpr            libccd mpr_penetration (penetrating only);
 //            fcl_collide        FclPair::collide (half-space pairs only: FCL's
-//                               distance is unusable there, libccd has none).
+//                               distance is unusable there, libccd has none);
+//            bullet             BulletPair::signed_distance
+//                               (btGjkEpaSolver2::SignedDistance on the cores);
+//            bullet_gjk         BulletPair::pair_detector (btGjkPairDetector
+//                               with its EPA penetration solver).
+// Bullet has no convex half-space: no bullet rows for half-space pairs.
 //
 // Every engine of one (pair, state) is timed on the same pose pool: up to
 // kPoolSize non-degenerate pairs from generate_pair(type, kSeed, i),
 // classified by the exact reference's sign and then screened through FCL in
 // child processes (evaluate_with_fcl), so a pair on which FCL crashes or
-// stalls is dropped for every engine, not just for FCL. Each iteration runs
+// stalls is dropped for every engine, not just for FCL; Bullet's two queries
+// are screened the same way (a pair where Bullet gives no answer is dropped). Each iteration runs
 // one query on every pair of the pool, so the reported Time is per pass; all
-// inputs (FclPair, CcdPair) are built before the loop.
+// inputs (FclPair, CcdPair, BulletPair) are built before the loop.
 //
 // Counters: ns_per_query (wall time of the timed loop / queries), pool
-// (pairs timed, = queries per iteration), screened (candidates put through FCL), fcl_dropped (of
-// those, dropped for a crash, stall or exception), nan_results (pool pairs
+// (pairs timed, = queries per iteration), screened (candidates put through FCL and Bullet), fcl_dropped (of
+// those, dropped for a crash, stall or exception, or no Bullet answer), nan_results (pool pairs
 // whose answer is NaN, checked once before timing).
 
 #include <benchmark/benchmark.h>
@@ -40,6 +47,7 @@
 #include <utility>
 #include <vector>
 
+#include "clearance/adapters/bullet_adapter.h"
 #include "clearance/adapters/ccd_adapter.h"
 #include "clearance/adapters/fcl_adapter.h"
 #include "clearance/geometry/shapes.h"
@@ -55,6 +63,7 @@ using clearance::Capsule;
 using clearance::Halfspace;
 using clearance::Shape;
 using clearance::Sphere;
+using clearance::bullet_adapter::BulletPair;
 using clearance::ccd_adapter::CcdPair;
 using clearance::fcl_adapter::FclPair;
 using clearance::fcl_adapter::Solver;
@@ -90,7 +99,8 @@ struct Pool {
   std::vector<std::pair<A, B>> typed;
   std::vector<std::pair<Shape, Shape>> shapes;
   std::vector<FclPair> fcl;
-  std::vector<CcdPair> ccd;  // empty for half-space pairs
+  std::vector<CcdPair> ccd;        // empty for half-space pairs
+  std::vector<BulletPair> bullet;  // empty for half-space pairs
   std::size_t screened = 0;
   std::size_t dropped = 0;
 };
@@ -109,6 +119,20 @@ std::vector<FclOutcome> fcl_outcomes(const std::vector<std::pair<Shape, Shape>>&
     // Half-space pairs skip distance (unsupported) but must have collided.
     const bool answered = e.outcome == FclOutcome::kOk || (halfspace && e.outcome == FclOutcome::kSkipped);
     outcomes.push_back(answered && (!halfspace || e.collide_evaluated) ? FclOutcome::kOk : e.outcome);
+  }
+  return outcomes;
+}
+
+/// Per candidate: whether Bullet's query `engine` gave a finite answer.
+std::vector<FclOutcome> bullet_outcomes(const std::vector<std::pair<Shape, Shape>>& candidates,
+                                        clearance::validation::PoolEngine engine) {
+  clearance::validation::FclPoolOptions options;
+  options.engine = engine;
+  options.timeout_s = kScreenTimeout;
+  std::vector<FclOutcome> outcomes;
+  for (const auto& e : clearance::validation::evaluate_with_fcl(candidates, options)) {
+    const bool answered = e.outcome == FclOutcome::kOk && std::isfinite(e.result.distance);
+    outcomes.push_back(answered ? FclOutcome::kOk : (e.outcome == FclOutcome::kOk ? FclOutcome::kCrash : e.outcome));
   }
   return outcomes;
 }
@@ -132,18 +156,29 @@ std::unique_ptr<Pool<A, B>> build_pool(PairType type, State state) {
   // pair; screening both solvers keeps all engines on the same inputs.
   std::vector<std::vector<FclOutcome>> screens;
   screens.push_back(fcl_outcomes(candidates, Solver::kLibccd, true, halfspace));
-  if (!halfspace) screens.push_back(fcl_outcomes(candidates, Solver::kIndep, false, false));
+  if (!halfspace) {
+    screens.push_back(fcl_outcomes(candidates, Solver::kIndep, false, false));
+    screens.push_back(bullet_outcomes(candidates, clearance::validation::PoolEngine::kBullet));
+    screens.push_back(bullet_outcomes(candidates, clearance::validation::PoolEngine::kBulletGjk));
+  }
 
   auto pool = std::make_unique<Pool<A, B>>();
+  // screens[0], [1]: FCL; [2], [3]: Bullet.
   std::size_t crashes = 0;
   std::size_t stalls = 0;
+  std::size_t bullet_failures = 0;
   for (std::size_t i = 0; i < candidates.size() && pool->shapes.size() < kPoolSize; ++i) {
     ++pool->screened;
     bool keep = true;
-    for (const auto& screen : screens) {
-      keep = keep && screen[i] == FclOutcome::kOk;
-      crashes += screen[i] == FclOutcome::kCrash ? 1 : 0;
-      stalls += screen[i] == FclOutcome::kStall ? 1 : 0;
+    for (std::size_t k = 0; k < screens.size(); ++k) {
+      const FclOutcome outcome = screens[k][i];
+      keep = keep && outcome == FclOutcome::kOk;
+      if (k >= 2) {
+        bullet_failures += outcome == FclOutcome::kOk ? 0 : 1;
+      } else {
+        crashes += outcome == FclOutcome::kCrash ? 1 : 0;
+        stalls += outcome == FclOutcome::kStall ? 1 : 0;
+      }
     }
     if (keep) {
       pool->shapes.push_back(candidates[i]);
@@ -154,13 +189,16 @@ std::unique_ptr<Pool<A, B>> build_pool(PairType type, State state) {
   for (const auto& [a, b] : pool->shapes) {
     pool->typed.emplace_back(std::get<A>(a), std::get<B>(b));
     pool->fcl.emplace_back(a, b);
-    if (!halfspace) pool->ccd.emplace_back(a, b);
+    if (!halfspace) {
+      pool->ccd.emplace_back(a, b);
+      pool->bullet.emplace_back(a, b);
+    }
   }
   std::fprintf(stderr,
-               "kernel_bench: %s %s: pool %zu pairs; FCL screening dropped %zu of %zu candidates "
-               "(FCL queries: %zu crashed, %zu stalled)\n",
+               "kernel_bench: %s %s: pool %zu pairs; FCL and Bullet screening dropped %zu of %zu candidates "
+               "(FCL queries: %zu crashed, %zu stalled; Bullet queries without an answer: %zu)\n",
                clearance::validation::pair_type_name(type), state_name(state), pool->shapes.size(), pool->dropped,
-               pool->screened, crashes, stalls);
+               pool->screened, crashes, stalls, bullet_failures);
   return pool;
 }
 
@@ -195,7 +233,8 @@ void time_queries(benchmark::State& st, std::size_t n, std::size_t screened, std
   const auto t1 = std::chrono::steady_clock::now();
   const auto queries = static_cast<std::int64_t>(st.iterations() * n);
   st.SetItemsProcessed(queries);
-  st.counters["ns_per_query"] = std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(queries);
+  st.counters["ns_per_query"] =
+      std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(queries);
   st.counters["pool"] = static_cast<double>(n);
   st.counters["screened"] = static_cast<double>(screened);
   st.counters["fcl_dropped"] = static_cast<double>(dropped);
@@ -277,6 +316,24 @@ void register_pair(PairType type) {
           },
           [&](std::size_t i) { return std::isnan(p.fcl[i].distance(Solver::kIndep, false).distance); });
     });
+    add("bullet", [](benchmark::State& st, Pool<A, B>& p) {
+      time_queries(
+          st, p.bullet.size(), p.screened, p.dropped,
+          [&](std::size_t i) {
+            const auto r = p.bullet[i].signed_distance();
+            benchmark::DoNotOptimize(std::as_const(r));
+          },
+          [&](std::size_t i) { return std::isnan(p.bullet[i].signed_distance().distance); });
+    });
+    add("bullet_gjk", [](benchmark::State& st, Pool<A, B>& p) {
+      time_queries(
+          st, p.bullet.size(), p.screened, p.dropped,
+          [&](std::size_t i) {
+            const auto r = p.bullet[i].pair_detector();
+            benchmark::DoNotOptimize(std::as_const(r));
+          },
+          [&](std::size_t i) { return std::isnan(p.bullet[i].pair_detector().distance); });
+    });
     if (state == State::kSeparated) {
       add("ccd", [](benchmark::State& st, Pool<A, B>& p) {
         time_queries(
@@ -313,15 +370,33 @@ void register_pair(PairType type) {
 void register_all() {
   for (const PairType type : clearance::validation::kAllPairTypes) {
     switch (type) {
-      case PairType::kSphereSphere: register_pair<Sphere, Sphere>(type); break;
-      case PairType::kSphereCapsule: register_pair<Sphere, Capsule>(type); break;
-      case PairType::kSphereBox: register_pair<Sphere, Box>(type); break;
-      case PairType::kSphereHalfspace: register_pair<Sphere, Halfspace>(type); break;
-      case PairType::kCapsuleCapsule: register_pair<Capsule, Capsule>(type); break;
-      case PairType::kCapsuleBox: register_pair<Capsule, Box>(type); break;
-      case PairType::kCapsuleHalfspace: register_pair<Capsule, Halfspace>(type); break;
-      case PairType::kBoxBox: register_pair<Box, Box>(type); break;
-      case PairType::kBoxHalfspace: register_pair<Box, Halfspace>(type); break;
+      case PairType::kSphereSphere:
+        register_pair<Sphere, Sphere>(type);
+        break;
+      case PairType::kSphereCapsule:
+        register_pair<Sphere, Capsule>(type);
+        break;
+      case PairType::kSphereBox:
+        register_pair<Sphere, Box>(type);
+        break;
+      case PairType::kSphereHalfspace:
+        register_pair<Sphere, Halfspace>(type);
+        break;
+      case PairType::kCapsuleCapsule:
+        register_pair<Capsule, Capsule>(type);
+        break;
+      case PairType::kCapsuleBox:
+        register_pair<Capsule, Box>(type);
+        break;
+      case PairType::kCapsuleHalfspace:
+        register_pair<Capsule, Halfspace>(type);
+        break;
+      case PairType::kBoxBox:
+        register_pair<Box, Box>(type);
+        break;
+      case PairType::kBoxHalfspace:
+        register_pair<Box, Halfspace>(type);
+        break;
     }
   }
 }

@@ -1,4 +1,4 @@
-// `clearance validate`: our kernels against the exact reference, FCL and libccd.
+// `clearance validate`: our kernels against the exact reference, FCL, libccd and Bullet.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <fstream>
@@ -19,6 +19,7 @@ struct ValidateArgs {
   std::string replay;
   bool no_fcl = false;
   bool no_ccd = false;
+  bool no_bullet = false;
 };
 
 void write_file(const std::string& path, const std::string& text) {
@@ -31,7 +32,8 @@ void write_file(const std::string& path, const std::string& text) {
 int run(ValidateArgs& args) {
   if (!args.replay.empty()) {
     const auto colon = args.replay.rfind(':');
-    if (colon == std::string::npos) throw std::invalid_argument("--replay expects TYPE:INDEX, got '" + args.replay + "'");
+    if (colon == std::string::npos)
+      throw std::invalid_argument("--replay expects TYPE:INDEX, got '" + args.replay + "'");
     const auto type = validation::parse_pair_type(args.replay.substr(0, colon));
     const std::uint64_t index = std::stoull(args.replay.substr(colon + 1));
     std::cout << validation::replay_pair(type, args.options.seed, index);
@@ -43,8 +45,9 @@ int run(ValidateArgs& args) {
   }
   args.options.run_fcl = !args.no_fcl;
   args.options.run_ccd = !args.no_ccd;
-  const auto report = validation::run_validation(
-      args.options, [](validation::PairType type, const char* what, double fraction) {
+  args.options.run_bullet = !args.no_bullet;
+  const auto report =
+      validation::run_validation(args.options, [](validation::PairType type, const char* what, double fraction) {
         std::fprintf(stderr, "\r%-18s %-28s %5.1f%%", validation::pair_type_name(type), what, 100.0 * fraction);
         if (fraction >= 1.0) std::fprintf(stderr, "\n");
         std::fflush(stderr);
@@ -65,12 +68,14 @@ int run(ValidateArgs& args) {
 
 void add_validate_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<ValidateArgs>();
-  CLI::App* cmd = app.add_subcommand("validate", "Compare the kernels with the exact reference, FCL and libccd");
+  CLI::App* cmd =
+      app.add_subcommand("validate", "Compare the kernels with the exact reference, FCL, libccd and Bullet");
   cmd->add_option("--pairs", args->options.pairs_per_type, "Pairs per pair type")->check(CLI::PositiveNumber);
   cmd->add_option("--seed", args->options.seed, "Generator seed");
   cmd->add_option("--engine-pairs", args->options.engine_pairs_per_type,
-                  "Pairs per type also run through FCL and libccd (the first ones)");
-  cmd->add_option("--fcl-timeout", args->options.fcl_timeout_s, "Seconds FCL may take on one pair before it counts as a stall")
+                  "Pairs per type also run through FCL, libccd and Bullet (the first ones)");
+  cmd->add_option("--fcl-timeout", args->options.fcl_timeout_s,
+                  "Seconds FCL may take on one pair before it counts as a stall")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--workers", args->options.workers, "Threads and FCL child processes")->check(CLI::Range(1, 64));
   cmd->add_option("--type", args->types, "Only these pair types (e.g. capsule-box); repeatable");
@@ -79,6 +84,7 @@ void add_validate_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--replay", args->replay, "Print one case, TYPE:INDEX, with every engine's answer");
   cmd->add_flag("--no-fcl", args->no_fcl, "Skip FCL");
   cmd->add_flag("--no-ccd", args->no_ccd, "Skip libccd");
+  cmd->add_flag("--no-bullet", args->no_bullet, "Skip Bullet");
   cmd->callback([args, &exit_code] { exit_code = run(*args); });
 }
 

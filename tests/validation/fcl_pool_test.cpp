@@ -318,6 +318,35 @@ TEST(FclPool, IndepSignedIsSkippedButCollides) {
   EXPECT_FALSE(out[1].collide);
 }
 
+// Both Bullet engines through the pool: crossing capsules (closed form by
+// hand), overlapping spheres (depth by hand, collide from the sign) and a
+// half-space pair (skipped: Bullet has no convex half-space).
+TEST(FclPool, BulletEnginesMatchHandValues) {
+  std::mt19937 rng(5);
+  Case c;
+  add_crossing_capsules(c, rng, 8);
+  c.add(Sphere(Vector3d::Zero(), 1.0), Sphere(Vector3d(0, 1.5, 0), 1.0), std::nullopt, "overlapping spheres");
+  c.add(Sphere(Vector3d::Zero(), 1.0), Halfspace(Vector3d::UnitZ(), -3.0), std::nullopt, "half-space");
+  for (const PoolEngine engine : {PoolEngine::kBullet, PoolEngine::kBulletGjk}) {
+    SCOPED_TRACE(engine == PoolEngine::kBullet ? "btGjkEpaSolver2" : "btGjkPairDetector");
+    FclPoolOptions options;
+    options.engine = engine;
+    options.timeout_s = kTestTimeout;
+    const std::vector<FclEvaluation> out = evaluate_with_fcl(c.pairs, options);
+    expect_no_children();
+    ASSERT_EQ(out.size(), 10u);
+    for (std::size_t i = 0; i < 8; ++i) {
+      ASSERT_EQ(out[i].outcome, FclOutcome::kOk) << i;
+      EXPECT_NEAR(out[i].result.distance, c.expected[i]->distance, 1e-9) << i;
+      EXPECT_TRUE(out[i].collide_evaluated && !out[i].collide) << i;
+    }
+    ASSERT_EQ(out[8].outcome, FclOutcome::kOk);
+    EXPECT_NEAR(out[8].result.distance, -0.5, 1e-9);
+    EXPECT_TRUE(out[8].collide);
+    EXPECT_EQ(out[9].outcome, FclOutcome::kSkipped);
+  }
+}
+
 TEST(FclPool, BadArgumentsThrow) {
   const Pairs pairs = {{Sphere(), Sphere(Vector3d(1, 0, 0), 0.1)}};
   FclPoolOptions options;

@@ -68,7 +68,7 @@ TEST(Validation, ReportCarriesEveryEngineAndKey) {
   ASSERT_EQ(json["pairs"].size(), 6u);
   for (const auto& entry : json["pairs"]) {
     EXPECT_TRUE(entry.contains("type") && entry.contains("state") && entry.contains("samples"));
-    for (const char* engine : {"clearance", "fcl_libccd", "fcl_indep", "ccd"}) {
+    for (const char* engine : {"clearance", "fcl_libccd", "fcl_indep", "ccd", "bullet", "bullet_gjk"}) {
       ASSERT_TRUE(entry.contains(engine)) << engine;
       for (const char* key : {"max_abs_error", "over_1e-4", "crashes", "stalls", "witness_max_error"}) {
         EXPECT_TRUE(entry[engine].contains(key)) << engine << "." << key;
@@ -80,6 +80,9 @@ TEST(Validation, ReportCarriesEveryEngineAndKey) {
     if (entry.type == PairType::kSphereSphere && !entry.penetrating) {
       EXPECT_GT(entry.engine("fcl_indep").samples, 0u);
       EXPECT_LT(entry.engine("fcl_indep").max_abs_error, 1e-9);
+      // Bullet's cores are the centres there: GJK on two points is exact.
+      EXPECT_GT(entry.engine("bullet").samples, 0u);
+      EXPECT_LT(entry.engine("bullet").max_abs_error, 1e-9);
     }
   }
   EXPECT_NE(to_markdown(report).find("capsule-box"), std::string::npos);
@@ -90,6 +93,7 @@ TEST(Validation, ReplayNamesTheCaseAndTheEngines) {
   EXPECT_NE(text.find("sphere-capsule seed 1 index 19"), std::string::npos) << text;
   EXPECT_NE(text.find("reference"), std::string::npos);
   EXPECT_NE(text.find("fcl_libccd"), std::string::npos);
+  EXPECT_NE(text.find("bullet_gjk"), std::string::npos);
 }
 
 }  // namespace

@@ -1,7 +1,5 @@
 #include "clearance/validation/fcl_pool.h"
 
-#include "clearance/adapters/ccd_adapter.h"
-
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -10,6 +8,9 @@
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
+
+#include "clearance/adapters/bullet_adapter.h"
+#include "clearance/adapters/ccd_adapter.h"
 #ifdef __linux__
 #include <sys/prctl.h>
 #endif
@@ -115,6 +116,34 @@ Record evaluate_one_ccd(const Shape& a, const Shape& b, Record r, const FclPoolO
   return r;
 }
 
+// Bullet: a signed distance on every supported pair; its sign is the
+// overlap verdict. A NaN answer (Bullet found none) is passed on as kOk.
+Record evaluate_one_bullet(const Shape& a, const Shape& b, Record r, const FclPoolOptions& options) noexcept {
+  try {
+    if (!bullet_adapter::is_supported(a) || !bullet_adapter::is_supported(b)) {
+      r.status = RecordStatus::kSkipped;
+      return r;
+    }
+    const bullet_adapter::BulletPair pair(a, b);
+    const SignedDistanceResult d =
+        options.engine == PoolEngine::kBullet ? pair.signed_distance() : pair.pair_detector();
+    r.status = RecordStatus::kOk;
+    r.distance = d.distance;
+    for (int i = 0; i < 3; ++i) {
+      r.p_WA[i] = d.p_WA[i];
+      r.p_WB[i] = d.p_WB[i];
+      r.n_AB_W[i] = d.n_AB_W[i];
+    }
+    if (std::isfinite(d.distance)) {
+      r.collide = d.distance < 0.0 ? 1 : 0;
+      r.collide_evaluated = 1;
+    }
+  } catch (...) {
+    r.status = RecordStatus::kThrew;
+  }
+  return r;
+}
+
 Record evaluate_one(const std::vector<std::pair<Shape, Shape>>& pairs, std::uint32_t index,
                     const FclPoolOptions& options) noexcept {
   Record r{};
@@ -123,6 +152,9 @@ Record evaluate_one(const std::vector<std::pair<Shape, Shape>>& pairs, std::uint
   r.distance = unset.distance;
   for (int i = 0; i < 3; ++i) r.p_WA[i] = r.p_WB[i] = r.n_AB_W[i] = unset.distance;
   const auto& [a, b] = pairs[index];
+  if (options.engine == PoolEngine::kBullet || options.engine == PoolEngine::kBulletGjk) {
+    return evaluate_one_bullet(a, b, r, options);
+  }
   if (options.engine != PoolEngine::kFcl) return evaluate_one_ccd(a, b, r, options);
   try {
     fcl_adapter::FclPair pair(a, b);

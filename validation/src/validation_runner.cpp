@@ -16,7 +16,8 @@
 namespace clearance::validation {
 namespace {
 
-constexpr const char* kEngineNames[] = {"clearance", "fcl_libccd", "fcl_indep", "ccd", "ccd_mpr"};
+constexpr const char* kEngineNames[] = {"clearance", "fcl_libccd", "fcl_indep", "ccd",
+                                        "ccd_mpr",   "bullet",     "bullet_gjk"};
 constexpr double kReportedThreshold = 1e-4;  // m, the "over_1e-4" column
 // A reference distance within this fraction of the scene scale of zero is a
 // touching contact: the overlap answer may go either way there.
@@ -121,6 +122,7 @@ void EngineStats::merge(const EngineStats& o) {
   overlap_disagreements += o.overlap_disagreements;
   crashes += o.crashes;
   stalls += o.stalls;
+  no_answer += o.no_answer;
 }
 
 EngineStats& StateSummary::engine(const std::string& name) {
@@ -185,7 +187,7 @@ ValidationReport run_validation(const ValidationOptions& options, const Validati
 
     std::vector<GeneratedPair> generated;
     std::vector<std::pair<Shape, Shape>> pairs;
-    if ((options.run_fcl || options.run_ccd) && engine_n > 0) {
+    if ((options.run_fcl || options.run_ccd || options.run_bullet) && engine_n > 0) {
       generated.reserve(engine_n);
       pairs.reserve(engine_n);
       for (std::uint64_t i = 0; i < engine_n; ++i) {
@@ -262,6 +264,35 @@ ValidationReport run_validation(const ValidationOptions& options, const Validati
         }
       }
     }
+    if (options.run_bullet && !pairs.empty() && !has_halfspace(type)) {
+      for (const auto& [engine, name] :
+           {std::pair{PoolEngine::kBullet, "bullet"}, std::pair{PoolEngine::kBulletGjk, "bullet_gjk"}}) {
+        if (progress) {
+          progress(type, engine == PoolEngine::kBullet ? "Bullet btGjkEpaSolver2" : "Bullet btGjkPairDetector", 0.0);
+        }
+        FclPoolOptions bullet_options;
+        bullet_options.engine = engine;
+        bullet_options.timeout_s = options.fcl_timeout_s;
+        bullet_options.workers = workers;
+        const auto bullet = evaluate_with_fcl(pairs, bullet_options);
+        for (std::uint64_t i = 0; i < engine_n; ++i) {
+          const GeneratedPair& pair = generated[i];
+          const double ref = reference_distance[i];
+          EngineStats& stats = state_of(i).engine(name);
+          const FclEvaluation& e = bullet[i];
+          if (e.outcome == FclOutcome::kCrash) ++stats.crashes;
+          if (e.outcome == FclOutcome::kStall) ++stats.stalls;
+          if (e.outcome != FclOutcome::kOk) continue;
+          if (!std::isfinite(e.result.distance)) {
+            ++stats.no_answer;
+            continue;
+          }
+          stats.record(std::abs(e.result.distance - ref), pair.scale, i, pair.family, e.result.distance, ref);
+          stats.record_witness(witness_error(pair.a, pair.b, e.result), pair.scale, i, pair.family);
+          if (e.collide_evaluated) record_overlap(stats, e.collide, ref, pair.scale);
+        }
+      }
+    }
     for (auto& s : total.states) report.entries.push_back(std::move(s));
     if (progress) progress(type, "done", 1.0);
   }
@@ -296,6 +327,7 @@ nlohmann::json to_json(const ValidationReport& report) {
       e["overlap_disagreements"] = s.overlap_disagreements;
       e["crashes"] = s.crashes;
       e["stalls"] = s.stalls;
+      e["no_answer"] = s.no_answer;
       if (s.worst_index >= 0) {
         e["worst"] = {{"seed", report.options.seed},
                       {"index", s.worst_index},
@@ -334,8 +366,8 @@ std::string to_markdown(const ValidationReport& report) {
   std::ostringstream md;
   md << "# Validation report\n\n"
      << "Seed " << o.seed << ", " << o.pairs_per_type << " pairs per type (every tenth a degenerate configuration); "
-     << "FCL and libccd on the first " << std::min(o.pairs_per_type, o.engine_pairs_per_type)
-     << " of each type, FCL in child processes with a " << o.fcl_timeout_s * 1e3 << " ms limit per pair. "
+     << "FCL, libccd and Bullet on the first " << std::min(o.pairs_per_type, o.engine_pairs_per_type)
+     << " of each type, in child processes with a " << o.fcl_timeout_s * 1e3 << " ms limit per pair. "
      << "Errors are absolute, in metres, against the long-double reference (`validation/reference`). "
      << "Witness error: the largest of a witness's distance from its surface, "
      << "| |p_WB − p_WA| − |distance| | and |p_WB − p_WA − distance·n| (in brackets relative to the scene scale, "
@@ -346,9 +378,9 @@ std::string to_markdown(const ValidationReport& report) {
      << " m of the reference everywhere: " << (report.clearance_within_tolerance() ? "yes" : "NO") << "**\n\n";
   md << "| pair | state | samples | clearance max err (relative to scene scale) | clearance witness err | FCL libccd "
         "max err | >1e-4 | crashes | stalls "
-        "| FCL indep max err | >1e-4 | libccd GJK/EPA max err | libccd MPR max err | overlap disagreements (ours / FCL "
-        "/ ccd) |\n"
-     << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+        "| FCL indep max err | >1e-4 | libccd GJK/EPA max err | libccd MPR max err | Bullet max err | >1e-4 | Bullet "
+        "witness err | Bullet pair detector max err | >1e-4 | overlap disagreements (ours / FCL / ccd / Bullet) |\n"
+     << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
   auto err = [](const EngineStats& s) { return s.samples > 0 ? sci(s.max_abs_error) : std::string("—"); };
   for (auto entry : report.entries) {
     const EngineStats& ours = entry.engine("clearance");
@@ -356,16 +388,34 @@ std::string to_markdown(const ValidationReport& report) {
     const EngineStats& ind = entry.engine("fcl_indep");
     const EngineStats& gjk = entry.engine("ccd");
     const EngineStats& mpr = entry.engine("ccd_mpr");
+    const EngineStats& bt = entry.engine("bullet");
+    const EngineStats& btg = entry.engine("bullet_gjk");
+    const std::string bt_witness = bt.samples > 0 ? sci(bt.max_witness_error) : std::string("—");
     md << "| " << pair_type_name(entry.type) << " | " << (entry.penetrating ? "penetrating" : "separated") << " | "
        << entry.samples << " | " << err(ours) << " (" << sci(ours.max_rel_error) << ") | "
        << sci(ours.max_witness_error) << " (" << sci(ours.witness_max_error) << ") | " << err(lib) << " | "
        << lib.over_1e4 << " | " << lib.crashes << " | " << lib.stalls << " | " << err(ind) << " | " << ind.over_1e4
-       << " | " << err(gjk) << " | " << err(mpr) << " | " << ours.overlap_disagreements << " / "
+       << " | " << err(gjk) << " | " << err(mpr) << " | " << err(bt) << " | " << bt.over_1e4 << " | " << bt_witness
+       << " | " << err(btg) << " | " << btg.over_1e4 << " | " << ours.overlap_disagreements << " / "
        << lib.overlap_disagreements << " of " << lib.overlap_samples << " / " << gjk.overlap_disagreements << " of "
-       << gjk.overlap_samples << " |\n";
+       << gjk.overlap_samples << " / " << bt.overlap_disagreements << " of " << bt.overlap_samples << " |\n";
   }
   md << "\n— : no distance to compare (FCL distance is not used with half-spaces; unsigned FCL has no depth; "
-        "libccd has no separation distance and no half-space).\n\n";
+        "libccd has no separation distance and no half-space; Bullet has no convex half-space). Bullet columns: "
+        "btGjkEpaSolver2::SignedDistance on the cores with the radii taken off, and btGjkPairDetector with its EPA "
+        "penetration solver (adapters/bullet).\n\n";
+  bool bullet_failed = false;
+  for (auto entry : report.entries) {
+    for (const char* name : {"bullet", "bullet_gjk"}) {
+      const EngineStats& s = entry.engine(name);
+      if (s.crashes + s.stalls + s.no_answer == 0) continue;
+      if (!bullet_failed) md << "Bullet without an answer (crashes / stalls / no distance):\n\n";
+      bullet_failed = true;
+      md << "- " << pair_type_name(entry.type) << " " << (entry.penetrating ? "penetrating" : "separated") << " "
+         << name << ": " << s.crashes << " / " << s.stalls << " / " << s.no_answer << "\n";
+    }
+  }
+  if (bullet_failed) md << "\n";
   md << "## Worst cases of the other engines\n\n"
      << "Replay one with `clearance validate --seed " << o.seed << " --replay TYPE:INDEX`.\n\n"
      << "| pair | state | engine | index | family | engine distance | reference | error "
@@ -454,6 +504,21 @@ std::string replay_pair(PairType type, std::uint64_t seed, std::uint64_t index) 
       if (e.outcome == FclOutcome::kStall) out << "stalled";
       if (e.collide_evaluated) out << "intersect " << (e.collide ? "true" : "false");
       if (e.outcome == FclOutcome::kOk) out << ", distance " << e.result.distance;
+      out << "\n";
+    }
+    for (const auto& [engine, name] :
+         {std::pair{PoolEngine::kBullet, "bullet     "}, std::pair{PoolEngine::kBulletGjk, "bullet_gjk "}}) {
+      FclPoolOptions o;
+      o.engine = engine;
+      o.workers = 1;
+      const FclEvaluation e = evaluate_with_fcl(one, o).front();
+      out << name;
+      if (e.outcome == FclOutcome::kCrash) out << "crashed";
+      if (e.outcome == FclOutcome::kStall) out << "stalled";
+      if (e.outcome == FclOutcome::kOk) {
+        out << "distance " << e.result.distance << " p_WA (" << e.result.p_WA.transpose() << ") p_WB ("
+            << e.result.p_WB.transpose() << ") n (" << e.result.n_AB_W.transpose() << ")";
+      }
       out << "\n";
     }
   }

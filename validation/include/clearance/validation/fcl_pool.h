@@ -40,11 +40,13 @@ enum class FclOutcome {
   kStall,    ///< over the CPU-time limit (or the wall-clock backstop); the worker was ended
   kSkipped,  ///< FCL distance not offered for this pair/mode (half-space, or
              ///< kIndep signed; see fcl_adapter::is_distance_supported);
-             ///< collide is still evaluated when also_collide is set
+             ///< collide is still evaluated when also_collide is set.
+             ///< Bullet: a half-space pair (no convex half-space there)
 };
 
-/// Result for one pair. `result` is set (FclPair::distance's answer) only for
-/// kOk; all NaN otherwise. `collide` is meaningful only when
+/// Result for one pair. `result` is set (FclPair::distance's answer, or
+/// Bullet's) only for kOk; all NaN otherwise. Bullet's result stays NaN on
+/// kOk when it answered nothing (GJK and EPA failed). `collide` is meaningful only when
 /// `collide_evaluated`.
 struct FclEvaluation {
   FclOutcome outcome = FclOutcome::kSkipped;
@@ -54,11 +56,14 @@ struct FclEvaluation {
 };
 
 /// Which engine the workers run. libccd's EPA also stalls on some pairs
-/// (coincident centres among them), so it runs in the pool too.
+/// (coincident centres among them), so it runs in the pool too, and so does
+/// Bullet (bounded iterations, but a peer is not trusted in-process).
 enum class PoolEngine {
-  kFcl,     ///< FclPair::distance with `solver`, `signed_distance`
-  kCcdGjk,  ///< CcdPair::gjk_penetration; collide = gjk_intersect
-  kCcdMpr,  ///< CcdPair::mpr_penetration; collide = its intersect flag
+  kFcl,        ///< FclPair::distance with `solver`, `signed_distance`
+  kCcdGjk,     ///< CcdPair::gjk_penetration; collide = gjk_intersect
+  kCcdMpr,     ///< CcdPair::mpr_penetration; collide = its intersect flag
+  kBullet,     ///< BulletPair::signed_distance (btGjkEpaSolver2); collide = distance < 0
+  kBulletGjk,  ///< BulletPair::pair_detector (btGjkPairDetector); collide = distance < 0
 };
 
 struct FclPoolOptions {
@@ -86,7 +91,8 @@ struct FclPoolOptions {
   std::int64_t test_block_index = -1;
 };
 
-/// Evaluate FCL on every pair; the answer has one entry per pair, in order.
+/// Evaluate options.engine (FCL, libccd or Bullet) on every pair; the answer
+/// has one entry per pair, in order.
 /// @throws std::invalid_argument for bad options (timeout_s <= 0,
 ///         wall_timeout_s < 0, workers < 1, chunk < 1), an invalid shape,
 ///         or 2^32 − 1 pairs or more; std::system_error if pipe(), fork()

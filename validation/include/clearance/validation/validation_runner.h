@@ -1,7 +1,8 @@
 #pragma once
 // The validation run behind `clearance validate`: our kernels, the exact
-// reference, FCL (both solvers, in child processes) and libccd on the same
-// generated pairs, summarised per pair type and state.
+// reference, FCL (both solvers), libccd and Bullet (btGjkEpaSolver2 and
+// btGjkPairDetector), the peers in child processes, on the same generated
+// pairs, summarised per pair type and state.
 
 #include <cstdint>
 #include <functional>
@@ -16,13 +17,14 @@ namespace clearance::validation {
 struct ValidationOptions {
   std::uint64_t pairs_per_type = 100000;
   std::uint64_t seed = 1;
-  /// FCL and libccd are evaluated on the first this many pairs of each type
-  /// (FCL's signed path stalls for up to the timeout on many pairs).
+  /// FCL, libccd and Bullet are evaluated on the first this many pairs of
+  /// each type (FCL's signed path stalls for up to the timeout on many pairs).
   std::uint64_t engine_pairs_per_type = 10000;
   double fcl_timeout_s = 0.05;
   int workers = 2;
   bool run_fcl = true;
   bool run_ccd = true;
+  bool run_bullet = true;
   std::vector<PairType> types{kAllPairTypes.begin(), kAllPairTypes.end()};
   /// Our kernels fail the run when off the reference by more than this (m).
   double tolerance_m = 1e-9;
@@ -30,9 +32,9 @@ struct ValidationOptions {
 
 /// One engine's agreement with the reference on one pair type and state.
 struct EngineStats {
-  std::uint64_t samples = 0;       ///< pairs with a distance to compare
-  double max_abs_error = 0.0;      ///< m, |distance − reference|
-  double max_rel_error = 0.0;      ///< the largest error over the pair's scene scale
+  std::uint64_t samples = 0;               ///< pairs with a distance to compare
+  double max_abs_error = 0.0;              ///< m, |distance − reference|
+  double max_rel_error = 0.0;              ///< the largest error over the pair's scene scale
   std::int64_t relative_worst_index = -1;  ///< the pair giving max_rel_error
   std::string relative_worst_family;
   std::uint64_t over_1e4 = 0;      ///< pairs off by more than 1e-4 m
@@ -47,6 +49,7 @@ struct EngineStats {
   std::uint64_t overlap_disagreements = 0;
   std::uint64_t crashes = 0;
   std::uint64_t stalls = 0;
+  std::uint64_t no_answer = 0;    ///< pairs the engine returned no distance for (Bullet: GJK and EPA failed)
   std::int64_t worst_index = -1;  ///< replayable with the run's seed
   std::string worst_family;
   double worst_engine_distance = 0.0;
@@ -63,7 +66,8 @@ struct StateSummary {
   PairType type;
   bool penetrating;
   std::uint64_t samples = 0;
-  // Engines in report order: clearance, fcl_libccd, fcl_indep, ccd, ccd_mpr.
+  // Engines in report order: clearance, fcl_libccd, fcl_indep, ccd, ccd_mpr,
+  // bullet (btGjkEpaSolver2::SignedDistance), bullet_gjk (btGjkPairDetector).
   std::vector<std::pair<std::string, EngineStats>> engines;
   EngineStats& engine(const std::string& name);
 };
