@@ -31,10 +31,11 @@ pybind11_add_module(_clearance NO_EXTRAS
   src/monitor.cpp
   src/motion.cpp
   src/checks.cpp
+  src/view.cpp
 )
 target_link_libraries(_clearance PRIVATE
   clearance::core clearance::urdf clearance::monitor clearance::motion clearance::simulation
-  clearance::fcl clearance::reference)
+  clearance::fcl clearance::reference clearance::viewer)
 set_target_properties(_clearance PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CLEARANCE_PYTHON_PACKAGE_DIR}
   # Multi-config generators: the same folder for every configuration.
@@ -43,6 +44,14 @@ set_target_properties(_clearance PROPERTIES
 
 # The pure-Python part of the package, copied next to the extension.
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/clearance/__init__.py ${CLEARANCE_PYTHON_PACKAGE_DIR}/__init__.py COPYONLY)
+
+# Installed: the package in <prefix>/CLEARANCE_PYTHON_INSTALL_DIR/clearance, so that
+#   PYTHONPATH=<prefix>/lib/python3/dist-packages python3 -c "import clearance"
+# works (Debian's layout; scripts/consumer.sh checks it from the installed prefix).
+set(CLEARANCE_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
+    "Where `cmake --install` puts the Python package, relative to the prefix (or absolute)")
+install(TARGETS _clearance LIBRARY DESTINATION ${CLEARANCE_PYTHON_INSTALL_DIR}/clearance)
+install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/clearance/__init__.py DESTINATION ${CLEARANCE_PYTHON_INSTALL_DIR}/clearance)
 
 if(CLEARANCE_BUILD_TESTS)
   add_test(NAME python_tests

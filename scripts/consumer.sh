@@ -5,7 +5,9 @@
 # fails), installs into a temporary prefix, then builds and runs
 # examples/consumer against it with find_package(clearance), and compiles,
 # links and runs examples/consumer/pkg_config_check.cpp with nothing but
-# `pkg-config --cflags --libs clearance`. Any failure stops with a message.
+# `pkg-config --cflags --libs clearance`, and imports the installed Python
+# package (PYTHONPATH=PREFIX/lib/python3/dist-packages) and writes a viewer
+# page with it and with the installed program. Any failure stops with a message.
 # KEEP_PREFIX=1 keeps the temporary prefix and prints where it is.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -76,8 +78,31 @@ c++ -std=c++17 -O2 -Wall -Wextra -Wpedantic "$root/examples/consumer/pkg_config_
 step "the installed program finds its data: clearance simulate"
 "$prefix/bin/clearance" simulate "$prefix/share/clearance/robots/scenarios/single_arm_obstacles.yaml" \
   --out "$work/simulation" --quiet >/dev/null || fail "installed clearance simulate"
-for f in summary.json trajectory.csv path.png; do
+for f in summary.json trajectory.csv path.png scene.html; do
   [ -f "$work/simulation/$f" ] || fail "installed clearance simulate wrote no $f"
 done
 
-step "OK: install, find_package, pkg-config and docs ($build_dir/docs/html/index.html)"
+step "the installed program writes the viewer's pages: clearance view"
+"$prefix/bin/clearance" view "$prefix/share/clearance/robots/mobile_manipulator.urdf" --out "$work/robot.html" \
+  >/dev/null || fail "installed clearance view"
+[ -s "$work/simulation/scene.html" ] || fail "installed clearance simulate wrote no scene.html"
+grep -q 'id="clearance-scene"' "$work/robot.html" || fail "installed clearance view wrote no scene into robot.html"
+
+step "the installed Python package: import clearance from $prefix/lib/python3/dist-packages"
+python="${PYTHON:-/usr/bin/python3}"
+PYTHONPATH="$prefix/lib/python3/dist-packages" PYTHONDONTWRITEBYTECODE=1 "$python" - "$prefix" "$work" <<'PY' \
+  || fail "import clearance from the installed prefix"
+import os, sys
+prefix, work = sys.argv[1], sys.argv[2]
+import clearance
+where = os.path.realpath(clearance.__file__)
+assert where.startswith(os.path.realpath(prefix)), f"clearance imported from {where}, not from {prefix}"
+d = clearance.signed_distance(clearance.Sphere([0, 0, 0], 1.0), clearance.Sphere([3, 0, 0], 0.5))
+assert abs(d.distance - 1.5) < 1e-12, d.distance
+page = clearance.view(os.path.join(prefix, "share/clearance/robots/mobile_manipulator.urdf"),
+                      os.path.join(work, "python_robot.html"))
+assert os.path.getsize(page) > 0
+print("consumer.sh: import clearance OK from", os.path.dirname(where))
+PY
+
+step "OK: install, find_package, pkg-config, the Python package and docs ($build_dir/docs/html/index.html)"

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "bindings.h"
+#include "view.h"
 
 namespace clearance::python {
 
@@ -105,4 +106,5 @@ PYBIND11_MODULE(_clearance, m) {
   cp::bind_monitor(m);
   cp::bind_motion(m);
   cp::bind_checks(m);
+  cp::bind_view(m);
 }
