@@ -19,6 +19,19 @@
 //     moves (tracked objects): each cycle first moves all obstacles along
 //     circles of kOrbitRadius, kOrbitFrames steps a lap (about 2 mm a step;
 //     fcl: setTransform + computeAABB each, then the manager's update()).
+//   LargeRobotLoop/<engine>/<obstacles>: the loop for a generated robot of
+//     kLargeRobotLinks links (large_robot_urdf: a base, a torso lift and two
+//     long arms of kLargeArmLinks capsule links each; several thousand
+//     checked pairs) among 100 or 1,000 obstacles.
+//   MonitorLatency/<loop>/100: the loop's latency distribution over
+//     kLatencyIterations cycles of the MovingObstacles scene with 100
+//     obstacles, each cycle timed alone (steady_clock), counters p50_ns,
+//     p99_ns, p999_ns, max_ns; loop = clearance (the monitor) or null (a
+//     pure-arithmetic loop calibrated to the monitor loop's median, to show
+//     the machine's own jitter). Counters minor_faults, major_faults,
+//     voluntary_switches and involuntary_switches (getrusage over the timed
+//     cycles) say where a tail comes from. --latency_histogram=PATH writes
+//     both histograms (log-spaced bins) as JSON for `clearance bench --latency`.
 // engine = clearance | fcl. Joint values cycle through kConfigurations
 // configurations drawn within the joint limits before timing; obstacles are
 // spheres, capsules and boxes (2–40 cm) in a 10 x 10 x 2 m room around the
@@ -28,11 +41,22 @@
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision_object.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <random>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -323,6 +347,290 @@ void BM_MovingObstacles(benchmark::State& state, bool fcl, int obstacles) {
   state.counters["obstacles"] = monitor.num_obstacles();
 }
 
+// --- A large generated robot: two long arms on a torso.
+
+constexpr int kLargeArmLinks = 49;
+constexpr int kLargeRobotLinks = 2 + 2 * kLargeArmLinks;  // base, torso, two arms
+/// Arm link length (m); each link's capsule (radius kLargeArmRadius) spans
+/// the middle kLargeArmCore of it, so straight neighbours are 6 mm apart.
+constexpr double kLargeArmLink = 0.05;
+constexpr double kLargeArmCore = 0.02;
+constexpr double kLargeArmRadius = 0.012;
+/// Joint range (rad): the arms bend into gentle curves, not knots.
+constexpr double kLargeArmJointLimit = 0.3;
+
+/// URDF of the large robot: base_link (box) -> torso_link (prismatic lift,
+/// box column) -> left_/right_ arms of kLargeArmLinks revolute links with
+/// axes alternating between x and y, mounted at the torso's top and tilted
+/// outwards by 0.6 rad.
+std::string large_robot_urdf() {
+  std::ostringstream u;
+  u << "<?xml version=\"1.0\"?>\n<robot name=\"large_dual_arm\">\n"
+    << "  <link name=\"base_link\"><collision><origin xyz=\"0 0 0.15\"/><geometry><box size=\"0.6 0.6 "
+       "0.3\"/></geometry></collision></link>\n"
+    << "  <joint name=\"torso_joint\" type=\"prismatic\"><parent link=\"base_link\"/><child link=\"torso_link\"/>"
+       "<origin xyz=\"0 0 0.3\"/><axis xyz=\"0 0 1\"/><limit lower=\"0\" upper=\"0.3\" effort=\"100\" "
+       "velocity=\"0.1\"/></joint>\n"
+    << "  <link name=\"torso_link\"><collision><origin xyz=\"0 0 0.3\"/><geometry><box size=\"0.2 0.3 "
+       "0.6\"/></geometry></collision></link>\n";
+  for (const char* side : {"left", "right"}) {
+    const double sign = std::strcmp(side, "left") == 0 ? 1.0 : -1.0;
+    std::string parent = "torso_link";
+    for (int k = 0; k < kLargeArmLinks; ++k) {
+      const std::string link = std::string(side) + "_link_" + std::to_string(k);
+      u << "  <joint name=\"" << side << "_joint_" << k << "\" type=\"revolute\"><parent link=\"" << parent
+        << "\"/><child link=\"" << link << "\"/>";
+      if (k == 0) {
+        u << "<origin xyz=\"0 " << sign * 0.2 << " 0.65\" rpy=\"" << -sign * 0.6 << " 0 0\"/>";
+      } else {
+        u << "<origin xyz=\"0 0 " << kLargeArmLink << "\"/>";
+      }
+      u << "<axis xyz=\"" << (k % 2 == 0 ? "1 0 0" : "0 1 0") << "\"/><limit lower=\"" << -kLargeArmJointLimit
+        << "\" upper=\"" << kLargeArmJointLimit << "\" effort=\"10\" velocity=\"1\"/></joint>\n";
+      u << "  <link name=\"" << link << "\"><collision><origin xyz=\"0 0 " << 0.5 * kLargeArmLink
+        << "\"/><geometry><cylinder radius=\"" << kLargeArmRadius << "\" length=\"" << kLargeArmCore
+        << "\"/></geometry></collision></link>\n";
+      parent = link;
+    }
+  }
+  u << "</robot>\n";
+  return u.str();
+}
+
+/// The large robot's model, loaded from a temporary copy of its URDF.
+clearance::RobotModel large_robot_model() {
+  char path[] = "/tmp/clearance-large-robot-XXXXXX.urdf";
+  const int fd = mkstemps(path, 5);
+  if (fd < 0) throw std::runtime_error("monitor_bench: cannot create a temporary URDF file");
+  close(fd);
+  {
+    std::ofstream out(path);
+    out << large_robot_urdf();
+    if (!out) throw std::runtime_error(std::string("monitor_bench: cannot write ") + path);
+  }
+  try {
+    clearance::RobotModel model = clearance::load_urdf(path);
+    std::remove(path);
+    return model;
+  } catch (...) {
+    std::remove(path);
+    throw;
+  }
+}
+
+LoopScene& large_robot_scene(int obstacles) {
+  static std::map<int, std::unique_ptr<LoopScene>> scenes;
+  auto& slot = scenes[obstacles];
+  if (!slot) {
+    slot = std::make_unique<LoopScene>(LoopScene{Monitor(large_robot_model()), {}, {}, nullptr});
+    std::mt19937_64 rng(kSeed + 7 * static_cast<std::uint64_t>(obstacles));
+    slot->monitor.reserve_obstacles(obstacles);
+    for (int i = 0; i < obstacles; ++i) slot->monitor.add_obstacle(room_obstacle(rng));
+    slot->q = configurations(slot->monitor.model());
+    std::uniform_real_distribution<double> offset(-0.3, 0.3);
+    for (std::size_t k = 0; k < slot->q.size(); ++k) {
+      slot->base.push_back(BasePose{offset(rng), offset(rng), 3.0 * offset(rng)});
+    }
+    slot->fcl = std::make_unique<FclMonitor>(slot->monitor);
+  }
+  return *slot;
+}
+
+void BM_LargeRobotLoop(benchmark::State& state, bool fcl, int obstacles) {
+  LoopScene* scene = nullptr;
+  try {
+    scene = &large_robot_scene(obstacles);
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  run_loop(state, *scene, fcl);
+  state.counters["links"] = scene->monitor.model().num_links();
+}
+
+// --- The loop's worst case.
+
+constexpr std::int64_t kLatencyIterations = 1'000'000;
+constexpr int kLatencyObstacles = 100;
+/// Histogram bins: kBinsPerDecade log-spaced bins from kHistogramLow_ns up
+/// to kHistogramHigh_ns; the first and last bins also hold what lies beyond.
+constexpr double kHistogramLow_ns = 100.0;
+constexpr double kHistogramHigh_ns = 1e8;
+constexpr int kBinsPerDecade = 20;
+constexpr int kHistogramBins = 6 * kBinsPerDecade;
+/// Cycles timed to calibrate the null loop against the monitor's median
+/// when MonitorLatency/clearance did not run first.
+constexpr int kCalibrationCycles = 20000;
+
+using LatencyClock = std::chrono::steady_clock;
+
+struct LatencyHistogram {
+  std::vector<std::uint64_t> counts = std::vector<std::uint64_t>(kHistogramBins, 0);
+  double p50_ns = 0.0, p99_ns = 0.0, p999_ns = 0.0, max_ns = 0.0;
+};
+/// Filled by the MonitorLatency rows (counts summed over repetitions, the
+/// percentiles of the last one), written by main.
+std::map<std::string, LatencyHistogram>& latency_histograms() {
+  static std::map<std::string, LatencyHistogram> histograms;
+  return histograms;
+}
+/// The clearance loop's median cycle (ns) in this process, once measured.
+double g_clearance_median_ns = 0.0;
+
+int histogram_bin(double ns) {
+  if (!(ns > kHistogramLow_ns)) return 0;
+  const int bin = static_cast<int>(std::floor(std::log10(ns / kHistogramLow_ns) * kBinsPerDecade));
+  return std::min(bin, kHistogramBins - 1);
+}
+
+/// Percentile p (0..1) of sorted samples: the sample at rank ceil(p n).
+double percentile(const std::vector<std::int64_t>& sorted, double p) {
+  const auto n = static_cast<double>(sorted.size());
+  const auto rank = static_cast<std::size_t>(std::max(1.0, std::ceil(p * n)));
+  return static_cast<double>(sorted[std::min(rank, sorted.size()) - 1]);
+}
+
+/// One cycle of the monitor loop over the moving scene: move every obstacle,
+/// update, query every class.
+double monitor_cycle(MovingScene& s, std::size_t k) {
+  Monitor& monitor = s.loop.monitor;
+  const std::vector<clearance::ObstacleHandle>& handles = monitor.obstacle_handles();
+  const std::vector<Shape>& frame = s.frames[k % s.frames.size()];
+  for (std::size_t o = 0; o < handles.size(); ++o) monitor.move_obstacle(handles[o], frame[o]);
+  monitor.update(s.loop.q[k % s.loop.q.size()], s.loop.base[k % s.loop.base.size()]);
+  return monitor.closest_by_class()[0].distance();
+}
+
+/// The null loop: a chain of `steps` dependent multiply-adds. Its input and
+/// output pass through volatile variables, so the compiler can move the
+/// arithmetic (which touches no memory) neither before nor after the clock
+/// reads around it.
+double null_cycle(std::int64_t steps, double x) {
+  volatile double in = x;
+  double y = in;
+  for (std::int64_t i = 0; i < steps; ++i) y = y * 0.999999999 + 1e-9;
+  volatile double out = y;
+  return out;
+}
+
+template <class Cycle>
+double median_cycle_ns(int cycles, Cycle&& cycle) {
+  std::vector<std::int64_t> t(static_cast<std::size_t>(cycles));
+  for (int i = 0; i < cycles; ++i) {
+    const auto t0 = LatencyClock::now();
+    cycle(static_cast<std::size_t>(i));
+    t[static_cast<std::size_t>(i)] =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(LatencyClock::now() - t0).count();
+  }
+  std::sort(t.begin(), t.end());
+  return percentile(t, 0.5);
+}
+
+/// Null-loop steps whose median cycle is `target_ns`: two rounds of scaling.
+std::int64_t calibrate_null_steps(double target_ns) {
+  std::int64_t steps = 1000;
+  double sink = 1.0;
+  for (int round = 0; round < 3; ++round) {
+    const double ns = median_cycle_ns(2000, [&](std::size_t) { sink = null_cycle(steps, sink); });
+    if (!(ns > 0.0)) throw std::runtime_error("monitor_bench: the null loop's calibration measured no time");
+    const double scaled = std::min(1e9, static_cast<double>(steps) * target_ns / ns);
+    steps = std::max<std::int64_t>(1, std::llround(scaled));
+  }
+  benchmark::DoNotOptimize(std::as_const(sink));
+  return steps;
+}
+
+struct Usage {
+  long minor_faults, major_faults, voluntary, involuntary;
+};
+Usage usage_now() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return {u.ru_minflt, u.ru_majflt, u.ru_nvcsw, u.ru_nivcsw};
+}
+
+void BM_MonitorLatency(benchmark::State& state, bool null_loop, const std::string& name) {
+  MovingScene& s = moving_scene(kLatencyObstacles);
+  std::int64_t steps = 0;
+  if (null_loop) {
+    if (!(g_clearance_median_ns > 0.0)) {
+      g_clearance_median_ns = median_cycle_ns(kCalibrationCycles, [&](std::size_t k) { monitor_cycle(s, k); });
+    }
+    try {
+      steps = calibrate_null_steps(g_clearance_median_ns);
+    } catch (const std::exception& e) {
+      state.SkipWithError(e.what());
+      return;
+    }
+  }
+  // One benchmark iteration runs kLatencyIterations cycles (Google
+  // Benchmark stops after it: it takes longer than any usual min time), so
+  // the row keeps its plain name. The samples are written (their pages
+  // faulted in) before the timed cycles.
+  std::vector<std::int64_t> samples;
+  double sink = 1.0;
+  std::size_t k = 0;
+  Usage timed{0, 0, 0, 0};  // getrusage counts over the timed cycles
+  for (auto _ : state) {
+    state.PauseTiming();
+    samples.resize(k + static_cast<std::size_t>(kLatencyIterations), 0);
+    const Usage before = usage_now();
+    state.ResumeTiming();
+    for (std::int64_t i = 0; i < kLatencyIterations; ++i) {
+      const auto t0 = LatencyClock::now();
+      sink = null_loop ? null_cycle(steps, sink) : sink + monitor_cycle(s, k);
+      const auto t1 = LatencyClock::now();
+      samples[k++] = std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
+    }
+    state.PauseTiming();
+    const Usage after = usage_now();
+    timed.minor_faults += after.minor_faults - before.minor_faults;
+    timed.major_faults += after.major_faults - before.major_faults;
+    timed.voluntary += after.voluntary - before.voluntary;
+    timed.involuntary += after.involuntary - before.involuntary;
+    state.ResumeTiming();
+  }
+  benchmark::DoNotOptimize(std::as_const(sink));
+  samples.resize(k);
+  std::sort(samples.begin(), samples.end());
+  LatencyHistogram& h = latency_histograms()[name];
+  for (const std::int64_t t : samples) ++h.counts[static_cast<std::size_t>(histogram_bin(static_cast<double>(t)))];
+  h.p50_ns = percentile(samples, 0.5);
+  h.p99_ns = percentile(samples, 0.99);
+  h.p999_ns = percentile(samples, 0.999);
+  h.max_ns = static_cast<double>(samples.back());
+  if (!null_loop) g_clearance_median_ns = h.p50_ns;
+  state.counters["p50_ns"] = h.p50_ns;
+  state.counters["p99_ns"] = h.p99_ns;
+  state.counters["p999_ns"] = h.p999_ns;
+  state.counters["max_ns"] = h.max_ns;
+  state.counters["minor_faults"] = static_cast<double>(timed.minor_faults);
+  state.counters["major_faults"] = static_cast<double>(timed.major_faults);
+  state.counters["voluntary_switches"] = static_cast<double>(timed.voluntary);
+  state.counters["involuntary_switches"] = static_cast<double>(timed.involuntary);
+  state.counters["cycles"] = static_cast<double>(samples.size());
+  if (null_loop) state.counters["null_steps"] = static_cast<double>(steps);
+}
+
+/// Writes the MonitorLatency histograms as JSON: {"bins_per_decade",
+/// "low_ns", "rows": {name: {"counts": [...], "p50_ns", ...}}}; bin i holds
+/// cycles in [low·10^(i/b), low·10^((i+1)/b)) ns.
+void write_latency_histograms(const std::string& path) {
+  std::ofstream out(path);
+  out << "{\n  \"bins_per_decade\": " << kBinsPerDecade << ",\n  \"low_ns\": " << kHistogramLow_ns
+      << ",\n  \"rows\": {";
+  bool first = true;
+  for (const auto& [name, h] : latency_histograms()) {
+    out << (first ? "\n" : ",\n") << "    \"" << name << "\": {\"p50_ns\": " << h.p50_ns << ", \"p99_ns\": " << h.p99_ns
+        << ", \"p999_ns\": " << h.p999_ns << ", \"max_ns\": " << h.max_ns << ", \"counts\": [";
+    for (std::size_t i = 0; i < h.counts.size(); ++i) out << (i ? ", " : "") << h.counts[i];
+    out << "]}";
+    first = false;
+  }
+  out << "\n  }\n}\n";
+  if (!out) throw std::runtime_error("monitor_bench: cannot write " + path);
+}
+
 void register_all() {
   for (const bool fcl : {false, true}) {
     const std::string engine = fcl ? "fcl" : "clearance";
@@ -354,16 +662,44 @@ void register_all() {
           name.c_str(), [fcl, obstacles](benchmark::State& state) { BM_MovingObstacles(state, fcl, obstacles); });
     }
   }
+  for (const int obstacles : {100, 1000}) {
+    for (const bool fcl : {false, true}) {
+      const std::string name =
+          "LargeRobotLoop/" + std::string(fcl ? "fcl" : "clearance") + "/" + std::to_string(obstacles);
+      benchmark::RegisterBenchmark(
+          name.c_str(), [fcl, obstacles](benchmark::State& state) { BM_LargeRobotLoop(state, fcl, obstacles); });
+    }
+  }
+  // The monitor first: the null loop is calibrated to its median.
+  for (const bool null_loop : {false, true}) {
+    const std::string name =
+        "MonitorLatency/" + std::string(null_loop ? "null" : "clearance") + "/" + std::to_string(kLatencyObstacles);
+    benchmark::RegisterBenchmark(
+        name.c_str(), [null_loop, name](benchmark::State& state) { BM_MonitorLatency(state, null_loop, name); });
+  }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Our one flag, taken out before Google Benchmark reads the rest.
+  std::string histogram_path;
+  int kept = 1;
+  for (int i = 1; i < argc; ++i) {
+    const char* flag = "--latency_histogram=";
+    if (std::strncmp(argv[i], flag, std::strlen(flag)) == 0) {
+      histogram_path = argv[i] + std::strlen(flag);
+    } else {
+      argv[kept++] = argv[i];
+    }
+  }
+  argc = kept;
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   register_all();
   benchmark::AddCustomContext("clearance_build_type", CLEARANCE_BUILD_TYPE);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
+  if (!histogram_path.empty()) write_latency_histograms(histogram_path);
   return 0;
 }

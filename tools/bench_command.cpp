@@ -1,5 +1,6 @@
-// `clearance bench`: runs kernel_bench, summarises it against the issue's
-// speed goals and writes JSON, Markdown and a bar chart.
+// `clearance bench`: runs kernel_bench and monitor_bench, summarises them
+// against the issue's speed goals and writes JSON, Markdown and charts;
+// `--latency` runs only the monitor loop's latency rows and their histogram.
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/stat.h>
@@ -33,6 +34,7 @@
 #include "clearance/validation/generators.h"
 #include "commands.h"
 #include "data_paths.h"
+#include "latency_report.h"
 #include "monitor_report.h"
 
 extern char** environ;
@@ -56,11 +58,13 @@ struct BenchArgs {
   bool skip_monitor = false;
   std::string python = "/usr/bin/python3";
   bool check_goals = false;
+  bool latency = false;
 };
 
 /// Engines in table order; engine names are kernel_bench's.
-const std::array<const char*, 7> kEngineOrder = {
-    "clearance", "clearance_variant", "fcl_libccd", "fcl_indep", "fcl_collide", "ccd", "ccd_mpr"};
+const std::array<const char*, 9> kEngineOrder = {
+    "clearance", "clearance_variant", "fcl_libccd", "fcl_indep", "fcl_collide",
+    "ccd",       "ccd_mpr",           "bullet",     "bullet_gjk"};
 const char* const kStates[] = {"separated", "penetrating"};
 
 /// A speed goal of the issue: clearance at least `ratio` times faster than
@@ -354,10 +358,18 @@ std::string markdown(const Parsed& parsed, const std::vector<GoalResult>& goals,
 }
 
 constexpr const char* kMonitorPlot = "monitor_loop.png";
+constexpr const char* kLatencyPlot = "monitor_latency.png";
+constexpr const char* kLatencyHistogram = "monitor_latency_histogram.json";
 
-/// Runs monitor_bench and summarises it; nothing (reason on stderr) if it
-/// cannot run.
-std::optional<MonitorReport> run_monitor_bench(const BenchArgs& args) {
+struct MonitorRun {
+  std::optional<MonitorReport> monitor;  // nothing when no monitor row ran (--latency)
+  std::optional<LatencyReport> latency;  // nothing when no MonitorLatency row ran
+};
+
+/// Runs monitor_bench with `filter` (the latency histograms written into the
+/// plots folder) and summarises it; nothing (reason on stderr) if it cannot
+/// run.
+std::optional<MonitorRun> run_monitor_bench(const BenchArgs& args, const std::string& filter, bool with_monitor) {
   const fs::path program =
       args.monitor_bench.empty() ? sibling_executable("monitor_bench") : fs::path(args.monitor_bench);
   if (!fs::is_regular_file(program) || access(program.c_str(), X_OK) != 0) {
@@ -365,13 +377,63 @@ std::optional<MonitorReport> run_monitor_bench(const BenchArgs& args) {
               << "\n  build the target monitor_bench, pass --monitor-bench PATH, or --skip-monitor\n";
     return std::nullopt;
   }
-  const std::optional<json> raw =
-      run_google_benchmark(program.string(), args.repetitions, args.min_time_s, args.monitor_filter);
+  const std::string histogram = (fs::path(args.plots_dir) / kLatencyHistogram).string();
+  const std::optional<json> raw = run_google_benchmark(program.string(), args.repetitions, args.min_time_s, filter,
+                                                       {"--latency_histogram=" + histogram});
   if (!raw) return std::nullopt;
-  return monitor_report(*raw, kMonitorPlot);
+  MonitorRun out;
+  if (with_monitor) out.monitor = monitor_report(*raw, kMonitorPlot);
+  out.latency = latency_report(*raw, kLatencyPlot);
+  return out;
+}
+
+/// The latency histogram PNG from the histogram JSON monitor_bench wrote;
+/// false (reason on stderr) if plotting failed.
+bool plot_latency(const BenchArgs& args) {
+  const fs::path script = tool_script("plot_bench.py");
+  const fs::path histogram = fs::path(args.plots_dir) / kLatencyHistogram;
+  const fs::path png = fs::path(args.plots_dir) / kLatencyPlot;
+  if (const auto failure = run_program({args.python, script.string(), "--latency", histogram.string(), png.string()})) {
+    std::cerr << "clearance bench: latency plot failed: " << *failure << "\n";
+    return false;
+  }
+  std::cout << "clearance bench: wrote " << png.string() << "\n";
+  return true;
+}
+
+void create_plots_dir(const BenchArgs& args) {
+  std::error_code ec;
+  fs::create_directories(args.plots_dir, ec);
+  if (ec) throw std::runtime_error("cannot create " + args.plots_dir + ": " + ec.message());
+}
+
+/// `clearance bench --latency`: the MonitorLatency rows alone.
+int run_latency(const BenchArgs& args) {
+  if (args.repetitions < 1) throw std::invalid_argument("--repetitions must be >= 1");
+  create_plots_dir(args);
+  const std::optional<MonitorRun> ran =
+      run_monitor_bench(args, args.monitor_filter.empty() ? "^MonitorLatency/" : args.monitor_filter, false);
+  if (!ran) return 1;
+  if (!ran->latency) {
+    std::cerr << "clearance bench: no MonitorLatency/<loop>/<obstacles> row ran\n";
+    return 1;
+  }
+  json summary = {{"generator", "clearance bench --latency"}, {"latency", ran->latency->summary}};
+  const std::string md = "# clearance monitor latency\n" + ran->latency->markdown;
+  write_file(args.json_path, summary.dump(2) + "\n");
+  write_file(args.markdown_path, md);
+  std::cout << "\n" << md << "\n";
+  int status = plot_latency(args) ? 0 : 1;
+  std::cout << "clearance bench: wrote " << args.json_path << ", " << args.markdown_path << "\n";
+  if (args.check_goals && status == 0 && !ran->latency->all_goals_met) {
+    std::cerr << "clearance bench: not every latency goal is met\n";
+    status = 3;
+  }
+  return status;
 }
 
 int run(const BenchArgs& args) {
+  if (args.latency) return run_latency(args);
   const fs::path kernel_bench =
       args.kernel_bench.empty() ? sibling_executable("kernel_bench") : fs::path(args.kernel_bench);
   if (!fs::is_regular_file(kernel_bench) || access(kernel_bench.c_str(), X_OK) != 0) {
@@ -406,20 +468,25 @@ int run(const BenchArgs& args) {
   json summary = summary_json(parsed, goals, raw, args, kernel_bench.string());
   std::string md = markdown(parsed, goals, raw, args);
   int status = 0;
-  const std::optional<MonitorReport> monitor = args.skip_monitor ? std::nullopt : run_monitor_bench(args);
+  create_plots_dir(args);
+  const std::optional<MonitorRun> monitor_run =
+      args.skip_monitor ? std::nullopt : run_monitor_bench(args, args.monitor_filter, true);
+  const std::optional<MonitorReport> monitor = monitor_run ? monitor_run->monitor : std::nullopt;
+  const std::optional<LatencyReport> latency = monitor_run ? monitor_run->latency : std::nullopt;
   if (monitor) {
     summary["monitor"] = monitor->summary;
     md += monitor->markdown;
   } else if (!args.skip_monitor) {
     status = 1;
   }
+  if (latency) {
+    summary["latency"] = latency->summary;
+    md += latency->markdown;
+  }
   write_file(args.json_path, summary.dump(2) + "\n");
   write_file(args.markdown_path, md);
   std::cout << "\n" << md << "\n";
 
-  std::error_code ec;
-  fs::create_directories(args.plots_dir, ec);
-  if (ec) throw std::runtime_error("cannot create " + args.plots_dir + ": " + ec.message());
   const fs::path script = tool_script("plot_bench.py");
   const fs::path png = fs::path(args.plots_dir) / "kernel_bench.png";
   const fs::path speedup_png = fs::path(args.plots_dir) / "kernel_bench_speedup.png";
@@ -447,6 +514,8 @@ int run(const BenchArgs& args) {
       monitor_plotted = true;
     }
   }
+
+  if (latency && !plot_latency(args)) status = 1;
 
   std::cout << "clearance bench: wrote " << args.json_path << ", " << args.markdown_path;
   if (plotted) std::cout << ", " << png.string() << ", " << speedup_png.string();
@@ -482,10 +551,14 @@ void add_bench_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--kernel-bench", args->kernel_bench, "kernel_bench executable (default: next to clearance)");
   cmd->add_option("--monitor-bench", args->monitor_bench, "monitor_bench executable (default: next to clearance)");
   cmd->add_option("--monitor-filter", args->monitor_filter,
-                  "Regex on monitor case names Seed/<operation>/<engine>, MonitorLoop/<engine>/<obstacles>");
+                  "Regex on monitor case names Seed/<operation>/<engine>, MonitorLoop/<engine>/<obstacles>, "
+                  "LargeRobotLoop/<engine>/<obstacles>, MonitorLatency/<loop>/<obstacles>");
   cmd->add_flag("--skip-monitor", args->skip_monitor, "Time the kernels only");
   cmd->add_option("--python", args->python, "Python with matplotlib for the charts");
   cmd->add_flag("--check-goals", args->check_goals, "Exit with status 3 when a speed goal is not met");
+  cmd->add_flag("--latency", args->latency,
+                "Only the monitor loop's latency distribution (MonitorLatency rows of monitor_bench, 10^6 cycles "
+                "each) and its histogram PNG");
   cmd->callback([args, &exit_code] { exit_code = run(*args); });
 }
 

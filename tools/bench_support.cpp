@@ -83,7 +83,8 @@ TempFile::~TempFile() {
 }
 
 std::optional<nlohmann::json> run_google_benchmark(const std::string& program, int repetitions, double min_time_s,
-                                                   const std::string& filter) {
+                                                   const std::string& filter,
+                                                   const std::vector<std::string>& extra_args) {
   TempFile out;
   std::vector<std::string> cmd = {program, "--benchmark_out=" + out.path(), "--benchmark_out_format=json",
                                   "--benchmark_repetitions=" + std::to_string(repetitions),
@@ -94,6 +95,7 @@ std::optional<nlohmann::json> run_google_benchmark(const std::string& program, i
     cmd.push_back("--benchmark_min_time=" + s.str());
   }
   if (!filter.empty()) cmd.push_back("--benchmark_filter=" + filter);
+  cmd.insert(cmd.end(), extra_args.begin(), extra_args.end());
   std::cerr << "clearance bench: running";
   for (const auto& c : cmd) std::cerr << " " << c;
   std::cerr << "\n";

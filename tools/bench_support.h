@@ -36,9 +36,11 @@ class TempFile {
 };
 
 /// Runs a Google Benchmark executable with JSON output, `repetitions`
-/// repetitions (aggregates only), and optional min time and filter; returns
-/// the parsed JSON, or nothing with the reason printed to stderr.
+/// repetitions (aggregates only), optional min time and filter, and
+/// `extra_args` (the program's own flags) appended; returns the parsed JSON,
+/// or nothing with the reason printed to stderr.
 std::optional<nlohmann::json> run_google_benchmark(const std::string& program, int repetitions, double min_time_s,
-                                                   const std::string& filter);
+                                                   const std::string& filter,
+                                                   const std::vector<std::string>& extra_args = {});
 
 }  // namespace clearance::tools

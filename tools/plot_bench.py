@@ -2,10 +2,14 @@
 """Bar charts of `clearance bench`'s summary JSON.
 
 usage: plot_bench.py SUMMARY.json TIMES.png [SPEEDUP.png]
+       plot_bench.py --latency HISTOGRAM.json LATENCY.png
 
 TIMES.png: ns per query (log scale), grouped by pair/state, one bar per
 engine. SPEEDUP.png: clearance's speed-up over each FCL/libccd engine, with
-the issue's goal ratios marked. Run with a Python that has matplotlib
+the issue's goal ratios marked. LATENCY.png: the histograms monitor_bench
+writes with --latency_histogram (the monitor loop's cycle times and the null
+loop's), log-spaced bins, with p50, p99, p99.9 and max marked. Run with a
+Python that has matplotlib
 (/usr/bin/python3 on Debian).
 """
 import json
@@ -16,7 +20,9 @@ import matplotlib
 matplotlib.use("Agg")  # no display needed
 import matplotlib.pyplot as plt  # noqa: E402
 
-ENGINE_ORDER = ["clearance", "clearance_variant", "fcl_libccd", "fcl_indep", "fcl_collide", "ccd", "ccd_mpr"]
+ENGINE_ORDER = [
+    "clearance", "clearance_variant", "fcl_libccd", "fcl_indep", "fcl_collide", "ccd", "ccd_mpr", "bullet", "bullet_gjk"
+]
 
 
 def colour(engine):
@@ -59,7 +65,7 @@ def plot_times(summary, path):
     fig, ax = plt.subplots(figsize=(max(8, 0.9 * len(cases) + 2), 6))
     grouped_bars(ax, cases, engines, ns)
     ax.set_ylabel("time per query (ns, log scale)")
-    ax.set_title("clearance kernels vs FCL 0.7 and libccd (median CPU time, same pose pool per group)")
+    ax.set_title("clearance kernels vs FCL 0.7, libccd and Bullet 3.24 (median CPU time, same pose pool per group)")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
@@ -89,7 +95,44 @@ def plot_speedups(summary, path):
     plt.close(fig)
 
 
+def plot_latency(histogram, path):
+    """Cycle-time histograms of the MonitorLatency rows, one line per loop."""
+    per_decade = histogram["bins_per_decade"]
+    low = histogram["low_ns"]
+    fig, ax = plt.subplots(figsize=(10, 6))
+    styles = {"p50_ns": ":", "p99_ns": "-.", "p999_ns": "--", "max_ns": "-"}
+    for k, (name, row) in enumerate(sorted(histogram["rows"].items())):
+        counts = row["counts"]
+        edges = [low * 10 ** (i / per_decade) / 1e3 for i in range(len(counts) + 1)]  # us
+        c = plt.get_cmap("tab10")(k % 10)
+        ax.stairs(counts, edges, label=name, color=c, linewidth=1.5)
+        for key, style in styles.items():
+            if row.get(key):
+                ax.axvline(row[key] / 1e3, color=c, linestyle=style, linewidth=0.8, alpha=0.8)
+    used = [i for row in histogram["rows"].values() for i, n in enumerate(row["counts"]) if n > 0]
+    if used:
+        ax.set_xlim(low * 10 ** ((min(used) - 2) / per_decade) / 1e3, low * 10 ** ((max(used) + 3) / per_decade) / 1e3)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("cycle time (us, log scale); vertical lines: p50 (dotted), p99 (dash-dot), p99.9 (dashed), max")
+    ax.set_ylabel("cycles per bin (log scale)")
+    ax.set_title("monitor loop latency vs a pure-arithmetic loop of the same median")
+    ax.grid(which="both", alpha=0.3)
+    ax.legend(fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 def main(argv):
+    if len(argv) == 4 and argv[1] == "--latency":
+        with open(argv[2]) as f:
+            histogram = json.load(f)
+        if not histogram.get("rows"):
+            sys.stderr.write("plot_bench.py: no latency rows in %s\n" % argv[2])
+            return 1
+        plot_latency(histogram, argv[3])
+        return 0
     if len(argv) not in (3, 4):
         sys.stderr.write(__doc__)
         return 2
