@@ -20,6 +20,11 @@ foreach(robot_test kinematics_test urdf_loader_test srdf_test robot_descriptions
   endif()
 endforeach()
 
+# Perception I/O tests: PCD, PLY and OctoMap files; liboctomap writes the maps.
+if(TARGET perception_io_test)
+  target_link_libraries(perception_io_test PRIVATE clearance::perception_io octomap)
+endif()
+
 # `clearance inspect` on real and our own robot descriptions: exit status 0
 # and the expected text (a regex) in the output; sh keeps the status through &&.
 set(CLEARANCE_PUBLISHED_ROBOTS ${PROJECT_SOURCE_DIR}/robots/published)
