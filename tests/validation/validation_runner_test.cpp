@@ -31,6 +31,7 @@ TEST_P(ValidationPerType, KernelsMatchTheReference) {
   options.types = {GetParam()};
   options.run_fcl = false;
   options.run_ccd = false;
+  options.run_bullet = false;
   const ValidationReport report = run_validation(options);
   ASSERT_EQ(report.entries.size(), 2u);
   std::uint64_t samples = 0;
