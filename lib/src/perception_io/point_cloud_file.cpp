@@ -268,6 +268,9 @@ PcdHeader read_pcd_header(const std::string& path, LineReader& lines) {
       if (!h.have_width) pcd_error(path, n, "no WIDTH line before DATA");
       if (!h.have_height) h.height = 1;
       const std::uint64_t wh = h.width * h.height;  // both <= 5e7: no overflow
+      // The product too: without POINTS it is the count, and the data size
+      // computed from it must not wrap around 64 bits.
+      check_count("read_pcd", path, n, "WIDTH x HEIGHT", wh);
       if (!h.have_points) h.points = wh;
       if (wh != h.points) {
         pcd_error(path, n, "WIDTH x HEIGHT = " + std::to_string(wh) + " but POINTS = " + std::to_string(h.points));
