@@ -17,11 +17,12 @@
 // by the kernel, stopping at the first near shape. The grid only culls: the
 // answer is the brute-force loop's, exactly.
 //
-// Cost: set_shapes() is O(cells + the cells the shapes' boxes cover), a few
-// microseconds for ~60 robot-link shapes. A query costs a box test for a
-// point far from the robot and one kernel call per candidate shape of its
-// cell for a point near it (benchmarks/perception_bench.cpp, rows
-// SelfFilter/<points>).
+// Cost: set_shapes() is O(cells + the cells the shapes' grown boxes cover),
+// with the cells bounded by kMaxCells. A query costs a box test for a point
+// outside the union box and one kernel call per candidate shape of its cell
+// (until one is near) for a point inside it. Measured in
+// benchmarks/perception_bench.cpp, rows SelfFilter/<points> (set_shapes()
+// and mask() per frame) and SelfFilter/set_shapes.
 //
 // Frames and units: metres, world frame W for shapes and points.
 //
@@ -48,7 +49,7 @@ namespace clearance {
 class SelfFilter {
  public:
   /// Most grid cells: 32^3. A cell holds one 64-bit word per 64 shapes, so
-  /// the grid of ~60 shapes takes 256 KiB and is cleared in microseconds.
+  /// the grid of up to 64 shapes takes at most 256 KiB.
   static constexpr std::size_t kMaxCells = 32768;
 
   /// An empty filter: no point is near.
