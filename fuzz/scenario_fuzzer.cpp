@@ -3,8 +3,8 @@
 //
 // Input: scenario YAML. Every "ROBOTS_DIR" in it is replaced by a scratch
 // folder holding copies of the project's robots (gen3.urdf, dual_arm_box.urdf,
-// mobile_manipulator.urdf with its SRDF and meshes/wheel.stl; copied from
-// CLEARANCE_ROBOTS_DIR once per process), as in tests/data/fuzz-findings'
+// mobile_manipulator.urdf with its SRDF, copied from CLEARANCE_ROBOTS_DIR once
+// per process; its wheel mesh is fuzz/data/tetra.stl), as in tests/data/fuzz-findings'
 // scen_*.yaml, so every input names one of these fixed robots or a file that
 // does not exist. Any std::exception is a clean rejection. A scenario that
 // loads must run: the simulator is built and stepped kSteps times; a NaN in
@@ -32,10 +32,13 @@ const std::string& robots_dir() {
     const fs::path from = CLEARANCE_ROBOTS_DIR;
     const fs::path to = clearance::fuzz::scratch_dir() / "robots";
     fs::create_directories(to / "meshes");
-    for (const char* name : {"gen3.urdf", "dual_arm_box.urdf", "mobile_manipulator.urdf", "mobile_manipulator.srdf",
-                             "meshes/wheel.stl"}) {
+    for (const char* name : {"gen3.urdf", "dual_arm_box.urdf", "mobile_manipulator.urdf", "mobile_manipulator.srdf"}) {
       fs::copy_file(from / name, to / name, fs::copy_options::overwrite_existing);
     }
+    // The wheels: fuzz/data's tetrahedron, not the 113 KiB wheel, whose fit
+    // takes ~10 s per input under the fuzz build's instrumentation.
+    fs::copy_file(fs::path(CLEARANCE_PROJECT_DIR) / "fuzz/data/tetra.stl", to / "meshes/wheel.stl",
+                  fs::copy_options::overwrite_existing);
     return to.string();
   }();
   return dir;

@@ -2,8 +2,9 @@
 //
 // Input: URDF text, optionally followed by kSrdfSeparator and SRDF text. The
 // URDF is written to <scratch>/robot.urdf, next to links to the meshes of
-// tests/data/fuzz-findings, fuzz/data (small valid meshes) and robots/meshes
-// (so relative mesh filenames in the reproducers and seeds resolve). Any std::exception is a clean
+// tests/data/fuzz-findings and fuzz/data (small valid meshes; meshes/wheel.stl
+// is the tetrahedron too), so relative mesh filenames in the reproducers and
+// seeds resolve. Any std::exception is a clean
 // rejection. A model that loads must be usable: the monitor is built on it,
 // updated at the home configuration and at a second one, and queried; a NaN
 // distance or a found pair with a non-finite distance is a finding.
@@ -44,7 +45,11 @@ void link_meshes() {
       fs::create_symlink(entry.path(), scratch / entry.path().filename(), ec);
     }
     fs::create_directories(scratch / "meshes", ec);
-    fs::create_symlink(project / "robots/meshes/wheel.stl", scratch / "meshes/wheel.stl", ec);
+    // mobile_manipulator.urdf's wheels: the small tetrahedron instead of the
+    // 113 KiB wheel, whose fit takes ~10 s per input under the fuzz build's
+    // instrumentation (0.1 s in a release build); the mesh harness fits
+    // meshes on their own.
+    fs::create_symlink(project / "fuzz/data/tetra.stl", scratch / "meshes/wheel.stl", ec);
     return true;
   }();
   (void)done;

@@ -124,6 +124,8 @@ TEST(UrdfHostile, MeshFindingsNameFileLinkAndCause) {
       // assimp's FindInvalidData drops the one-vertex mesh it reads.
       {"random_bytes_ase.urdf", {"link 'l1'", "random_bytes.ase", "No meshes remaining"}},
       {"ply_badidx.urdf", {"link 'l1'", "ply_badidx.ply", "Validation failed", "out of range"}},
+      // fuzz/mesh_fuzzer.cpp: assimp 5.2 looped forever on the unknown header line.
+      {"ply_bad_keyword.urdf", {"link 'l1'", "ply_bad_keyword.ply", "malformed PLY header", "line 4", "prop@rty"}},
   };
   for (const Finding& f : findings) expect_refused(kFindings + f.file, f.words);
 }

@@ -636,17 +636,39 @@ void closest_separated(const Matrix3d& R, const Vector3d& t, const Vector3d& a, 
                        bool edges_examined, double scale, Vector3d* q_A, Vector3d* q_B, Vector3d* u_A) noexcept {
   const double tolerance = kCertificateTolerance * scale;
   CandidatePair c;
+  // A support set wider than a vertex (an axis of the box perpendicular to
+  // n to kSupportTie) makes the vertex an arbitrary end of it. The
+  // certificate bounds the distance, not the witnesses: far apart, a witness
+  // anywhere along a short edge passes it (a gap of about edge x distance
+  // error), so such a guess gets one more projection each way below, which
+  // lands on the closest point of that edge or face.
+  bool tied_support = false;
   if (best.kind == AxisKind::kFaceB) {
     // A's support vertex along n, onto B.
-    for (int k = 0; k < 3; ++k) c.p_A[k] = best.n_A[k] < 0.0 ? -a[k] : a[k];
+    for (int k = 0; k < 3; ++k) {
+      c.p_A[k] = best.n_A[k] < 0.0 ? -a[k] : a[k];
+      tied_support |= std::abs(best.n_A[k]) <= kSupportTie && a[k] > 0.0;
+    }
     project_onto_b(R, t, b, &c);
   } else {
     // B's support vertex along −n, onto A.
     const Vector3d g = R.transpose() * best.n_A;
-    for (int k = 0; k < 3; ++k) c.q[k] = g[k] > 0.0 ? -b[k] : b[k];
+    for (int k = 0; k < 3; ++k) {
+      c.q[k] = g[k] > 0.0 ? -b[k] : b[k];
+      tied_support |= std::abs(g[k]) <= kSupportTie && b[k] > 0.0;
+    }
     project_onto_a(R, t, a, &c);
   }
   bool found = certified(c, a, b, tolerance);
+  if (found && tied_support) {
+    if (best.kind == AxisKind::kFaceB) {
+      project_onto_a(R, t, a, &c);
+      project_onto_b(R, t, b, &c);
+    } else {
+      project_onto_b(R, t, b, &c);
+      project_onto_a(R, t, a, &c);
+    }
+  }
   // Alternate, starting with the projection not done first: a round or
   // two settles most vertex–edge and edge–vertex pairs.
   bool onto_b = best.kind != AxisKind::kFaceB;

@@ -51,6 +51,40 @@ bool is_collada(const std::string& path) {
   return head.find("<COLLADA") != std::string::npos;
 }
 
+// PLY (by extension, or a file starting "ply" as assimp detects it): the
+// header must be made of ply, format, comment, obj_info, element and
+// property lines and end with end_header within its first 64 KiB. assimp 5.2
+// loops forever on a header line it does not know ("prop@rty", found by
+// fuzz/mesh_fuzzer.cpp: tests/data/fuzz-findings/ply_bad_keyword.ply).
+void prescan_ply(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(std::size_t{64} << 10, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  const bool by_content = head.compare(0, 4, "ply\n") == 0 || head.compare(0, 5, "ply\r\n") == 0;
+  if (lowercase_extension(path) != ".ply" && !by_content) return;
+  std::istringstream lines(head);
+  std::string line;
+  int number = 0;
+  while (std::getline(lines, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream words(line);
+    std::string keyword;
+    words >> keyword;
+    if (number == 1 ? keyword == "ply" : keyword == "end_header") {
+      if (number > 1) return;
+      continue;
+    }
+    if (keyword != "format" && keyword != "comment" && keyword != "obj_info" && keyword != "element" &&
+        keyword != "property") {
+      fail(path, ": malformed PLY header (line " + std::to_string(number) + ": '" + keyword.substr(0, 40) +
+                     "' is not a PLY header keyword)");
+    }
+  }
+  fail(path, ": malformed PLY header (no end_header in the first 64 KiB)");
+}
+
 // The element after `e` in document order within `root`, without recursion.
 const tinyxml2::XMLElement* next_element(const tinyxml2::XMLElement* e, const tinyxml2::XMLElement* root) {
   if (const tinyxml2::XMLElement* child = e->FirstChildElement()) return child;
@@ -243,6 +277,7 @@ TriangleMesh load_mesh(const std::string& path, const Eigen::Vector3d& scale) {
   check_file(path);
   const bool collada = is_collada(path);
   const double meter = collada ? prescan_collada(path) : 1.0;
+  if (!collada) prescan_ply(path);
   Assimp::Importer importer;
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   // ValidateDataStructure runs first and refuses out-of-range indices before
