@@ -404,7 +404,7 @@ class Viewer {
     const center = box.min.clone().add(box.max).multiplyScalar(0.5);
     const size = Math.max(0.5, box.max.clone().sub(box.min).length());
     this.orbit.target.copy(center);
-    this.camera.position.copy(center).add(new Vector3(1.1, -1.5, 0.9).multiplyScalar(size * 0.8));
+    this.camera.position.copy(center).add(new Vector3(1.1, -1.5, 0.9).multiplyScalar(size * 0.5));
     this.camera.lookAt(center);
     this.orbit.update();
   }
