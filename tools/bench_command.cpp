@@ -361,9 +361,57 @@ constexpr const char* kMonitorPlot = "monitor_loop.png";
 constexpr const char* kLatencyPlot = "monitor_latency.png";
 constexpr const char* kLatencyHistogram = "monitor_latency_histogram.json";
 
+struct LargeRobotReport {
+  json summary;
+  std::string markdown;
+};
+
+/// The LargeRobotLoop/<engine>/<obstacles> rows: median CPU time per loop
+/// (µs) of each engine and FCL's time over ours; nothing when none ran.
+std::optional<LargeRobotReport> large_robot_report(const json& raw) {
+  std::map<int, std::map<std::string, std::vector<double>>> us;  // obstacles -> engine -> samples
+  std::map<int, double> pairs;
+  for (const auto& b : raw.at("benchmarks")) {
+    if (b.value("run_type", "iteration") != "iteration" || b.value("error_occurred", false)) continue;
+    const std::string name = b.value("run_name", b.value("name", ""));
+    std::vector<std::string> parts;
+    std::stringstream ss(name);
+    for (std::string p; std::getline(ss, p, '/');) parts.push_back(p);
+    if (parts.size() != 3 || parts[0] != "LargeRobotLoop") continue;
+    const int obstacles = std::stoi(parts[2]);
+    us[obstacles][parts[1]].push_back(to_ns(b.at("cpu_time").get<double>(), b.value("time_unit", "ns")) / 1e3);
+    if (b.contains("robot_pairs")) pairs[obstacles] = b["robot_pairs"].get<double>();
+  }
+  if (us.empty()) return std::nullopt;
+  LargeRobotReport r;
+  std::ostringstream md;
+  md << "\n## The loop for a large robot (LargeRobotLoop)\n\n"
+     << "A generated robot of 100 links (monitor_bench's large_robot_urdf: two 49-link capsule arms on a torso "
+        "lift); median CPU time per loop (update and the minimum of every pair class).\n\n"
+     << "| obstacles | checked robot pairs | clearance (µs) | FCL mirror (µs) | FCL / clearance |\n"
+     << "|--:|--:|--:|--:|--:|\n";
+  json rows = json::array();
+  for (const auto& [obstacles, engines] : us) {
+    const double ours = engines.count("clearance") ? median(engines.at("clearance")) : NAN;
+    const double fcl = engines.count("fcl") ? median(engines.at("fcl")) : NAN;
+    const double n = pairs.count(obstacles) ? pairs.at(obstacles) : NAN;
+    md << "| " << obstacles << " | " << fmt_count(n) << " | " << fmt(ours, 1) << " | " << fmt(fcl, 1) << " | "
+       << fmt(fcl / ours, 1) << " |\n";
+    rows.push_back({{"obstacles", obstacles},
+                    {"robot_pairs", number_or_null(n)},
+                    {"clearance_us", number_or_null(ours)},
+                    {"fcl_us", number_or_null(fcl)},
+                    {"fcl_over_clearance", number_or_null(fcl / ours)}});
+  }
+  r.summary = rows;
+  r.markdown = md.str();
+  return r;
+}
+
 struct MonitorRun {
-  std::optional<MonitorReport> monitor;  // nothing when no monitor row ran (--latency)
-  std::optional<LatencyReport> latency;  // nothing when no MonitorLatency row ran
+  std::optional<MonitorReport> monitor;         // nothing when no monitor row ran (--latency)
+  std::optional<LargeRobotReport> large_robot;  // nothing when no LargeRobotLoop row ran
+  std::optional<LatencyReport> latency;         // nothing when no MonitorLatency row ran
 };
 
 /// Runs monitor_bench with `filter` (the latency histograms written into the
@@ -383,6 +431,7 @@ std::optional<MonitorRun> run_monitor_bench(const BenchArgs& args, const std::st
   if (!raw) return std::nullopt;
   MonitorRun out;
   if (with_monitor) out.monitor = monitor_report(*raw, kMonitorPlot);
+  out.large_robot = large_robot_report(*raw);
   out.latency = latency_report(*raw, kLatencyPlot);
   return out;
 }
@@ -478,6 +527,10 @@ int run(const BenchArgs& args) {
     md += monitor->markdown;
   } else if (!args.skip_monitor) {
     status = 1;
+  }
+  if (monitor_run && monitor_run->large_robot) {
+    summary["large_robot_loop"] = monitor_run->large_robot->summary;
+    md += monitor_run->large_robot->markdown;
   }
   if (latency) {
     summary["latency"] = latency->summary;
