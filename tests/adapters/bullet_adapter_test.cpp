@@ -6,11 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
 
+#include "support/allocation_counter.h"
 #include "support/random_motion.h"
 
 namespace clearance::bullet_adapter {
@@ -144,6 +146,21 @@ TEST(BulletPair, ZeroLengthCapsule) {
   const BulletPair pair(point_capsule, Sphere(Vector3d(1, 1, 3), 0.5));
   EXPECT_NEAR(pair.signed_distance().distance, 1.0, kDistanceTol);
   EXPECT_NEAR(pair.pair_detector().distance, 1.0, kDistanceTol);
+}
+
+// GJK and EPA (btGjkEpaSolver2 and btGjkPairDetector) keep their state on
+// the stack: a query allocates nothing, apart or overlapping.
+TEST(BulletPair, QueriesAllocateNothing) {
+  const Box box(Eigen::Isometry3d::Identity(), Vector3d(1, 1, 1));
+  const BulletPair overlapping(box, Capsule(Vector3d(-0.5, 0, 0.9), Vector3d(0.5, 0, 0.9), 0.05));
+  const BulletPair apart(box, Sphere(Vector3d(3, 0.5, 0.2), 0.5));
+  testing::g_allocations = 0;
+  testing::g_counting = true;
+  const SignedDistanceResult r[] = {overlapping.signed_distance(), overlapping.pair_detector(), apart.signed_distance(),
+                                    apart.pair_detector()};
+  testing::g_counting = false;
+  EXPECT_EQ(testing::g_allocations.load(), 0);
+  for (const SignedDistanceResult& x : r) EXPECT_TRUE(std::isfinite(x.distance));
 }
 
 TEST(BulletPair, RefusesHalfspacesAndInvalidShapes) {

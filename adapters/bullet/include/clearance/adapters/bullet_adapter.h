@@ -24,9 +24,9 @@
 //     margins), then the radii are taken off along the normal:
 //       distance = core distance − r_A − r_B,
 //       p_WA = core witness of A + r_A · n_AB_W, p_WB = core witness of B − r_B · n_AB_W,
-//     which is exact arithmetic for rounded shapes (a sphere or capsule is
-//     its core grown by its radius), so every error is Bullet's GJK/EPA on
-//     the cores.
+//     which holds exactly for rounded shapes (a sphere or capsule is its
+//     core grown by its radius), so every error is Bullet's GJK/EPA on the
+//     cores.
 //   - pair_detector(): btGjkPairDetector with a btVoronoiSimplexSolver and a
 //     btGjkEpaPenetrationDepthSolver, the margins as above (the collision
 //     world's narrow phase for convex pairs, as in PyBullet's
@@ -37,8 +37,8 @@
 // answers nothing (GJK and EPA both fail) the result stays all NaN.
 //
 // Bullet's GJK and EPA run a bounded number of iterations and allocate
-// nothing on the heap; they have not been seen to crash or stall, but the
-// validation runs them in child processes like FCL all the same.
+// nothing on the heap (bullet_adapter_test checks it); the validation runs
+// them in child processes like FCL all the same.
 
 #include <memory>
 
