@@ -32,17 +32,18 @@ target_compile_definitions(clearance_core INTERFACE ${CLEARANCE_CODEGEN_DEFINITI
 set_target_properties(clearance_core PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME core)
 include(${CMAKE_CURRENT_SOURCE_DIR}/robot.cmake)
 
-# clearance::perception (point-cloud obstacle sets) and
-# clearance::perception_io (PCD, PLY and OctoMap files), when present.
-include(${CMAKE_CURRENT_SOURCE_DIR}/perception.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/perception_io.cmake OPTIONAL)
+# clearance::perception (point-cloud obstacle sets, sensors) and
+# clearance::perception_io (PCD, PLY and OctoMap files).
+include(${CMAKE_CURRENT_SOURCE_DIR}/perception.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/perception_io.cmake)
 
-# clearance::monitor: the robot among obstacles, on clearance::urdf's model.
-add_library(clearance_monitor src/monitor/aabb_tree.cpp src/monitor/monitor.cpp)
+# clearance::monitor: the robot among obstacles (primitives, point clouds,
+# shape sets), on clearance::urdf's model.
+add_library(clearance_monitor src/monitor/aabb_tree.cpp src/monitor/shape_set.cpp src/monitor/monitor.cpp)
 add_library(clearance::monitor ALIAS clearance_monitor)
 target_include_directories(clearance_monitor PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(clearance_monitor PUBLIC clearance::urdf)
+target_link_libraries(clearance_monitor PUBLIC clearance::urdf clearance::perception)
 set_target_properties(clearance_monitor PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME monitor)
 
 # clearance::motion: movement generation (DMPs, obstacle term) and
@@ -63,12 +64,13 @@ add_library(clearance_simulation ${CLEARANCE_SIMULATION_SOURCES})
 add_library(clearance::simulation ALIAS clearance_simulation)
 target_include_directories(clearance_simulation PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(clearance_simulation PUBLIC clearance::motion PRIVATE yaml-cpp)
+target_link_libraries(clearance_simulation PUBLIC clearance::motion PRIVATE yaml-cpp clearance::perception_io)
 set_target_properties(clearance_simulation PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME simulation)
 
 # Installed: the libraries (exported as clearance::<EXPORT_NAME>, see
 # cmake/packaging.cmake), the public headers and the generated version.h.
-install(TARGETS clearance_core clearance_robot clearance_monitor clearance_motion clearance_simulation
+install(TARGETS clearance_core clearance_robot clearance_perception clearance_perception_io clearance_monitor
+  clearance_motion clearance_simulation
   EXPORT clearanceTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

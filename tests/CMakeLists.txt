@@ -25,6 +25,17 @@ if(TARGET perception_io_test)
   target_link_libraries(perception_io_test PRIVATE clearance::perception_io octomap)
 endif()
 
+# Perception tests: the point-cloud obstacle sets.
+if(TARGET point_cloud_test)
+  target_link_libraries(point_cloud_test PRIVATE clearance::perception)
+endif()
+# Perception tests: ray casts, the simulated sensors and the self filter.
+foreach(perception_test ray_cast_test depth_sensor_test self_filter_test)
+  if(TARGET ${perception_test})
+    target_link_libraries(${perception_test} PRIVATE clearance::perception)
+  endif()
+endforeach()
+
 # `clearance inspect` on real and our own robot descriptions: exit status 0
 # and the expected text (a regex) in the output; sh keeps the status through &&.
 set(CLEARANCE_PUBLISHED_ROBOTS ${PROJECT_SOURCE_DIR}/robots/published)

@@ -257,6 +257,26 @@ void AabbTree::rebuild() noexcept {
   node(root_).parent = kNone;
 }
 
+void AabbTree::assign(const Aabb* boxes, int count) {
+  clear();
+  if (count <= 0) return;
+  reserve(count);
+  leaves_scratch_.clear();
+  leaves_scratch_.reserve(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) {
+    const int leaf = allocate_reserved_node();
+    Node& n = node(leaf);
+    n.box = fattened(boxes[i]);
+    n.payload = i;
+    n.left = n.right = kNone;
+    n.height = 0;
+    leaves_scratch_.push_back(leaf);
+  }
+  leaf_count_ = count;
+  root_ = build(0, count);
+  node(root_).parent = kNone;
+}
+
 // Top-down: split the leaves at the median centre along the longest axis of
 // their centres' bounds. Depth is ceil(log2(n)).
 int AabbTree::build(int begin, int end) noexcept {

@@ -7,6 +7,9 @@
 #include <utility>
 
 #include "clearance/kernels/signed_distance.h"
+#include "clearance/monitor/shape_set.h"
+#include "clearance/perception/point_cloud.h"
+#include "clearance/perception/self_filter.h"
 
 namespace clearance {
 namespace {
@@ -270,14 +273,38 @@ void Monitor::list_pairs(const MonitorOptions& options) {
 
 int Monitor::slot_of(ObstacleHandle handle) const {
   if (!contains(handle)) {
-    throw std::invalid_argument("monitor: obstacle " + std::to_string(handle.id) + " does not exist");
+    std::string name = "monitor: obstacle " + std::to_string(handle.id);
+    if (handle.generation > 0) name += " (generation " + std::to_string(handle.generation) + ")";
+    throw std::invalid_argument(name + " does not exist");
   }
-  return slot_of_handle_[static_cast<std::size_t>(handle.id)];
+  return handle_entries_[static_cast<std::size_t>(handle.id)].slot;
 }
 
 bool Monitor::contains(ObstacleHandle handle) const noexcept {
-  return handle.id >= 0 && handle.id < static_cast<int>(slot_of_handle_.size()) &&
-         slot_of_handle_[static_cast<std::size_t>(handle.id)] >= 0;
+  if (handle.id < 0 || handle.id >= static_cast<int>(handle_entries_.size())) return false;
+  const HandleEntry& entry = handle_entries_[static_cast<std::size_t>(handle.id)];
+  return entry.slot >= 0 && entry.generation == handle.generation;
+}
+
+ObstacleHandle Monitor::take_handle(int slot) {
+  if (free_handle_ids_.empty()) {
+    handle_entries_.push_back(HandleEntry{});
+    free_handle_ids_.push_back(static_cast<int>(handle_entries_.size()) - 1);
+    // Freeing every id must never allocate (clear_obstacles is noexcept).
+    if (free_handle_ids_.capacity() < handle_entries_.capacity()) free_handle_ids_.reserve(handle_entries_.capacity());
+  }
+  const int id = free_handle_ids_.back();
+  free_handle_ids_.pop_back();
+  HandleEntry& entry = handle_entries_[static_cast<std::size_t>(id)];
+  entry.slot = slot;
+  return ObstacleHandle{id, entry.generation};
+}
+
+void Monitor::free_handle(ObstacleHandle handle) noexcept {
+  HandleEntry& entry = handle_entries_[static_cast<std::size_t>(handle.id)];
+  entry.slot = -1;
+  ++entry.generation;  // wraps after 2^32 reuses of one id
+  free_handle_ids_.push_back(handle.id);  // within capacity, see take_handle
 }
 
 const Shape& Monitor::obstacle(ObstacleHandle handle) const {
@@ -291,18 +318,27 @@ void Monitor::reserve_obstacles(int count) {
   obstacle_spheres_.reserve(total);
   obstacle_handles_.reserve(total);
   obstacle_leaf_.reserve(total);
-  slot_of_handle_.reserve(slot_of_handle_.size() + static_cast<std::size_t>(std::max(count, 0)));
+  // Ids are reused: the table needs as many entries as obstacles at once.
+  if (handle_entries_.size() < total) {
+    handle_entries_.reserve(total);
+    free_handle_ids_.reserve(total);
+  }
   tree_.reserve(static_cast<int>(total));
 }
 
 ObstacleHandle Monitor::add_obstacle(const Shape& shape_W) {
-  const ObstacleHandle handle{static_cast<int>(slot_of_handle_.size())};
   try {
     validate(shape_W);
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("monitor: obstacle " + std::to_string(handle.id) + ": " + e.what());
+    throw std::invalid_argument("monitor: new obstacle (number " + std::to_string(obstacles_.size()) +
+                                "): " + e.what());
   }
+  return insert_obstacle(shape_W);
+}
+
+ObstacleHandle Monitor::insert_obstacle(const Shape& shape_W) {
   const int slot = static_cast<int>(obstacles_.size());
+  const ObstacleHandle handle = take_handle(slot);
   const Aabb box = aabb_of(shape_W);
   obstacles_.push_back(shape_W);
   obstacle_boxes_.push_back(box);
@@ -314,7 +350,6 @@ ObstacleHandle Monitor::add_obstacle(const Shape& shape_W) {
   } else {
     obstacle_leaf_.push_back(tree_.insert(box, slot));
   }
-  slot_of_handle_.push_back(slot);
   return handle;
 }
 
@@ -364,18 +399,32 @@ void Monitor::remove_obstacle(ObstacleHandle handle) {
     } else {
       tree_.set_payload(obstacle_leaf_[s], slot);
     }
-    slot_of_handle_[static_cast<std::size_t>(obstacle_handles_[s].id)] = slot;
+    handle_entries_[static_cast<std::size_t>(obstacle_handles_[s].id)].slot = slot;
   }
   obstacles_.pop_back();
   obstacle_boxes_.pop_back();
   obstacle_spheres_.pop_back();
   obstacle_handles_.pop_back();
   obstacle_leaf_.pop_back();
-  slot_of_handle_[static_cast<std::size_t>(handle.id)] = -1;
+  free_handle(handle);
+}
+
+void Monitor::set_obstacles(const std::vector<Shape>& shapes_W, std::vector<ObstacleHandle>& handles_out) {
+  for (std::size_t i = 0; i < shapes_W.size(); ++i) {
+    try {
+      validate(shapes_W[i]);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("monitor: set_obstacles: shape " + std::to_string(i) + ": " + e.what());
+    }
+  }
+  handles_out.resize(shapes_W.size());
+  clear_obstacles();
+  for (std::size_t i = 0; i < shapes_W.size(); ++i) handles_out[i] = insert_obstacle(shapes_W[i]);
+  tree_.rebuild();
 }
 
 void Monitor::clear_obstacles() noexcept {
-  for (ObstacleHandle h : obstacle_handles_) slot_of_handle_[static_cast<std::size_t>(h.id)] = -1;
+  for (ObstacleHandle h : obstacle_handles_) free_handle(h);
   obstacles_.clear();
   obstacle_boxes_.clear();
   obstacle_spheres_.clear();
@@ -489,6 +538,7 @@ void Monitor::closest_obstacle(int e, PairClass pair_class, MonitorPair& best) c
   for (int slot : halfspace_slots_) consider(slot);
   tree_.branch_and_bound([&](const Aabb& node) { return gap_squared(box, node); },
                          [&](double g2) { return !gap_may_be_closer_than(g2, best.result.distance); }, consider);
+  closest_set_element(e, pair_class, best);
 }
 
 void Monitor::closest_obstacle(const std::vector<ElementGroup>& groups, PairClass pair_class,
@@ -552,6 +602,131 @@ void Monitor::closest_obstacle(const std::vector<ElementGroup>& groups, PairClas
   for (const ElementGroup& group : groups) all = all.merged(group.box);
   tree_.branch_and_bound([&](const Aabb& node) { return gap_squared(all, node); },
                          [&](double g2) { return !gap_may_be_closer_than(g2, best.result.distance); }, consider);
+  closest_set_element(groups, pair_class, best);
+}
+
+// --- Obstacle sets.
+
+int Monitor::add_obstacle_set(const std::string& name) {
+  if (name.empty()) throw std::invalid_argument("monitor: add_obstacle_set: the name must not be empty");
+  for (const ObstacleSet& set : obstacle_sets_) {
+    if (set.name == name) throw std::invalid_argument("monitor: add_obstacle_set: '" + name + "' already exists");
+  }
+  obstacle_sets_.push_back({name, nullptr, nullptr});
+  return static_cast<int>(obstacle_sets_.size()) - 1;
+}
+
+const std::string& Monitor::obstacle_set_name(int set) const {
+  if (set < 0 || set >= num_obstacle_sets()) {
+    throw std::invalid_argument("monitor: obstacle set " + std::to_string(set) + " does not exist (" +
+                                std::to_string(num_obstacle_sets()) + " sets)");
+  }
+  return obstacle_sets_[static_cast<std::size_t>(set)].name;
+}
+
+bool Monitor::attach_point_cloud(int set, const PointCloud* cloud) noexcept {
+  if (set < 0 || set >= num_obstacle_sets()) return false;
+  ObstacleSet& s = obstacle_sets_[static_cast<std::size_t>(set)];
+  s.cloud = cloud;
+  s.shapes = nullptr;
+  return true;
+}
+
+bool Monitor::attach_shape_set(int set, const ShapeSet* shapes) noexcept {
+  if (set < 0 || set >= num_obstacle_sets()) return false;
+  ObstacleSet& s = obstacle_sets_[static_cast<std::size_t>(set)];
+  s.cloud = nullptr;
+  s.shapes = shapes;
+  return true;
+}
+
+const PointCloud* Monitor::point_cloud(int set) const noexcept {
+  return set < 0 || set >= num_obstacle_sets() ? nullptr : obstacle_sets_[static_cast<std::size_t>(set)].cloud;
+}
+
+const ShapeSet* Monitor::shape_set(int set) const noexcept {
+  return set < 0 || set >= num_obstacle_sets() ? nullptr : obstacle_sets_[static_cast<std::size_t>(set)].shapes;
+}
+
+namespace {
+
+/// The nearest element of one attached set to `shape` (box `box`), if
+/// strictly below `bound`: its index and result.
+bool closest_in_set(const PointCloud* cloud, const ShapeSet* shapes, const Shape& shape, const Aabb& box,
+                    double bound, std::size_t* index, SignedDistanceResult* result) noexcept {
+  if (cloud != nullptr) {
+    if (!may_be_closer_than(box, cloud->bounds(), bound)) return false;
+    PointHit hit;
+    if (!cloud->closest(shape, bound, &hit)) return false;
+    *index = hit.index;
+    *result = hit.result;
+    return true;
+  }
+  if (shapes != nullptr) {
+    if (!shapes->has_halfspaces() && !may_be_closer_than(box, shapes->bounds(), bound)) return false;
+    ShapeHit hit;
+    if (!shapes->closest(shape, bound, &hit)) return false;
+    *index = hit.index;
+    *result = hit.result;
+    return true;
+  }
+  return false;
+}
+
+/// May any element of the set come strictly closer than bound to a shape
+/// inside `box`?
+bool set_may_be_closer_than(const PointCloud* cloud, const ShapeSet* shapes, const Aabb& box, double bound) noexcept {
+  if (cloud != nullptr) return cloud->size() > 0 && may_be_closer_than(box, cloud->bounds(), bound);
+  if (shapes != nullptr) return shapes->has_halfspaces() || may_be_closer_than(box, shapes->bounds(), bound);
+  return false;
+}
+
+}  // namespace
+
+void Monitor::closest_set_element(int e, PairClass pair_class, MonitorPair& best) const noexcept {
+  const std::size_t ei = static_cast<std::size_t>(e);
+  for (std::size_t k = 0; k < obstacle_sets_.size(); ++k) {
+    const ObstacleSet& set = obstacle_sets_[k];
+    std::size_t index = 0;
+    SignedDistanceResult r;
+    if (!closest_in_set(set.cloud, set.shapes, element_shapes_W_[ei], element_boxes_[ei], best.result.distance, &index,
+                        &r)) {
+      continue;
+    }
+    best.pair_class = pair_class;
+    best.a = element_body(e);
+    best.b = Body{};
+    best.b.kind = BodyKind::kSetElement;
+    best.b.obstacle_set = static_cast<int>(k);
+    best.b.set_element = index;
+    best.result = r;
+  }
+}
+
+void Monitor::closest_set_element(const std::vector<ElementGroup>& groups, PairClass pair_class,
+                                  MonitorPair& best) const noexcept {
+  for (const ObstacleSet& set : obstacle_sets_) {
+    for (const ElementGroup& group : groups) {
+      if (!set_may_be_closer_than(set.cloud, set.shapes, group.box, best.result.distance)) continue;
+      for (int e : group.elements) {
+        // One set at a time: closest_set_element(e) would revisit the others.
+        const std::size_t ei = static_cast<std::size_t>(e);
+        std::size_t index = 0;
+        SignedDistanceResult r;
+        if (!closest_in_set(set.cloud, set.shapes, element_shapes_W_[ei], element_boxes_[ei], best.result.distance,
+                            &index, &r)) {
+          continue;
+        }
+        best.pair_class = pair_class;
+        best.a = element_body(e);
+        best.b = Body{};
+        best.b.kind = BodyKind::kSetElement;
+        best.b.obstacle_set = static_cast<int>(&set - obstacle_sets_.data());
+        best.b.set_element = index;
+        best.result = r;
+      }
+    }
+  }
 }
 
 void Monitor::closest_of_class(PairClass pair_class, MonitorPair& best) const noexcept {
@@ -653,6 +828,35 @@ std::size_t Monitor::pairs_within(double max_distance, std::vector<MonitorPair>&
     };
     for (int slot : halfspace_slots_) consider(slot);
     tree_.query([&](const Aabb& node) { return may_be_within(box, node, max_distance); }, consider);
+    for (std::size_t k = 0; k < obstacle_sets_.size(); ++k) {
+      const ObstacleSet& set = obstacle_sets_[k];
+      MonitorPair pair;
+      pair.pair_class = pair_class;
+      pair.a = element_body(static_cast<int>(e));
+      pair.b.kind = BodyKind::kSetElement;
+      pair.b.obstacle_set = static_cast<int>(k);
+      // The sets' visitors are noexcept: a bad_alloc of a growing out is
+      // carried out of them and rethrown here.
+      bool out_of_memory = false;
+      auto keep_hit = [&](std::size_t index, const SignedDistanceResult& r) noexcept {
+        if (out_of_memory) return;
+        pair.b.set_element = index;
+        pair.result = r;
+        try {
+          keep(pair);
+        } catch (const std::bad_alloc&) {
+          out_of_memory = true;
+        }
+      };
+      if (set.cloud != nullptr && may_be_within(box, set.cloud->bounds(), max_distance)) {
+        set.cloud->for_each_within(shape, max_distance, [&](const PointHit& hit) { keep_hit(hit.index, hit.result); });
+      } else if (set.shapes != nullptr &&
+                 (set.shapes->has_halfspaces() || may_be_within(box, set.shapes->bounds(), max_distance))) {
+        set.shapes->for_each_within(shape, max_distance,
+                                    [&](const ShapeHit& hit) { keep_hit(hit.index, hit.result); });
+      }
+      if (out_of_memory) throw std::bad_alloc();
+    }
   }
   return found;
 }
@@ -660,14 +864,24 @@ std::size_t Monitor::pairs_within(double max_distance, std::vector<MonitorPair>&
 void Monitor::distance_matrices(DistanceMatrices& out) const {
   const Eigen::Index links = model_.num_links();
   const Eigen::Index obstacles = num_obstacles();
-  resize_filled(out.link_obstacle, links, obstacles);
+  const Eigen::Index columns = obstacles + num_obstacle_sets();
+  resize_filled(out.link_obstacle, links, columns);
   resize_filled(out.link_link, links, links);
-  resize_filled(out.base_obstacle, static_cast<Eigen::Index>(base_links_.size()), obstacles);
+  resize_filled(out.base_obstacle, static_cast<Eigen::Index>(base_links_.size()), columns);
   for (std::size_t e = 0; e < elements_.size(); ++e) {
     const Eigen::Index row = elements_[e].link;
     for (Eigen::Index o = 0; o < obstacles; ++o) {
       const double d = signed_distance(element_shapes_W_[e], obstacles_[static_cast<std::size_t>(o)]).distance;
       out.link_obstacle(row, o) = std::min(out.link_obstacle(row, o), d);
+    }
+    for (std::size_t k = 0; k < obstacle_sets_.size(); ++k) {
+      const ObstacleSet& set = obstacle_sets_[k];
+      double& entry = out.link_obstacle(row, obstacles + static_cast<Eigen::Index>(k));
+      std::size_t index = 0;
+      SignedDistanceResult r;
+      if (closest_in_set(set.cloud, set.shapes, element_shapes_W_[e], element_boxes_[e], entry, &index, &r)) {
+        entry = r.distance;
+      }
     }
   }
   for (const RobotPair& p : robot_pairs_) {
@@ -703,6 +917,11 @@ std::vector<std::pair<int, int>> Monitor::checked_link_pairs() const {
   return pairs;
 }
 
+std::size_t Monitor::filter_robot_points(SelfFilter& filter, std::vector<Eigen::Vector3d>* p_W, double padding) const {
+  filter.set_shapes(element_shapes_W_, padding);
+  return filter.remove_near(p_W);
+}
+
 const Shape& Monitor::element_shape(int link, int element) const noexcept {
   return element_shapes_W_[static_cast<std::size_t>(first_element_of_link_[static_cast<std::size_t>(link)] + element)];
 }
@@ -717,6 +936,12 @@ std::string Monitor::body_name(const Body& body) const {
     }
     case BodyKind::kObstacle:
       return "obstacle " + std::to_string(body.obstacle.id);
+    case BodyKind::kSetElement: {
+      if (body.obstacle_set < 0 || body.obstacle_set >= num_obstacle_sets()) return "unknown obstacle set element";
+      const ObstacleSet& set = obstacle_sets_[static_cast<std::size_t>(body.obstacle_set)];
+      const char* what = set.cloud != nullptr ? "point " : set.shapes != nullptr ? "shape " : "element ";
+      return std::string(what) + std::to_string(body.set_element) + " of obstacle set '" + set.name + "'";
+    }
     case BodyKind::kNone:
       break;
   }

@@ -49,6 +49,11 @@ class AabbTree {
   /// Rebuilds the whole tree top-down (O(n log n), for setup: a tighter
   /// tree after many edits); leaf ids are kept.
   void rebuild() noexcept;
+  /// Replaces the tree by one leaf per box (payload i for boxes[i]), built
+  /// top-down in
+  /// O(n log n) without the insertions' rotations. Allocates only when the
+  /// pools are smaller than `count` leaves.
+  void assign(const Aabb* boxes, int count);
   void clear() noexcept;
 
   int size() const noexcept { return leaf_count_; }

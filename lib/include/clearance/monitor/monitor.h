@@ -51,10 +51,24 @@
 // checking every pair. Adding, moving or removing one obstacle costs
 // O(log n) at worst (balanced by rotations, never rebuilt), and a move that
 // stays inside its grown box O(1).
+//
+// Obstacle sets: point clouds (perception/point_cloud.h) and shape sets
+// (monitor/shape_set.h: an OctoMap's voxel boxes, a tracker's frame) are
+// obstacles too, read through a pointer the caller attaches
+// (attach_point_cloud, attach_shape_set) and never copied: every query that
+// covers obstacles covers them (class minima, per link, within-distance,
+// matrices), with a Body of kind kSetElement naming the set and the point
+// or shape index. A perception thread builds the next set while the control
+// thread queries the current one and hands it over with a TripleBuffer
+// (perception/triple_buffer.h); the control thread attaches the value it
+// acquired before its queries. Attaching is a pointer store: it allocates
+// nothing and never frees. The attached set must stay alive and unchanged
+// until another is attached (or the monitor is destroyed).
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
@@ -70,19 +84,37 @@
 
 namespace clearance {
 
+// Obstacle sets and the self filter are read through pointers and
+// references: their headers (perception/point_cloud.h, monitor/shape_set.h,
+// perception/self_filter.h) are included by whoever builds them.
+class PointCloud;
+class ShapeSet;
+class SelfFilter;
+
 enum class PairClass { kSelf, kArmArm, kArmBase, kArmObstacle, kBaseObstacle };
 inline constexpr int kNumPairClasses = 5;
 /// "self", "arm_arm", "arm_base", "arm_obstacle", "base_obstacle".
 const char* pair_class_name(PairClass pair_class) noexcept;
 
-/// Names an obstacle for as long as it exists; never reused by one monitor.
+/// Names an obstacle for as long as it exists. Ids of removed obstacles are
+/// reused (so a loop that clears and re-adds obstacles keeps memory flat),
+/// each time with the next generation: a handle kept past its obstacle's
+/// removal never names the obstacle that took its id.
 struct ObstacleHandle {
-  int id = -1;
-  friend bool operator==(ObstacleHandle a, ObstacleHandle b) noexcept { return a.id == b.id; }
-  friend bool operator!=(ObstacleHandle a, ObstacleHandle b) noexcept { return a.id != b.id; }
+  int id = -1;                   ///< index in the monitor's handle table
+  std::uint32_t generation = 0;  ///< how many obstacles held this id before
+  friend bool operator==(ObstacleHandle a, ObstacleHandle b) noexcept {
+    return a.id == b.id && a.generation == b.generation;
+  }
+  friend bool operator!=(ObstacleHandle a, ObstacleHandle b) noexcept { return !(a == b); }
 };
 
-enum class BodyKind { kNone, kLink, kObstacle };
+enum class BodyKind {
+  kNone,
+  kLink,        ///< a collision element of a robot link
+  kObstacle,    ///< an obstacle added with add_obstacle or set_obstacles
+  kSetElement,  ///< a point of an attached point cloud, or a shape of an attached shape set
+};
 
 /// One side of a pair: a collision element of a link, or an obstacle.
 struct Body {
@@ -90,6 +122,10 @@ struct Body {
   int link = -1;            ///< RobotModel link index, for kLink
   int element = -1;         ///< index into that link's collisions, for kLink
   ObstacleHandle obstacle;  ///< for kObstacle
+  int obstacle_set = -1;    ///< for kSetElement: the set (Monitor::add_obstacle_set)
+  /// For kSetElement: the point's input index (PointHit::index) or the
+  /// shape's index in the set (ShapeHit::index).
+  std::size_t set_element = static_cast<std::size_t>(-1);
 };
 
 /// A pair and its signed distance, result from a to b (a is always a link).
@@ -155,11 +191,13 @@ struct MonitorOptions {
 /// Skipped pairs (see the header notes) and links without collision geometry
 /// hold +inf; a link's entry is its closest element's.
 struct DistanceMatrices {
-  /// num_links x num_obstacles; columns in obstacle_handles() order.
+  /// num_links x (num_obstacles + num_obstacle_sets): columns in
+  /// obstacle_handles() order, then one per obstacle set (the distance to
+  /// its nearest point or shape; +inf for an empty or detached set).
   Eigen::MatrixXd link_obstacle;
   /// num_links x num_links, symmetric, +inf on the diagonal.
   Eigen::MatrixXd link_link;
-  /// base_links().size() x num_obstacles.
+  /// base_links().size() x (num_obstacles + num_obstacle_sets).
   Eigen::MatrixXd base_obstacle;
 };
 
@@ -189,7 +227,15 @@ class Monitor {
   /// @throws std::invalid_argument for an unknown handle.
   void remove_obstacle(ObstacleHandle handle);
   void clear_obstacles() noexcept;
-  /// Room for `count` obstacles, so that adding up to that many later does not allocate.
+  /// Replaces every obstacle by `shapes_W` (one frame of a tracker, say) and
+  /// writes their handles to `handles_out` (resized to shapes_W.size();
+  /// allocating only when it grows), building the broad phase top-down in
+  /// one pass. Allocates nothing when reserve_obstacles covered the count.
+  /// @throws std::invalid_argument naming the index and field of an invalid
+  ///         shape; the monitor is then unchanged.
+  void set_obstacles(const std::vector<Shape>& shapes_W, std::vector<ObstacleHandle>& handles_out);
+  /// Room for `count` more obstacles, so that adding up to that many later
+  /// (and removing and re-adding them, any number of times) does not allocate.
   void reserve_obstacles(int count);
   bool contains(ObstacleHandle handle) const noexcept;
   int num_obstacles() const noexcept { return static_cast<int>(obstacles_.size()); }
@@ -197,6 +243,27 @@ class Monitor {
   const Shape& obstacle(ObstacleHandle handle) const;
   /// Current obstacles, in the order of the matrices' columns.
   const std::vector<ObstacleHandle>& obstacle_handles() const noexcept { return obstacle_handles_; }
+
+  // --- Obstacle sets (see the header notes).
+
+  /// Adds an obstacle set named `name` (for body_name), empty until a cloud
+  /// or shape set is attached; returns its index (0, 1, ...). Setup time.
+  /// @throws std::invalid_argument if the name is empty or already used.
+  int add_obstacle_set(const std::string& name);
+  int num_obstacle_sets() const noexcept { return static_cast<int>(obstacle_sets_.size()); }
+  /// @throws std::invalid_argument naming the index if out of range.
+  const std::string& obstacle_set_name(int set) const;
+  /// Makes set `set` the point cloud `cloud` (world frame; nullptr: empty).
+  /// Real time: a pointer store. Returns false (and changes nothing) for a
+  /// set index out of range.
+  bool attach_point_cloud(int set, const PointCloud* cloud) noexcept;
+  /// Makes set `set` the shapes of `shapes` (world frame; nullptr: empty).
+  bool attach_shape_set(int set, const ShapeSet* shapes) noexcept;
+  /// The cloud attached to `set`, or nullptr (none, a shape set, or a set
+  /// index out of range).
+  const PointCloud* point_cloud(int set) const noexcept;
+  /// The shape set attached to `set`, or nullptr.
+  const ShapeSet* shape_set(int set) const noexcept;
 
   // --- Real-time path.
 
@@ -256,6 +323,20 @@ class Monitor {
   std::vector<std::pair<int, int>> checked_link_pairs() const;
   /// World-frame shape of a link's collision element at the last update.
   const Shape& element_shape(int link, int element) const noexcept;
+  /// Every collision element's world-frame shape at the last update, links
+  /// in model order and each link's elements in order.
+  const std::vector<Shape>& element_shapes() const noexcept { return element_shapes_W_; }
+
+  /// Self-filtering (what ROS's robot_self_filter does to a depth camera's
+  /// view of its own robot): removes from *p_W (m, world frame) the points
+  /// within `padding` (m, >= 0) of the robot's collision elements at the last
+  /// update, judged by the kernels (see perception/self_filter.h), keeping
+  /// the others in order; returns how many were removed. `filter` is the
+  /// caller's scratch: reserved for element_shapes().size() shapes at setup,
+  /// the call allocates nothing. Non-finite points are kept.
+  /// @throws std::invalid_argument naming `padding` if it is negative or not
+  ///         finite.
+  std::size_t filter_robot_points(SelfFilter& filter, std::vector<Eigen::Vector3d>* p_W, double padding) const;
   /// "link NAME" or "obstacle ID"; "none" for kNone.
   std::string body_name(const Body& body) const;
 
@@ -317,9 +398,29 @@ class Monitor {
   std::vector<BoundingSphere> obstacle_spheres_;
   std::vector<ObstacleHandle> obstacle_handles_;
   std::vector<int> obstacle_leaf_;   // tree leaf, or -1 for a half-space
-  std::vector<int> slot_of_handle_;  // by handle id; -1 once removed
+  struct HandleEntry {
+    int slot = -1;  // -1 while the id is free
+    std::uint32_t generation = 0;
+  };
+  std::vector<HandleEntry> handle_entries_;  // by handle id
+  std::vector<int> free_handle_ids_;         // capacity kept >= handle_entries_.size()
+  ObstacleHandle take_handle(int slot);
+  ObstacleHandle insert_obstacle(const Shape& shape_W);  // shape_W validated
+  void free_handle(ObstacleHandle handle) noexcept;
   std::vector<int> halfspace_slots_;
   AabbTree tree_;
+
+  struct ObstacleSet {
+    std::string name;
+    const PointCloud* cloud = nullptr;
+    const ShapeSet* shapes = nullptr;
+  };
+  std::vector<ObstacleSet> obstacle_sets_;
+  // Closest element of every attached set to element e (or to the groups'
+  // elements), if strictly closer than best.distance.
+  void closest_set_element(int e, PairClass pair_class, MonitorPair& best) const noexcept;
+  void closest_set_element(const std::vector<ElementGroup>& groups, PairClass pair_class,
+                           MonitorPair& best) const noexcept;
 };
 
 }  // namespace clearance
