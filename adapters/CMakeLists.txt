@@ -1,6 +1,7 @@
 # FCL mirror of our shapes, of real meshes (fcl_mesh.h takes a TriangleMesh
-# from clearance::urdf), and of a whole monitor scene (fcl_monitor.h).
-add_library(clearance_fcl fcl/fcl_adapter.cpp fcl/fcl_mesh.cpp fcl/fcl_monitor.cpp)
+# from clearance::urdf), of a whole monitor scene (fcl_monitor.h) and of an
+# OctoMap (fcl_octree.h; libfcl links liboctomap).
+add_library(clearance_fcl fcl/fcl_adapter.cpp fcl/fcl_mesh.cpp fcl/fcl_monitor.cpp fcl/fcl_octree.cpp)
 add_library(clearance::fcl ALIAS clearance_fcl)
 target_include_directories(clearance_fcl PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/fcl/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
