@@ -51,6 +51,7 @@ BasePose to_base_pose(const py::handle& object, const std::string& field);
 struct PyBody {
   Body body;
   std::string link_name;  ///< for BodyKind::kLink
+  std::string set_name;   ///< for BodyKind::kSetElement
 };
 
 /// A MonitorPair as Python sees it.

@@ -14,13 +14,16 @@
 #include <vector>
 
 #include "bindings.h"
+#include "clearance/monitor/shape_set.h"
+#include "clearance/perception/point_cloud.h"
 
 namespace clearance::python {
 namespace {
 
 PyBody to_py(const Monitor& monitor, const Body& body) {
-  PyBody out{body, {}};
+  PyBody out{body, {}, {}};
   if (body.kind == BodyKind::kLink) out.link_name = monitor.model().links()[static_cast<std::size_t>(body.link)].name;
+  if (body.kind == BodyKind::kSetElement) out.set_name = monitor.obstacle_set_name(body.obstacle_set);
   return out;
 }
 
@@ -42,6 +45,8 @@ const char* body_kind_name(BodyKind kind) {
       return "link";
     case BodyKind::kObstacle:
       return "obstacle";
+    case BodyKind::kSetElement:
+      return "set_element";
   }
   return "?";
 }
@@ -65,8 +70,18 @@ int link_of(const Monitor& monitor, const py::handle& link) {
   return index;
 }
 
-py::object optional_int(bool present, int value) {
+py::object optional_int(bool present, long long value) {
   return present ? py::object(py::int_(value)) : py::object(py::none());
+}
+
+// Python sees a handle as one int: generation * 2^32 + id, so a handle kept
+// past its obstacle's removal never names the obstacle that reused its id.
+long long handle_to_int(ObstacleHandle h) {
+  return static_cast<long long>(h.generation) * (1LL << 32) + static_cast<long long>(h.id);
+}
+ObstacleHandle handle_from_int(long long value) {
+  if (value < 0 || value >= (1LL << 62)) return ObstacleHandle{};  // names no obstacle
+  return ObstacleHandle{static_cast<int>(value % (1LL << 32)), static_cast<std::uint32_t>(value / (1LL << 32))};
 }
 
 MonitorOptions parse_arms(const py::object& arms) {
@@ -150,9 +165,98 @@ py::array_t<double> class_minimums_batch(Monitor& monitor, const py::object& Q_o
   return out;
 }
 
+/// An N x 3 float64 array (m) as a C-contiguous view, copied only when it is
+/// not one already.
+py::array_t<double, py::array::c_style | py::array::forcecast> as_points(const py::object& points,
+                                                                         const std::string& field) {
+  auto array = as_float_array(points, field);
+  if (array.ndim() != 2 || array.shape(1) != 3) {
+    throw std::invalid_argument(field + ": expected shape (N, 3), got " + shape_text(array));
+  }
+  return array;
+}
+
+void build_cloud(PointCloud& cloud, const py::object& points, double radius, const py::object& X_WS) {
+  const auto array = as_points(points, "points");
+  const std::size_t n = static_cast<std::size_t>(array.shape(0));
+  if (X_WS.is_none()) {
+    cloud.build(array.data(), n, radius);
+  } else {
+    cloud.build(array.data(), n, to_pose(X_WS, "X_WS"), radius);
+  }
+}
+
+/// The index of the monitor's obstacle set `name`, added when new.
+int obstacle_set_named(Monitor& monitor, const std::string& name) {
+  for (int k = 0; k < monitor.num_obstacle_sets(); ++k) {
+    if (monitor.obstacle_set_name(k) == name) return k;
+  }
+  return monitor.add_obstacle_set(name);
+}
+
+/// Attaches `set_object` (a PointCloud or a ShapeSet) to set `name` and
+/// keeps a reference in the monitor's `_obstacle_sets` dict, replacing the
+/// one before, so Python frees a set once nothing attaches it.
+void attach_set(Monitor& monitor, py::object self, const std::string& name, const py::object& set_object) {
+  const int k = obstacle_set_named(monitor, name);
+  if (!py::hasattr(self, "_obstacle_sets")) self.attr("_obstacle_sets") = py::dict();
+  py::dict held = self.attr("_obstacle_sets");
+  if (set_object.is_none()) {
+    monitor.attach_point_cloud(k, nullptr);
+    if (held.contains(name)) held.attr("pop")(name);
+    return;
+  }
+  if (py::isinstance<PointCloud>(set_object)) {
+    monitor.attach_point_cloud(k, &set_object.cast<const PointCloud&>());
+  } else if (py::isinstance<ShapeSet>(set_object)) {
+    monitor.attach_shape_set(k, &set_object.cast<const ShapeSet&>());
+  } else {
+    throw std::invalid_argument("attach_obstacle_set: expected a PointCloud, a ShapeSet or None");
+  }
+  held[py::str(name)] = set_object;
+}
+
 }  // namespace
 
 void bind_monitor(py::module_& m) {
+  py::class_<PointCloud>(m, "PointCloud",
+                         "Points (m) as obstacle spheres of one radius, in a tree for exact distance queries. "
+                         "Non-finite points and points beyond 1e5 m are dropped and counted.")
+      .def(py::init([](const py::object& points, double radius, const py::object& X_WS) {
+             PointCloud cloud;
+             build_cloud(cloud, points, radius, X_WS);
+             return cloud;
+           }),
+           py::arg("points"), py::arg("radius") = 0.0, py::arg("X_WS") = py::none(),
+           "points: (N, 3) array (m) in the world frame, or in a sensor frame S whose pose X_WS (4x4) is given. "
+           "The points are read once (no copy when already float64 and C-contiguous).")
+      .def("build", &build_cloud, py::arg("points"), py::arg("radius") = 0.0, py::arg("X_WS") = py::none(),
+           "Rebuilds in place (reusing its memory). Do not rebuild a cloud a monitor is querying from another thread.")
+      .def_property_readonly("size", &PointCloud::size, "Points kept.")
+      .def_property_readonly("dropped_points", &PointCloud::dropped_points)
+      .def_property_readonly("input_size", &PointCloud::input_size)
+      .def_property_readonly("radius", &PointCloud::radius)
+      .def(
+          "point", [](const PointCloud& c, std::size_t i) { return c.point(i); }, py::arg("index"),
+          "World centre of input point i (NaN for a dropped one).")
+      .def(
+          "closest",
+          [](const PointCloud& c, const Shape& shape) -> py::object {
+            PointHit hit;
+            if (!c.closest(shape, std::numeric_limits<double>::infinity(), &hit)) return py::none();
+            return py::make_tuple(hit.index, hit.result);
+          },
+          py::arg("shape"), "(input index, SignedDistanceResult) of the point nearest the shape, or None.");
+
+  py::class_<ShapeSet>(m, "ShapeSet", "Primitive shapes (W) as one obstacle set, e.g. an OctoMap's voxel boxes.")
+      .def(py::init([](const std::vector<Shape>& shapes) {
+             ShapeSet set;
+             set.build(shapes);
+             return set;
+           }),
+           py::arg("shapes"))
+      .def_property_readonly("size", &ShapeSet::size);
+
   py::class_<BasePose>(m, "BasePose", "Planar base pose in W: x (m), y (m), yaw (rad, about +z).")
       .def(py::init<>())
       .def(py::init([](double x, double y, double yaw) {
@@ -189,13 +293,30 @@ void bind_monitor(py::module_& m) {
           "Index into the link's collision elements, or None.")
       .def_property_readonly(
           "obstacle",
-          [](const PyBody& b) { return optional_int(b.body.kind == BodyKind::kObstacle, b.body.obstacle.id); },
+          [](const PyBody& b) {
+            return optional_int(b.body.kind == BodyKind::kObstacle, handle_to_int(b.body.obstacle));
+          },
           "Obstacle handle, or None.")
+      .def_property_readonly(
+          "obstacle_set",
+          [](const PyBody& b) {
+            return b.body.kind == BodyKind::kSetElement ? py::object(py::str(b.set_name)) : py::object(py::none());
+          },
+          "Name of the obstacle set, or None.")
+      .def_property_readonly(
+          "set_element",
+          [](const PyBody& b) {
+            return optional_int(b.body.kind == BodyKind::kSetElement, static_cast<long long>(b.body.set_element));
+          },
+          "Index of the point (input row) or shape in its obstacle set, or None.")
       .def("__repr__", [](const PyBody& b) {
         if (b.body.kind == BodyKind::kLink) {
           return "Body(link='" + b.link_name + "', element=" + std::to_string(b.body.element) + ")";
         }
-        if (b.body.kind == BodyKind::kObstacle) return "Body(obstacle=" + std::to_string(b.body.obstacle.id) + ")";
+        if (b.body.kind == BodyKind::kObstacle) return "Body(obstacle=" + std::to_string(handle_to_int(b.body.obstacle)) + ")";
+        if (b.body.kind == BodyKind::kSetElement) {
+          return "Body(obstacle_set='" + b.set_name + "', set_element=" + std::to_string(b.body.set_element) + ")";
+        }
         return std::string("Body(none)");
       });
 
@@ -219,7 +340,7 @@ void bind_monitor(py::module_& m) {
         return text.str();
       });
 
-  py::class_<Monitor>(m, "Monitor",
+  py::class_<Monitor>(m, "Monitor", py::dynamic_attr(),
                       "Collision monitor: a robot (arms on a planar base) among obstacles, world frame, metres "
                       "and radians. Pair classes: 'self', 'arm_arm', 'arm_base', 'arm_obstacle', "
                       "'base_obstacle'. Not thread-safe from Python.")
@@ -228,30 +349,60 @@ void bind_monitor(py::module_& m) {
            "arms: None (found from the URDF tree), a dict {name: root_link}, or (name, root_link) pairs. The "
            "robot starts at q = 0, base (0, 0, 0). Raises ValueError naming the arm or link.")
       .def(
-          "add_obstacle", [](Monitor& monitor, const Shape& shape) { return monitor.add_obstacle(shape).id; },
-          py::arg("shape"), "Adds an obstacle (shape in W); returns its handle (an int, never reused).")
+          "add_obstacle", [](Monitor& monitor, const Shape& shape) { return handle_to_int(monitor.add_obstacle(shape)); },
+          py::arg("shape"),
+          "Adds an obstacle (shape in W); returns its handle, an int that no later obstacle of this monitor gets.")
       .def(
           "move_obstacle",
-          [](Monitor& monitor, int handle, const Shape& shape) {
-            monitor.move_obstacle(ObstacleHandle{handle}, shape);
+          [](Monitor& monitor, long long handle, const Shape& shape) {
+            monitor.move_obstacle(handle_from_int(handle), shape);
           },
           py::arg("handle"), py::arg("shape"), "Replaces the obstacle's shape. ValueError for an unknown handle.")
       .def(
-          "remove_obstacle", [](Monitor& monitor, int handle) { monitor.remove_obstacle(ObstacleHandle{handle}); },
+          "remove_obstacle", [](Monitor& monitor, long long handle) { monitor.remove_obstacle(handle_from_int(handle)); },
           py::arg("handle"), "ValueError for an unknown handle.")
       .def("clear_obstacles", &Monitor::clear_obstacles)
       .def(
-          "contains", [](const Monitor& monitor, int handle) { return monitor.contains(ObstacleHandle{handle}); },
+          "set_point_cloud",
+          [](py::object self, const py::object& points, double radius, const std::string& name,
+             const py::object& X_WS) {
+            Monitor& monitor = self.cast<Monitor&>();
+            auto cloud = py::cast(PointCloud());
+            build_cloud(cloud.cast<PointCloud&>(), points, radius, X_WS);
+            attach_set(monitor, self, name, cloud);
+          },
+          py::arg("points"), py::arg("radius") = 0.0, py::arg("name") = "point_cloud", py::arg("X_WS") = py::none(),
+          "Makes the (N, 3) points (m; world frame, or sensor frame with its 4x4 pose X_WS) the obstacle set "
+          "`name` (added when new), each a sphere of `radius` (m). Replaces what that set held. Bodies of its "
+          "points have kind 'set_element', obstacle_set = name and set_element = the point's row.")
+      .def(
+          "attach_obstacle_set",
+          [](py::object self, const std::string& name, const py::object& set_object) {
+            attach_set(self.cast<Monitor&>(), self, name, set_object);
+          },
+          py::arg("name"), py::arg("set"),
+          "Makes a PointCloud or ShapeSet (or None: empty) the obstacle set `name` (added when new); the "
+          "monitor keeps a reference to it.")
+      .def_property_readonly(
+          "obstacle_sets",
+          [](const Monitor& monitor) {
+            std::vector<std::string> names;
+            for (int k = 0; k < monitor.num_obstacle_sets(); ++k) names.push_back(monitor.obstacle_set_name(k));
+            return names;
+          },
+          "Names of the obstacle sets, in the order of the distance matrices' last columns.")
+      .def(
+          "contains", [](const Monitor& monitor, long long handle) { return monitor.contains(handle_from_int(handle)); },
           py::arg("handle"))
       .def(
-          "obstacle", [](const Monitor& monitor, int handle) { return monitor.obstacle(ObstacleHandle{handle}); },
+          "obstacle", [](const Monitor& monitor, long long handle) { return monitor.obstacle(handle_from_int(handle)); },
           py::arg("handle"), "The obstacle's shape (W).")
       .def_property_readonly("num_obstacles", &Monitor::num_obstacles)
       .def_property_readonly(
           "obstacle_handles",
           [](const Monitor& monitor) {
-            std::vector<int> ids;
-            for (const ObstacleHandle h : monitor.obstacle_handles()) ids.push_back(h.id);
+            std::vector<long long> ids;
+            for (const ObstacleHandle h : monitor.obstacle_handles()) ids.push_back(handle_to_int(h));
             return ids;
           },
           "Current handles, in the order of the distance matrices' columns.")
@@ -316,7 +467,7 @@ void bind_monitor(py::module_& m) {
             return out;
           },
           "Signed distances (m) as arrays: 'link_obstacle' (num_links x num_obstacles, columns in "
-          "obstacle_handles order), 'link_link' (num_links x num_links, symmetric, +inf on the diagonal and for "
+          "obstacle_handles order, then one per obstacle set), 'link_link' (num_links x num_links, symmetric, +inf on the diagonal and for "
           "skipped pairs), 'base_obstacle' (base_links x num_obstacles).")
       .def_property_readonly("model", &Monitor::model, py::return_value_policy::reference_internal)
       .def(
