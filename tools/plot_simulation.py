@@ -10,7 +10,12 @@ Writes into OUT_DIR:
   potential.png  the magnitude of each arm's obstacle term |p| and of the
                  whole-arm repulsion over time;
   velocity.png   the end effectors' Cartesian velocities and the base's
-                 commands over time.
+                 commands over time;
+  cloud.png      with a sensor (cloud.csv beside the trajectory): the
+                 perceived points of the kept scans from above, coloured by
+                 time, over the obstacles' true outlines and the base path.
+With a sensor, path.png also shows the points of the scans, and
+clearance.png the clearance the controllers saw through the sensor.
 Metres, seconds, world frame. Run with a Python that has matplotlib
 (/usr/bin/python3 on Debian).
 """
@@ -96,6 +101,9 @@ def plot_path(summary, cols, out):
     for o in summary["obstacles"]:
         if o["shape"]["type"] != "halfspace":
             draw_obstacle(ax, o["shape"])
+    cloud = read_cloud(out)
+    if cloud is not None:
+        ax.scatter(cloud[:, 1], cloud[:, 2], cloud[:, 3], s=1, c="tab:purple", alpha=0.3, label="sensor points")
     for k in cols:
         if k.startswith("obstacle") and k.endswith("_x"):
             stem = k[:-2]
@@ -112,12 +120,54 @@ def plot_path(summary, cols, out):
     plt.close(fig)
 
 
+def read_cloud(out):
+    """The kept sensor scans (t, x, y, z rows), or None without a sensor."""
+    path = os.path.join(out, "cloud.csv")
+    if not os.path.exists(path):
+        return None
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return data if data.size else None
+
+
+def plot_cloud(summary, cols, cloud, out):
+    fig, ax = plt.subplots(figsize=(7, 6))
+    points = ax.scatter(cloud[:, 1], cloud[:, 2], c=cloud[:, 0], s=2, cmap="viridis", label="perceived points")
+    fig.colorbar(points, ax=ax, label="scan time (s)")
+    for o in summary["obstacles"]:
+        shape = o["shape"]
+        if shape["type"] == "sphere":
+            ax.add_patch(plt.Circle(shape["center"][:2], shape["radius"], fill=False, color="tab:red"))
+        elif shape["type"] == "box":
+            c, R, h = np.array(shape["center"]), np.array(shape["rotation"]), np.array(shape["half_extents"])
+            # The box's outline from above: its corners' convex hull in x-y.
+            corners = np.array([c + R @ (h * np.array([sx, sy, sz]))
+                                for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])[:, :2]
+            centre = corners.mean(axis=0)
+            order = np.argsort(np.arctan2(corners[:, 1] - centre[1], corners[:, 0] - centre[0]))
+            ax.add_patch(plt.Polygon(corners[order], fill=False, color="tab:red"))
+    if "base" in summary:
+        ax.plot(cols["base_x"], cols["base_y"], color="tab:gray", label="base path")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title("%s: %d sensor scans, points of %d kept scans" % (
+        summary["scenario"], summary["sensor"]["frames"], len(np.unique(cloud[:, 0]))))
+    ax.legend(fontsize=8, loc="upper left")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "cloud.png"), dpi=110)
+    plt.close(fig)
+
+
 def plot_clearance(summary, cols, out):
     fig, ax = plt.subplots(figsize=(7, 4))
     for c in CLASSES:
         y = cols["clearance_" + c]
         if np.isfinite(y).any():
             ax.plot(cols["t"], y, label=c)
+    if "perceived_clearance_min" in cols:
+        ax.plot(cols["t"], cols["perceived_clearance_min"], color="k", linestyle=":",
+                label="robot-obstacle, as the sensor showed it")
     ax.axhline(0.0, color="k", linewidth=0.8)
     ax.set_xlabel("t (s)")
     ax.set_ylabel("minimum signed distance (m)")
@@ -170,6 +220,9 @@ def main(summary_path, csv_path, out):
     plot_clearance(summary, cols, out)
     plot_potential(summary, cols, out)
     plot_velocity(summary, cols, out)
+    cloud = read_cloud(out)
+    if cloud is not None:
+        plot_cloud(summary, cols, cloud, out)
 
 
 if __name__ == "__main__":

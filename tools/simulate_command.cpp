@@ -100,6 +100,20 @@ json summary_json(const Simulator& sim, const SimulationSummary& s) {
                {{"arm_m", sc.arm_tolerance},
                 {"base_position_m", sc.base_position_tolerance},
                 {"base_angle_rad", sc.base_angle_tolerance}}}};
+  if (sc.sensor.enabled) {
+    out["sensor"] = {{"type", sc.sensor.lidar ? "lidar" : "camera"},
+                     {"link", sc.sensor.link},
+                     {"frames", s.sensor_frames},
+                     {"rate_hz", sc.sensor.rate},
+                     {"min_perceived_clearance_m", number_or_null(s.min_perceived_clearance_m)}};
+  }
+  if (!sc.obstacle_files.empty()) {
+    json files = json::array();
+    for (const ObstacleFileSpec& f : sc.obstacle_files) {
+      files.push_back({{"name", f.name}, {"file", f.file}, {"kind", f.octomap ? "octomap" : "point_cloud"}});
+    }
+    out["obstacle_files"] = files;
+  }
   if (sc.base.enabled) {
     out["base"] = {{"goal", {sc.base.goal.x, sc.base.goal.y, sc.base.goal.yaw}},
                    {"position_error_m", s.base_position_error_m},
@@ -126,6 +140,18 @@ void write_csv(const Simulator& sim, const std::string& path) {
   if (!out) throw std::runtime_error("failed writing " + path);
 }
 
+// The sensor scans kept for the plots: one row per point, t (s) and x, y, z
+// (m, world frame).
+void write_cloud_csv(const Simulator& sim, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  out << "t,x,y,z\n" << std::setprecision(9);
+  for (const SensorFrame& f : sim.sensor_frames()) {
+    for (const Eigen::Vector3d& p : f.points_W) out << f.t << "," << p.x() << "," << p.y() << "," << p.z() << "\n";
+  }
+  if (!out) throw std::runtime_error("failed writing " + path);
+}
+
 void show_progress(double t, double clearance, void* context) {
   const double duration = *static_cast<const double*>(context);
   std::cerr << "\r[simulate] t = " << std::fixed << std::setprecision(2) << t << " / " << duration
@@ -145,6 +171,7 @@ int run(const SimulateArgs& args) {
   const std::string csv = (fs::path(args.out_dir) / "trajectory.csv").string();
   const std::string summary = (fs::path(args.out_dir) / "summary.json").string();
   write_csv(sim, csv);
+  if (scenario.sensor.enabled) write_cloud_csv(sim, (fs::path(args.out_dir) / "cloud.csv").string());
   const json summary_content = summary_json(sim, s);
   write_file(summary, summary_content.dump(2) + "\n");
   // The browser page (web/): the log replayed through a monitor, in one file.

@@ -90,6 +90,13 @@ TEST(Scenarios, BaseThroughObstacles) { expect_success(run("base_through_obstacl
 
 TEST(Scenarios, MobileManipulator) { expect_success(run("mobile_manipulator"), true); }
 
+// The same drive with obstacles seen only through the head camera.
+TEST(Scenarios, PerceivedObstacles) {
+  const SimulationSummary s = run("perceived_obstacles");
+  expect_success(s, true);
+  EXPECT_GT(s.sensor_frames, 100);
+}
+
 // After construction, stepping allocates nothing: monitor, DMPs, arm and
 // base controllers, moving obstacles and the log.
 TEST(Scenarios, StepAllocatesNothing) {

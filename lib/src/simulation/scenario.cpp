@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <initializer_list>
@@ -139,6 +140,11 @@ class Field {
   const std::string* file_;
 };
 
+std::string lowercase(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
 std::string resolve(const std::string& relative_to_file, const std::string& path) {
   if (path.empty() || fs::path(path).is_absolute()) return path;
   return (fs::path(relative_to_file).parent_path() / path).lexically_normal().string();
@@ -262,7 +268,8 @@ Scenario load_scenario(const std::string& path) {
     throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
   }
   const Field doc(root, "", &sc.file);
-  doc.expect_map({"name", "description", "robot", "simulation", "start", "obstacles", "arms", "base", "tolerances"});
+  doc.expect_map({"name", "description", "robot", "simulation", "start", "obstacles", "obstacle_files", "sensor", "arms",
+                  "base", "tolerances"});
   sc.name = doc["name"].text_or(fs::path(path).stem().string());
   sc.description = doc["description"].text_or("");
 
@@ -342,6 +349,77 @@ Scenario load_scenario(const std::string& path) {
       }
       sc.obstacles.push_back(std::move(spec));
     }
+  }
+
+  if (doc.has("obstacle_files")) {
+    const Field list = doc["obstacle_files"];
+    list.expect_sequence();
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const Field o = list.at(i);
+      o.expect_map({"name", "file", "radius"});
+      ObstacleFileSpec spec;
+      spec.file = resolve(sc.file, o["file"].text());
+      const std::string extension = lowercase(fs::path(spec.file).extension().string());
+      if (extension == ".bt" || extension == ".ot") {
+        spec.octomap = true;
+        if (o.has("radius")) o["radius"].fail("is for point clouds, not OctoMaps");
+      } else if (extension != ".pcd" && extension != ".ply") {
+        o["file"].fail("must end in .pcd, .ply (point clouds), .bt or .ot (OctoMaps), got '" + spec.file + "'");
+      }
+      std::error_code ec;
+      if (!fs::is_regular_file(spec.file, ec)) o["file"].fail("'" + spec.file + "' is not a readable file");
+      spec.radius = o["radius"].non_negative_or(0.0);
+      if (!(spec.radius <= kMaxShapeSize)) o["radius"].fail("must be at most 10000 m");
+      spec.name = o["name"].text_or(fs::path(spec.file).filename().string());
+      for (const ObstacleFileSpec& other : sc.obstacle_files) {
+        if (other.name == spec.name) o["name"].fail("'" + spec.name + "' is used twice");
+      }
+      if (spec.name == "sensor") o["name"].fail("'sensor' is the name of the sensor's set");
+      sc.obstacle_files.push_back(std::move(spec));
+    }
+  }
+
+  if (doc.has("sensor")) {
+    const Field f = doc["sensor"];
+    f.expect_map({"type", "link", "xyz", "rpy", "width", "height", "fov", "beams", "angle_min", "angle_max",
+                  "max_range", "noise", "rate", "radius", "self_filter_padding", "seed"});
+    SensorSpec& s = sc.sensor;
+    s.enabled = true;
+    const std::string type = f["type"].text();
+    if (type != "camera" && type != "lidar") f["type"].fail("must be camera or lidar (got '" + type + "')");
+    s.lidar = type == "lidar";
+    s.link = f["link"].text();
+    if (f.has("xyz")) s.X_LS.translation() = f["xyz"].position3();
+    if (f.has("rpy")) {
+      const Eigen::Vector3d rpy = f["rpy"].vector3();
+      s.X_LS.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                         Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                         Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                            .toRotationMatrix();
+    }
+    static const char* const kCameraKeys[] = {"width", "height", "fov"};
+    static const char* const kLidarKeys[] = {"beams", "angle_min", "angle_max"};
+    for (const char* key : s.lidar ? kCameraKeys : kLidarKeys) {
+      if (f.has(key)) f[key].fail(std::string("is not a ") + (s.lidar ? "lidar" : "camera") + " setting");
+    }
+    if (f.has("width")) s.width = f["width"].integer(1, 4096);
+    if (f.has("height")) s.height = f["height"].integer(1, 4096);
+    s.fov = f["fov"].positive_or(s.fov);
+    if (!(s.fov < kPi)) f["fov"].fail("must be below pi rad");
+    if (f.has("beams")) s.beams = f["beams"].integer(1, 100000);
+    s.angle_min = f["angle_min"].number_or(s.angle_min);
+    s.angle_max = f["angle_max"].number_or(s.angle_max);
+    if (!(s.angle_min <= s.angle_max) || !(s.angle_max - s.angle_min <= 2.0 * kPi)) {
+      f["angle_max"].fail("must be at least angle_min and at most 2 pi rad beyond it");
+    }
+    s.max_range = f["max_range"].positive_or(s.max_range);
+    if (!(s.max_range <= kMaxCoordinate)) f["max_range"].fail("must be at most 100000 m");
+    s.noise = f["noise"].non_negative_or(s.noise);
+    s.rate = f["rate"].positive_or(s.rate);
+    s.radius = f["radius"].non_negative_or(s.radius);
+    if (!(s.radius <= kMaxShapeSize)) f["radius"].fail("must be at most 10000 m");
+    s.self_filter_padding = f["self_filter_padding"].non_negative_or(s.self_filter_padding);
+    if (f.has("seed")) s.seed = f["seed"].integer(0, 2147483647);
   }
 
   if (doc.has("arms")) {

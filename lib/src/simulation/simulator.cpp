@@ -7,6 +7,12 @@
 
 #include "clearance/motion/angles.h"
 #include "clearance/motion/obstacle_term.h"
+#include "clearance/monitor/shape_set.h"
+#include "clearance/perception/depth_sensor.h"
+#include "clearance/perception/point_cloud.h"
+#include "clearance/perception/self_filter.h"
+#include "clearance/perception_io/octomap_file.h"
+#include "clearance/perception_io/point_cloud_file.h"
 #include "clearance/robot/srdf.h"
 #include "clearance/robot/urdf_loader.h"
 
@@ -76,6 +82,16 @@ double micros_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
 }
 
+// Sensor scans kept for the plots per simulated second.
+constexpr double kKeptFramesPerSecond = 2.0;
+
+// The base controller pushes once per obstacle; a whole obstacle set counts
+// as one obstacle (its nearest element), keyed by a handle no obstacle has.
+ObstacleHandle repulsion_key(const Body& b) noexcept {
+  if (b.kind == BodyKind::kSetElement) return ObstacleHandle{-2 - b.obstacle_set, 0};
+  return b.obstacle;
+}
+
 }  // namespace
 
 struct Simulator::Arm {
@@ -96,6 +112,28 @@ struct Simulator::MovingObstacle {
   std::vector<Eigen::Vector3d> points;  // reference point at t = 0, then the waypoints (and back, if looping)
   std::vector<double> cumulative;       // path length at each point (m)
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
+struct Simulator::Perception {
+  std::vector<std::unique_ptr<PointCloud>> file_clouds;
+  std::vector<std::unique_ptr<ShapeSet>> file_maps;
+  // The sensor (at most one of the two).
+  std::unique_ptr<DepthCamera> camera;
+  std::unique_ptr<PlanarLidar> lidar;
+  int link = -1;  // the link carrying it
+  int set = -1;   // its obstacle set in the controllers' monitor
+  std::vector<Shape> scene;  // what the rays see: obstacles and the robot less `link`
+  std::vector<Shape> robot;  // every robot element, for the self filter
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::uint8_t> near;
+  SelfFilter filter;
+  PointCloud clouds[2];  // one attached, the other rebuilt
+  int attached = -1;
+  double next_scan_t = 0.0;
+  double next_kept_t = 0.0;
+  std::vector<SensorFrame> frame_pool;  // reserved frames handed to kept_frames_
+  // keep_nearest_set_pairs' scratch: per (link, set), the slot of its pair.
+  std::vector<int> nearest;
 };
 
 Simulator::Simulator(const Scenario& scenario) : scenario_(scenario) {
@@ -119,6 +157,11 @@ Simulator::Simulator(const Scenario& scenario) : scenario_(scenario) {
     q_[m.joints()[static_cast<std::size_t>(j)].q_index] = value;
   }
   base_ = sc.start_base;
+  perception_ = std::make_unique<Perception>();
+  if (sc.sensor.enabled) {
+    perceived_ = std::make_unique<Monitor>(monitor_->model(), sc.monitor);
+  }
+  load_obstacle_files();
 
   for (const ObstacleSpec& o : sc.obstacles) {
     const ObstacleHandle h = monitor_->add_obstacle(o.shape_W);
@@ -138,6 +181,12 @@ Simulator::Simulator(const Scenario& scenario) : scenario_(scenario) {
   }
 
   monitor_->update_checked(q_, base_);
+  if (perceived_) perceived_->update_checked(q_, base_);
+  if (sc.sensor.enabled) mount_sensor();
+  {
+    const int sets = control().num_obstacle_sets();
+    perception_->nearest.assign(static_cast<std::size_t>(m.num_links()) * static_cast<std::size_t>(sets), -1);
+  }
   near_range_ = 0.0;
   for (std::size_t i = 0; i < sc.arms.size(); ++i) {
     const ArmGoalSpec& spec = sc.arms[i];
@@ -145,7 +194,7 @@ Simulator::Simulator(const Scenario& scenario) : scenario_(scenario) {
     auto arm = std::make_unique<Arm>();
     arm->spec = &spec;
     try {
-      arm->controller = std::make_unique<ArmController>(*monitor_, spec.arm, spec.end_effector_link, spec.controller);
+      arm->controller = std::make_unique<ArmController>(control(), spec.arm, spec.end_effector_link, spec.controller);
     } catch (const std::invalid_argument& e) {
       throw ScenarioError(where + ": " + e.what());
     }
@@ -193,6 +242,7 @@ Simulator::Simulator(const Scenario& scenario) : scenario_(scenario) {
     columns_.push_back(std::string("clearance_") + pair_class_name(static_cast<PairClass>(c)));
   }
   columns_.push_back("clearance_min");
+  if (perceived_) columns_.push_back("perceived_clearance_min");
   for (std::size_t i = 0; i < moving_.size(); ++i) {
     for (const char* c : {"_x", "_y", "_z"}) columns_.push_back("obstacle" + std::to_string(i) + c);
   }
@@ -205,13 +255,172 @@ Simulator::Simulator(const Scenario& scenario) : scenario_(scenario) {
   summary_.scenario = sc.name;
   summary_.min_clearance_m = kInf;
   summary_.min_clearance_by_class.fill(kInf);
+  summary_.min_perceived_clearance_m = kInf;
+  sense();
   current_ = monitor_->closest_by_class();
+  {
+    const ClassMinimums perceived = control().closest_by_class();
+    perceived_min_ = std::min(perceived[static_cast<std::size_t>(PairClass::kArmObstacle)].distance(),
+                              perceived[static_cast<std::size_t>(PairClass::kBaseObstacle)].distance());
+  }
   record();
+}
+
+void Simulator::load_obstacle_files() {
+  const Scenario& sc = scenario_;
+  for (std::size_t i = 0; i < sc.obstacle_files.size(); ++i) {
+    const ObstacleFileSpec& f = sc.obstacle_files[i];
+    const std::string where = sc.file + ": obstacle_files[" + std::to_string(i) + "] (" + f.file + ")";
+    std::vector<Monitor*> monitors = {monitor_.get()};
+    if (perceived_) monitors.push_back(perceived_.get());
+    try {
+      if (f.octomap) {
+        auto map = std::make_unique<ShapeSet>();
+        map->build(perception_io::voxel_boxes(perception_io::load_octomap(f.file)));
+        for (Monitor* monitor : monitors) monitor->attach_shape_set(monitor->add_obstacle_set(f.name), map.get());
+        perception_->file_maps.push_back(std::move(map));
+      } else {
+        const perception_io::PointCloudFile file = perception_io::read_point_cloud(f.file);
+        auto cloud = std::make_unique<PointCloud>();
+        cloud->build(file.xyz.data(), file.count, file.X_WS, f.radius);
+        for (Monitor* monitor : monitors) monitor->attach_point_cloud(monitor->add_obstacle_set(f.name), cloud.get());
+        perception_->file_clouds.push_back(std::move(cloud));
+      }
+    } catch (const std::invalid_argument& e) {
+      throw ScenarioError(where + ": " + e.what());
+    }
+  }
+}
+
+void Simulator::mount_sensor() {
+  const Scenario& sc = scenario_;
+  const SensorSpec& s = sc.sensor;
+  Perception& p = *perception_;
+  const RobotModel& model = monitor_->model();
+  p.link = model.find_link(s.link);
+  if (p.link < 0) throw ScenarioError(sc.file + ": sensor.link: the robot has no link '" + s.link + "'");
+  const Eigen::Isometry3d X_WS = monitor_->state().X_WL[static_cast<std::size_t>(p.link)] * s.X_LS;
+  RangeSpec range;
+  range.max_range = s.max_range;
+  range.noise_sigma = s.noise;
+  range.seed = static_cast<std::uint64_t>(s.seed);
+  try {
+    if (s.lidar) {
+      p.lidar = std::make_unique<PlanarLidar>(PlanarLidarSpec{s.beams, s.angle_min, s.angle_max, range}, X_WS);
+    } else {
+      p.camera = std::make_unique<DepthCamera>(DepthCameraSpec{s.width, s.height, s.fov, range}, X_WS);
+    }
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError(sc.file + ": sensor: " + e.what());
+  }
+  const std::size_t rays = p.lidar ? p.lidar->ray_count() : p.camera->ray_count();
+  std::size_t elements = 0;
+  for (const Link& link : model.links()) elements += link.collisions.size();
+  p.scene.reserve(sc.obstacles.size() + elements);
+  p.robot.reserve(elements);
+  p.points.resize(rays);
+  p.near.resize(rays);
+  p.filter.reserve(elements);
+  for (PointCloud& cloud : p.clouds) cloud.reserve(rays);
+  p.set = perceived_->add_obstacle_set("sensor");
+  const std::size_t kept = static_cast<std::size_t>(std::ceil(sc.duration * kKeptFramesPerSecond)) + 2;
+  p.frame_pool.resize(kept);
+  for (SensorFrame& f : p.frame_pool) f.points_W.reserve(rays);
+  kept_frames_.reserve(kept);
+}
+
+// Scans when a frame is due: the rays see the true obstacles (monitor_) and
+// the robot less the sensor's own link; the robot's points are removed and
+// the rest becomes the controllers' "sensor" set.
+void Simulator::sense() noexcept {
+  Perception& p = *perception_;
+  if (!p.camera && !p.lidar) return;
+  if (t_ + 1e-9 < p.next_scan_t) return;
+  const SensorSpec& s = scenario_.sensor;
+  p.next_scan_t = std::max(p.next_scan_t + 1.0 / s.rate, t_);
+  const Eigen::Isometry3d X_WS = monitor_->state().X_WL[static_cast<std::size_t>(p.link)] * s.X_LS;
+  try {
+    if (p.lidar) {
+      p.lidar->set_pose(X_WS);
+    } else {
+      p.camera->set_pose(X_WS);
+    }
+  } catch (const std::invalid_argument&) {
+    return;  // a pose forward kinematics made is rigid; nothing to scan otherwise
+  }
+  p.scene.clear();
+  p.robot.clear();
+  for (const ObstacleHandle h : monitor_->obstacle_handles()) p.scene.push_back(monitor_->obstacle(h));
+  const RobotModel& model = monitor_->model();
+  for (int l = 0; l < model.num_links(); ++l) {
+    const int count = static_cast<int>(model.links()[static_cast<std::size_t>(l)].collisions.size());
+    for (int e = 0; e < count; ++e) {
+      const Shape& shape = monitor_->element_shape(l, e);
+      p.robot.push_back(shape);
+      if (l != p.link) p.scene.push_back(shape);
+    }
+  }
+  const std::size_t n = p.points.size();
+  if (p.lidar) {
+    p.lidar->scan(p.scene.data(), p.scene.size(), p.points.data());
+  } else {
+    p.camera->scan(p.scene.data(), p.scene.size(), p.points.data());
+  }
+  try {
+    p.filter.set_shapes(p.robot.data(), p.robot.size(), s.self_filter_padding);
+    p.filter.mask(p.points.data(), n, p.near.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      if (p.near[i]) p.points[i] = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    }
+    const int next = p.attached == 0 ? 1 : 0;
+    p.clouds[next].build(p.points.data()->data(), n, s.radius);
+    perceived_->attach_point_cloud(p.set, &p.clouds[next]);
+    p.attached = next;
+  } catch (const std::exception&) {
+    return;  // validated at setup: not reached
+  }
+  ++summary_.sensor_frames;
+  if (t_ + 1e-9 >= p.next_kept_t && kept_frames_.size() < p.frame_pool.size()) {
+    p.next_kept_t = t_ + 1.0 / kKeptFramesPerSecond;
+    kept_frames_.emplace_back();
+    SensorFrame& f = kept_frames_.back();
+    f.t = t_;
+    f.points_W.swap(p.frame_pool[kept_frames_.size() - 1].points_W);
+    for (const Eigen::Vector3d& q : p.points) {
+      if (q.allFinite()) f.points_W.push_back(q);
+    }
+  }
+}
+
+// One pair per (link, obstacle set) reaches the controllers: its nearest.
+void Simulator::keep_nearest_set_pairs() noexcept {
+  const int sets = control().num_obstacle_sets();
+  if (sets == 0) return;
+  std::vector<int>& nearest = perception_->nearest;
+  std::fill(nearest.begin(), nearest.end(), -1);
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < near_.size(); ++i) {
+    const MonitorPair& pair = near_[i];
+    if (pair.b.kind != BodyKind::kSetElement) {
+      near_[kept++] = pair;
+      continue;
+    }
+    const std::size_t slot = static_cast<std::size_t>(pair.a.link) * static_cast<std::size_t>(sets) +
+                             static_cast<std::size_t>(pair.b.obstacle_set);
+    if (nearest[slot] < 0) {
+      nearest[slot] = static_cast<int>(kept);
+      near_[kept++] = pair;
+    } else if (pair.distance() < near_[static_cast<std::size_t>(nearest[slot])].distance()) {
+      near_[static_cast<std::size_t>(nearest[slot])] = pair;
+    }
+  }
+  near_.resize(kept);
 }
 
 Simulator::~Simulator() = default;
 
 const Monitor& Simulator::monitor() const noexcept { return *monitor_; }
+const Monitor& Simulator::control_monitor() const noexcept { return perceived_ ? *perceived_ : *monitor_; }
 
 int Simulator::rows() const noexcept {
   return static_cast<int>(log_.size() / std::max<std::size_t>(1, columns_.size()));
@@ -261,9 +470,10 @@ bool Simulator::step() noexcept {
   const auto range_start = std::chrono::steady_clock::now();
   // Fixed capacity (kNearPairCapacity, reserved at setup): step() is
   // noexcept and must not allocate; beyond it the closest pairs are kept.
-  if (monitor_->pairs_within(near_range_, near_, Monitor::OutCapacity::kFixed) > near_.size()) {
+  if (control().pairs_within(near_range_, near_, Monitor::OutCapacity::kFixed) > near_.size()) {
     ++summary_.near_pairs_truncated_steps;
   }
+  keep_nearest_set_pairs();
   double monitor_us = micros_since(range_start);
 
   double overall = kInf;
@@ -278,6 +488,7 @@ bool Simulator::step() noexcept {
     }
   }
   summary_.min_clearance_m = std::min(summary_.min_clearance_m, overall);
+  summary_.min_perceived_clearance_m = std::min(summary_.min_perceived_clearance_m, perceived_min_);
   if (overall < 0.0 && !summary_.collided) {
     summary_.collided = true;
     summary_.collision_time_s = t_;
@@ -300,10 +511,11 @@ bool Simulator::step() noexcept {
     repulsion_obstacles_.clear();
     for (const MonitorPair& p : near_) {
       if (p.pair_class != PairClass::kBaseObstacle) continue;
-      const auto seen = std::find(repulsion_obstacles_.begin(), repulsion_obstacles_.end(), p.b.obstacle);
+      const ObstacleHandle key = repulsion_key(p.b);
+      const auto seen = std::find(repulsion_obstacles_.begin(), repulsion_obstacles_.end(), key);
       if (seen == repulsion_obstacles_.end()) {
         repulsions_.push_back(base_repulsion(p));
-        repulsion_obstacles_.push_back(p.b.obstacle);
+        repulsion_obstacles_.push_back(key);
       } else if (p.distance() < repulsions_[static_cast<std::size_t>(seen - repulsion_obstacles_.begin())].distance) {
         repulsions_[static_cast<std::size_t>(seen - repulsion_obstacles_.begin())] = base_repulsion(p);
       }
@@ -318,7 +530,7 @@ bool Simulator::step() noexcept {
     Arm& arm = *arm_ptr;
     if (arm.spec->hold) continue;
     const ArmGoalSpec& spec = *arm.spec;
-    const Eigen::Vector3d p_ee_W = arm.controller->end_effector_position(*monitor_);
+    const Eigen::Vector3d p_ee_W = arm.controller->end_effector_position(control());
     const Eigen::Vector3d v_carried =
         v_base_W + Eigen::Vector3d(0, 0, base_command_.angular).cross(p_ee_W - X_W0.translation());
     const Eigen::Isometry3d X_WF = spec.goal_in_base_frame ? X_W0 : Eigen::Isometry3d::Identity();
@@ -333,14 +545,14 @@ bool Simulator::step() noexcept {
       const bool b_tip = p.b.kind == BodyKind::kLink && p.b.link == arm.tip_link;
       if (a_tip == b_tip) continue;
       const Body& other = a_tip ? p.b : p.a;
-      if (other.kind == BodyKind::kLink && monitor_->arm_of_link(other.link) == arm.controller->arm()) continue;
+      if (other.kind == BodyKind::kLink && control().arm_of_link(other.link) == arm.controller->arm()) continue;
       const Eigen::Vector3d o_F = X_FW * (a_tip ? p.result.p_WB : p.result.p_WA);
       arm.coupling += obstacle_term(x_F, arm.dmp->scaled_velocity(), o_F, p.distance(), spec.obstacle_term);
     }
     arm.dmp->step(dt, arm.coupling);
     const Eigen::Vector3d v_F = arm.dmp->velocity() + spec.tracking_gain * (arm.dmp->position() - x_F);
     const Eigen::Vector3d v_W = X_WF.linear() * v_F + (spec.goal_in_base_frame ? v_carried : Eigen::Vector3d::Zero());
-    arm.controller->step(*monitor_, q_, v_W, v_carried, near_, dt, qdot_);
+    arm.controller->step(control(), q_, v_W, v_carried, near_, dt, qdot_);
   }
   const double controller_us = micros_since(controller_start);
 
@@ -357,7 +569,16 @@ bool Simulator::step() noexcept {
   const auto monitor_start = std::chrono::steady_clock::now();
   place_moving_obstacles();
   monitor_->update(q_, base_);
+  if (perceived_) perceived_->update(q_, base_);
+  sense();
   current_ = monitor_->closest_by_class();
+  if (perceived_) {
+    perceived_min_ = std::min(perceived_->closest(PairClass::kArmObstacle).distance(),
+                              perceived_->closest(PairClass::kBaseObstacle).distance());
+  } else {
+    perceived_min_ = std::min(current_[static_cast<std::size_t>(PairClass::kArmObstacle)].distance(),
+                              current_[static_cast<std::size_t>(PairClass::kBaseObstacle)].distance());
+  }
   monitor_us += micros_since(monitor_start);
   monitor_us_sum_ += monitor_us;
   summary_.monitor_us_max = std::max(summary_.monitor_us_max, monitor_us);
@@ -401,6 +622,7 @@ void Simulator::record() noexcept {
     overall = std::min(overall, p.distance());
   }
   log_.push_back(overall);
+  if (perceived_) log_.push_back(perceived_min_);
   for (const MovingObstacle& mo : moving_) {
     for (int k = 0; k < 3; ++k) log_.push_back(mo.position[k]);
   }

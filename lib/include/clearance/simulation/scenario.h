@@ -40,6 +40,43 @@ struct ObstacleSpec {
   bool loop = false;  ///< after the last waypoint, return to the start and repeat
 };
 
+/// An obstacle set read from a file at load time: a point cloud (".pcd",
+/// ".ply": perception_io/point_cloud_file.h; its points in W, or moved by the
+/// PCD's VIEWPOINT) or an OctoMap (".bt", ".ot": each occupied leaf a box).
+struct ObstacleFileSpec {
+  std::string name;       ///< the monitor's obstacle set (default: the file name)
+  std::string file;       ///< resolved path
+  bool octomap = false;   ///< by extension
+  double radius = 0.0;    ///< m, each point's sphere (point clouds)
+};
+
+/// A simulated depth sensor (perception/depth_sensor.h) mounted on a link.
+/// With a sensor the monitor and the controllers see the obstacles only
+/// through its point cloud: every `1 / rate` s it casts its rays against the
+/// obstacles and the robot's own collision shapes, removes the points within
+/// self_filter_padding of the robot (robot self-filtering) and publishes the
+/// rest, each a sphere of `radius`, as the obstacle set "sensor".
+struct SensorSpec {
+  bool enabled = false;
+  bool lidar = false;  ///< a planar lidar; else a pinhole depth camera
+  std::string link;    ///< the link carrying it
+  /// Sensor pose on the link (m, rad). Camera: z forward, x right, y down
+  /// (ROS optical frame); lidar: beams in its x-y plane from +x.
+  Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
+  int width = 64;                 ///< camera pixels across
+  int height = 48;                ///< camera pixels down
+  double fov = 1.0;               ///< rad, camera horizontal field of view
+  int beams = 360;                ///< lidar beams
+  double angle_min = -3.14159265358979;  ///< rad, lidar first beam
+  double angle_max = 3.14159265358979;   ///< rad, lidar last beam
+  double max_range = 8.0;         ///< m
+  double noise = 0.0;             ///< m, standard deviation along each ray
+  double rate = 30.0;             ///< Hz, frames per second
+  double radius = 0.02;           ///< m, each point's sphere
+  double self_filter_padding = 0.03;  ///< m
+  int seed = 1;                   ///< noise generator seed
+};
+
 struct ArmGoalSpec {
   std::string arm;                                 ///< the monitor's arm name
   std::string end_effector_link;                   ///< its end effector
@@ -80,6 +117,8 @@ struct Scenario {
   std::map<std::string, double> start_joints;  ///< by joint name; others start at 0
 
   std::vector<ObstacleSpec> obstacles;
+  std::vector<ObstacleFileSpec> obstacle_files;
+  SensorSpec sensor;
   std::vector<ArmGoalSpec> arms;
   BaseGoalSpec base;
 

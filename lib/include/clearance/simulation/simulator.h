@@ -8,6 +8,17 @@
 //
 // Real time: step() allocates nothing once constructed (buffers and the log
 // are sized from the scenario's duration).
+//
+// Perceived obstacles. Obstacle files (Scenario::obstacle_files) are obstacle
+// sets of every monitor. With a sensor (Scenario::sensor) the controllers
+// query a second monitor that holds no primitive obstacles, only the files
+// and the sensor's point cloud, rebuilt every 1 / rate s from a scan of the
+// obstacles and the robot (less the sensor's own link) with the robot's
+// points removed (SelfFilter); the first monitor keeps the true obstacles
+// and judges clearance and collisions (summary, the log's clearance_*
+// columns; perceived_clearance_min is what the controllers saw). Set
+// elements reach the controllers as one pair per link and set, its nearest
+// (a dense cloud would otherwise push once per point).
 
 #include <Eigen/Core>
 #include <array>
@@ -49,6 +60,17 @@ struct SimulationSummary {
   double monitor_us_mean = 0.0, monitor_us_max = 0.0;
   double controller_us_mean = 0.0, controller_us_max = 0.0;
   std::vector<ArmOutcome> arms;
+  int sensor_frames = 0;  ///< sensor scans made (0 without a sensor)
+  /// Smallest robot-obstacle clearance (arm_obstacle, base_obstacle) the
+  /// controllers' monitor reported (m; with a sensor, through its cloud).
+  double min_perceived_clearance_m = 0.0;
+};
+
+/// A sensor scan kept for the plots: its time and its points after
+/// self-filtering (m, world frame).
+struct SensorFrame {
+  double t = 0.0;
+  std::vector<Eigen::Vector3d> points_W;
 };
 
 class Simulator {
@@ -73,18 +95,32 @@ class Simulator {
   const std::vector<double>& log() const noexcept { return log_; }
   int rows() const noexcept;
   const Monitor& monitor() const noexcept;
+  /// The monitor the controllers query: monitor() without a sensor.
+  const Monitor& control_monitor() const noexcept;
+  /// Scans kept for the plots: about two a second of simulated time (none
+  /// without a sensor).
+  const std::vector<SensorFrame>& sensor_frames() const noexcept { return kept_frames_; }
   const Scenario& scenario() const noexcept { return scenario_; }
   double time() const noexcept { return t_; }
 
  private:
   struct Arm;
   struct MovingObstacle;
+  struct Perception;
   void record() noexcept;
   void place_moving_obstacles() noexcept;
   bool goals_reached() noexcept;
+  void load_obstacle_files();
+  void mount_sensor();
+  void sense() noexcept;
+  void keep_nearest_set_pairs() noexcept;
+  Monitor& control() noexcept { return perceived_ ? *perceived_ : *monitor_; }
 
   Scenario scenario_;
   std::unique_ptr<Monitor> monitor_;
+  std::unique_ptr<Monitor> perceived_;  // the controllers' monitor with a sensor
+  std::unique_ptr<Perception> perception_;
+  std::vector<SensorFrame> kept_frames_;
   std::vector<std::unique_ptr<Arm>> arms_;
   std::vector<MovingObstacle> moving_;
   std::unique_ptr<BaseController> base_controller_;
@@ -103,6 +139,7 @@ class Simulator {
   SimulationSummary summary_;
   double monitor_us_sum_ = 0.0, controller_us_sum_ = 0.0;
   ClassMinimums current_{};
+  double perceived_min_ = 0.0;  // the controllers' monitor's robot-obstacle minimum now
   std::vector<std::string> columns_;
   std::vector<double> log_;
   std::size_t log_capacity_rows_ = 0;
