@@ -1,5 +1,6 @@
 #pragma once
-// Crash-safe evaluation of FCL on many shape pairs.
+// Crash-safe evaluation of FCL (and of the other peers: libccd, Bullet) on
+// many shape pairs.
 //
 // FCL 0.7's signed distance crashes (segfault, abort) or never returns on a
 // sizeable share of penetrating pairs. evaluate_with_fcl runs every query in
