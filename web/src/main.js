@@ -404,7 +404,8 @@ class Viewer {
     const center = box.min.clone().add(box.max).multiplyScalar(0.5);
     const size = Math.max(0.5, box.max.clone().sub(box.min).length());
     this.orbit.target.copy(center);
-    this.camera.position.copy(center).add(new Vector3(1.1, -1.5, 0.9).multiplyScalar(size * 0.5));
+    // Far enough for the bounding sphere (diameter size) to fill the 45 degree field of view: (size / 2) / sin(22.5 deg).
+    this.camera.position.copy(center).add(new Vector3(1.1, -1.5, 0.9).normalize().multiplyScalar(size * 1.3));
     this.camera.lookAt(center);
     this.orbit.update();
   }
