@@ -178,8 +178,10 @@ int run(const SimulateArgs& args) {
   const std::string page = (fs::path(args.out_dir) / "scene.html").string();
   bool page_written = false;
   if (viewer::bundle_available()) {
+    viewer::SimulationPageOptions page_options;
+    page_options.sensor_frames = sim.sensor_frames();
     viewer::write_page(page, viewer::simulation_page(sim.scenario(), viewer::TrajectoryLog{sim.columns(), sim.log()},
-                                                     summary_content));
+                                                     summary_content, page_options));
     page_written = true;
   } else {
     std::cerr << "clearance simulate: no scene.html: this clearance was built without the viewer's script\n";

@@ -586,6 +586,26 @@ std::string simulation_page(const Scenario& scenario, const TrajectoryLog& log, 
   scene["classes"] = classes_json();
   scene["obstacles"] = obstacles;
 
+  if (!scenario.obstacle_files.empty()) {
+    notes.push_back(
+        "the scenario's obstacle files (point clouds, OctoMaps) are not drawn, and the distances shown "
+        "leave them out");
+  }
+  // The last scan at or before time t, as a flat [x, y, z, ...] list.
+  const auto points_at = [&options](double t) {
+    json flat = json::array();
+    const SensorFrame* scan = nullptr;
+    for (const SensorFrame& f : options.sensor_frames) {
+      if (f.t <= t + 1e-9) scan = &f;
+    }
+    if (!scan || scan->points_W.empty()) return flat;
+    const std::size_t stride = (scan->points_W.size() + kMaxPointsPerFrame - 1) / kMaxPointsPerFrame;
+    for (std::size_t i = 0; i < scan->points_W.size(); i += stride) {
+      for (int k = 0; k < 3; ++k) flat.push_back(static_cast<float>(scan->points_W[i][k]));
+    }
+    return flat;
+  };
+
   json frames = json::array();
   Eigen::VectorXd q(m.num_positions());
   bool first = true;
@@ -614,7 +634,7 @@ std::string simulation_page(const Scenario& scenario, const TrajectoryLog& log, 
                       {"obstacles", positions},
                       {"pairs", pairs_json(monitor, names)},
                       // Point-cloud obstacles: a flat [x, y, z, ...] list per frame (W, m).
-                      {"points", json::array()}});
+                      {"points", points_at(columns.at(r, t_column))}});
     if (first) {
       scene["check"] = {{"frame", 0}, {"X_WL", link_poses_json(monitor)}};
       first = false;
@@ -698,7 +718,20 @@ std::string run_directory_page(const std::string& run_dir, const std::string& sc
     scenario_file = summary["file"].get<std::string>();
   }
   const Scenario scenario = load_scenario(scenario_file);
-  return simulation_page(scenario, read_trajectory_csv(csv.string()), summary, options);
+  SimulationPageOptions with_scans = options;
+  const fs::path cloud = dir / "cloud.csv";
+  if (fs::is_regular_file(cloud, ec)) {
+    const TrajectoryLog scans = read_trajectory_csv(cloud.string());
+    const Columns c(scans);
+    const int t = c.require("t"), x = c.require("x"), y = c.require("y"), z = c.require("z");
+    for (int r = 0; r < scans.rows(); ++r) {
+      if (with_scans.sensor_frames.empty() || with_scans.sensor_frames.back().t != c.at(r, t)) {
+        with_scans.sensor_frames.push_back(SensorFrame{c.at(r, t), {}});
+      }
+      with_scans.sensor_frames.back().points_W.emplace_back(c.at(r, x), c.at(r, y), c.at(r, z));
+    }
+  }
+  return simulation_page(scenario, read_trajectory_csv(csv.string()), summary, with_scans);
 }
 
 void write_page(const std::string& path, const std::string& html) {

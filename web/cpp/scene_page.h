@@ -16,6 +16,7 @@
 #include "clearance/monitor/monitor.h"
 #include "clearance/robot/robot_model.h"
 #include "clearance/simulation/scenario.h"
+#include "clearance/simulation/simulator.h"
 
 namespace clearance::viewer {
 
@@ -80,7 +81,14 @@ struct SimulationPageOptions {
   /// 2000 rows of the log.
   int max_frames = 400;
   long max_mesh_triangles = kDefaultMaxMeshTriangles;
+  /// A sensor's scans (points in W, m), drawn as points: each frame shows
+  /// the last scan made at or before its time, at most kMaxPointsPerFrame
+  /// of its points (evenly thinned).
+  std::vector<SensorFrame> sensor_frames;
 };
+
+/// Most points of a scan one frame of the page draws.
+inline constexpr std::size_t kMaxPointsPerFrame = 4000;
 
 /// The simulation page: robot, obstacles and the monitor's closest pair of
 /// each class at each frame (the log's configurations replayed through a
@@ -93,8 +101,9 @@ std::string simulation_page(const Scenario& scenario, const TrajectoryLog& log, 
                             const SimulationPageOptions& options = {});
 
 /// The page of a run directory written by `clearance simulate`: reads
-/// DIR/summary.json and DIR/trajectory.csv and the scenario (`scenario_path`,
-/// or else the file summary.json names).
+/// DIR/summary.json, DIR/trajectory.csv, DIR/cloud.csv when there (the
+/// sensor's scans: t, x, y, z) and the scenario (`scenario_path`, or else the
+/// file summary.json names).
 /// @throws ViewerError naming the directory and what is missing (no
 ///         trajectory.csv, no summary.json, a summary without "file"),
 ///         ScenarioError for the scenario.
