@@ -39,7 +39,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/perception_io.cmake)
 
 # clearance::monitor: the robot among obstacles (primitives, point clouds,
 # shape sets), on clearance::urdf's model.
-add_library(clearance_monitor src/monitor/aabb_tree.cpp src/monitor/shape_set.cpp src/monitor/monitor.cpp)
+add_library(clearance_monitor src/monitor/aabb_tree.cpp src/monitor/shape_set.cpp src/monitor/monitor.cpp src/monitor/gradient.cpp)
 add_library(clearance::monitor ALIAS clearance_monitor)
 target_include_directories(clearance_monitor PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
