@@ -25,6 +25,11 @@ if(TARGET perception_io_test)
   target_link_libraries(perception_io_test PRIVATE clearance::perception_io octomap)
 endif()
 
+# The OctoMap mirror in FCL, against our voxel boxes.
+if(TARGET fcl_octree_test)
+  target_link_libraries(fcl_octree_test PRIVATE clearance::fcl clearance::perception_io octomap)
+endif()
+
 # Perception tests: the point-cloud obstacle sets.
 if(TARGET point_cloud_test)
   target_link_libraries(point_cloud_test PRIVATE clearance::perception)

@@ -1,6 +1,7 @@
 #include "clearance/adapters/fcl_octree.h"
 
 #include <fcl/geometry/octree/octree.h>
+#include <octomap/OcTree.h>
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
 
@@ -22,12 +23,14 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
 struct FclOcTree::Impl {
+  std::shared_ptr<const octomap::OcTree> tree;
   std::unique_ptr<fcl::CollisionObjectd> map_object;
   fcl::DistanceRequestd request;
 };
 
 FclOcTree::FclOcTree(std::shared_ptr<const octomap::OcTree> tree) : impl_(std::make_unique<Impl>()) {
   if (!tree) throw std::invalid_argument("FclOcTree: null octomap::OcTree");
+  impl_->tree = tree;
   auto geometry = std::make_shared<fcl::OcTreed>(tree);
   impl_->map_object = std::make_unique<fcl::CollisionObjectd>(geometry, Eigen::Isometry3d::Identity());
   impl_->map_object->computeAABB();
@@ -48,11 +51,17 @@ SignedDistanceResult FclOcTree::distance(const Shape& shape_W) const {
   }
   fcl::CollisionObjectd shape_object(make_geometry(shape_W), make_pose(shape_W));
   shape_object.computeAABB();
+  SignedDistanceResult r;
+  // FCL 0.7 dereferences the root of an empty tree (a segfault): no leaf,
+  // no obstacle.
+  if (impl_->tree->getRoot() == nullptr) {
+    r.distance = std::numeric_limits<double>::infinity();
+    return r;
+  }
   // A fresh result: DistanceResult keeps the smallest value it has seen.
   fcl::DistanceResultd result;
   fcl::distance(impl_->map_object.get(), &shape_object, impl_->request, result);
 
-  SignedDistanceResult r;
   if (result.min_distance == std::numeric_limits<double>::max()) {
     r.distance = std::numeric_limits<double>::infinity();  // no occupied leaf
     return r;

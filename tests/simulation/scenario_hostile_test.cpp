@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <ctime>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -28,6 +29,11 @@ const std::string kRobots = std::string(CLEARANCE_PROJECT_DIR) + "/robots";
 constexpr double kMaxSeconds = 5.0;
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+// Processor time of this process (s): what the load costs, unaffected by
+// other processes sharing a loaded machine (wall time on 2 busy cores was
+// 2.7 times the 0.39 s of CPU time of a 10,000-obstacle load).
+double cpu_seconds_since(std::clock_t start) { return static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC; }
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -146,13 +152,14 @@ std::string long_scenario(int far, int via) {
 
 // scen_2000_far_obstacles.yaml took 14 s and scen_4000_far_obstacles.yaml
 // over 100 s to load (quadratic); loading is linear now: 10,000 obstacles
-// load in well under a second (a generous bound; it takes tens of ms).
+// load in under a second of processor time (0.39 s measured, most of it
+// yaml-cpp's parse).
 TEST(ScenarioHostile, TenThousandObstaclesLoadInUnderASecond) {
   TempDir dir;
   const std::string path = dir.write("far_10000.yaml", long_scenario(10000, 0));
-  const Clock::time_point start = Clock::now();
+  const std::clock_t start = std::clock();
   const Scenario sc = load_scenario(path);
-  EXPECT_LT(seconds_since(start), 1.0);
+  EXPECT_LT(cpu_seconds_since(start), 1.0);
   ASSERT_EQ(sc.obstacles.size(), 10001u);
   const auto& last = std::get<Sphere>(sc.obstacles.back().shape_W);
   EXPECT_DOUBLE_EQ(last.radius, 0.05);
@@ -163,9 +170,9 @@ TEST(ScenarioHostile, TenThousandObstaclesLoadInUnderASecond) {
 TEST(ScenarioHostile, FiveThousandViaPointsLoadInUnderASecond) {
   TempDir dir;
   const std::string path = dir.write("via_5000.yaml", long_scenario(0, 5000));
-  const Clock::time_point start = Clock::now();
+  const std::clock_t start = std::clock();
   const Scenario sc = load_scenario(path);
-  EXPECT_LT(seconds_since(start), 1.0);
+  EXPECT_LT(cpu_seconds_since(start), 1.0);
   ASSERT_EQ(sc.arms.size(), 1u);
   ASSERT_EQ(sc.arms[0].via.size(), 5000u);
   EXPECT_DOUBLE_EQ(sc.arms[0].via[4999].x(), 0.49);

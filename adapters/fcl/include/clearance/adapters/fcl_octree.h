@@ -18,7 +18,8 @@
 //   - overlapping a voxel: FCL's value passed through (-1 on its
 //     sphere–box path, a non-positive number otherwise): a verdict, not our
 //     signed distance; points and normal are then meaningless (normal NaN);
-//   - no occupied leaf at all: distance +infinity, points and normal NaN.
+//   - no occupied leaf at all (an empty tree included, which FCL 0.7 itself
+//     would dereference): distance +infinity, points and normal NaN.
 // Result roles: A is the map (p_WA on the nearest voxel), B the shape
 // (p_WB on it); n_AB_W = (p_WB - p_WA) / |p_WB - p_WA| when the distance is
 // positive and the points differ, NaN otherwise. The map's frame is W.
