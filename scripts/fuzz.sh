@@ -4,7 +4,10 @@
 # runs each harness for its share of SECONDS (SECONDS in all), from a scratch
 # copy of its seed corpus fuzz/corpus/<name>/ (the repository's corpus does
 # not grow). Fails (non-zero) on any crash, sanitizer report, contract
-# abort(), leak, timeout (-timeout=10 s per input) or out-of-memory
+# abort(), leak, timeout (-timeout=30 s per input, FUZZ_TIMEOUT to change:
+# legitimate inputs took up to 9.3 s instrumented on a 2-core machine
+# running builds beside it, e.g. a scenario stepped by the scenario
+# harness, 0.09 s in a release build; a hang still stops the run) or out-of-memory
 # (-rss_limit_mb=2048); the reproducer is left in build-fuzz/findings/<name>/
 # with the log. Prints, per harness, executions per second, libFuzzer's
 # final coverage (cov: edges, ft: features) and the corpus size.
@@ -52,7 +55,7 @@ for h in "${harnesses[@]}"; do
   log="$findings/fuzz.log"
   echo "fuzz: $h for $share s (max_len ${max_len[$h]})"
   rc=0
-  "$build/bin/${h}_fuzzer" -max_total_time="$share" -timeout=10 -rss_limit_mb=2048 -max_len="${max_len[$h]}" \
+  "$build/bin/${h}_fuzzer" -max_total_time="$share" -timeout="${FUZZ_TIMEOUT:-30}" -rss_limit_mb=2048 -max_len="${max_len[$h]}" \
     -print_final_stats=1 -artifact_prefix="$findings/" "$scratch/$h" > "$log" 2>&1 || rc=$?
   # libFuzzer's last status line: "#N DONE cov: C ft: F corp: N/SIZE ... exec/s: E ...".
   last="$(grep -E '^#[0-9]+' "$log" | tail -1 || true)"
