@@ -15,6 +15,9 @@
 //       loop                  update_pose and the minimum of every pair class.
 //   MonitorLoop/<engine>/<obstacles>: the loop for robots/mobile_manipulator.urdf (with its SRDF)
 //     (two arms on a box base) among 1 to 10,000 obstacles.
+//   MonitorGradient/clearance/100: MonitorLoop/clearance/100 plus the
+//     gradient (monitor/gradient.h: d/dq and d/d(base x, y, yaw)) of every
+//     class minimum; its overhead is read against MonitorLoop/clearance/100.
 //   MovingObstacles/<engine>/<obstacles>: the same loop while every obstacle
 //     moves (tracked objects): each cycle first moves all obstacles along
 //     circles of kOrbitRadius, kOrbitFrames steps a lap (about 2 mm a step;
@@ -62,6 +65,7 @@
 #include <vector>
 
 #include "clearance/adapters/fcl_monitor.h"
+#include "clearance/monitor/gradient.h"
 #include "clearance/monitor/monitor.h"
 #include "clearance/robot/srdf.h"
 #include "clearance/robot/urdf_loader.h"
@@ -285,6 +289,32 @@ LoopScene& loop_scene(int obstacles) {
 }
 
 void BM_MonitorLoop(benchmark::State& state, bool fcl, int obstacles) { run_loop(state, loop_scene(obstacles), fcl); }
+
+// MonitorLoop/clearance/<obstacles> with, after the class minima, the
+// gradient (monitor/gradient.h) of every class minimum found: d/dq and
+// d/dbase, the Jacobians on the stack.
+void BM_MonitorGradient(benchmark::State& state, int obstacles) {
+  LoopScene& s = loop_scene(obstacles);
+  Eigen::VectorXd d_dq(s.monitor.model().num_positions());
+  Eigen::Vector3d d_dbase;
+  std::size_t i = 0;
+  int gradients = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ % s.q.size();
+    s.monitor.update(s.q[k], s.base[k]);
+    const clearance::ClassMinimums m = s.monitor.closest_by_class();
+    for (const clearance::MonitorPair& pair : m) {
+      gradients += clearance::distance_gradient(s.monitor, pair, d_dq, &d_dbase);
+      benchmark::DoNotOptimize(d_dq.data());
+      benchmark::DoNotOptimize(d_dbase.data());
+    }
+    benchmark::DoNotOptimize(m);
+  }
+  benchmark::DoNotOptimize(std::as_const(gradients));
+  state.counters["obstacles"] = s.monitor.num_obstacles();
+  state.counters["gradients_per_loop"] =
+      static_cast<double>(gradients) / static_cast<double>(std::max<benchmark::IterationCount>(state.iterations(), 1));
+}
 
 // --- Moving obstacles.
 
@@ -654,6 +684,8 @@ void register_all() {
           name.c_str(), [fcl, obstacles](benchmark::State& state) { BM_MonitorLoop(state, fcl, obstacles); });
     }
   }
+  benchmark::RegisterBenchmark("MonitorGradient/clearance/100",
+                               [](benchmark::State& state) { BM_MonitorGradient(state, 100); });
   for (const int obstacles : {100, 1000}) {
     for (const bool fcl : {false, true}) {
       const std::string name =
