@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "bindings.h"
+#include "clearance/monitor/gradient.h"
 #include "clearance/monitor/shape_set.h"
 #include "clearance/perception/point_cloud.h"
 
@@ -421,6 +422,25 @@ void bind_monitor(py::module_& m) {
             return to_py(monitor, monitor.closest(parse_pair_class(pair_class.cast<std::string>())));
           },
           py::arg("pair_class") = py::none(), "The closest pair over every class, or of one class (by name).")
+      .def(
+          "distance_gradient",
+          [](const Monitor& monitor, const PyMonitorPair& pair) {
+            const Eigen::Index n = monitor.model().num_positions();
+            Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, n);
+            Eigen::VectorXd d_dq(n);
+            Eigen::Vector3d d_dbase;
+            if (!distance_gradient(monitor, J, pair.to_cpp(), d_dq, &d_dbase)) {
+              throw std::invalid_argument(
+                  "distance_gradient: pair has no gradient (found is False, or its distance, witnesses or normal "
+                  "are not finite, or its link is not this monitor's)");
+            }
+            return py::make_tuple(d_dq, d_dbase);
+          },
+          py::arg("pair"),
+          "(d_dq, d_dbase) of a pair from this monitor's last update: d(signed distance)/dq (num_positions, model "
+          "order) and d/d(base x, y, yaw), both n_AB_W . (J_B(p_WB) - J_A(p_WA)); positive moves the bodies "
+          "apart. Where witnesses are not unique (parallel features, touching) it is the one-sided gradient through "
+          "the kernel's witnesses. Raises ValueError when the pair has none.")
       .def(
           "closest_by_class",
           [](const Monitor& monitor) {
