@@ -640,8 +640,8 @@ void closest_separated(const Matrix3d& R, const Vector3d& t, const Vector3d& a, 
   // n to kSupportTie) makes the vertex an arbitrary end of it. The
   // certificate bounds the distance, not the witnesses: far apart, a witness
   // anywhere along a short edge passes it (a gap of about edge x distance
-  // error), so such a guess gets one more projection each way below, which
-  // lands on the closest point of that edge or face.
+  // error), so such a guess gets one more projection each way (below, at
+  // the end), which lands on the closest point of that edge or face.
   bool tied_support = false;
   if (best.kind == AxisKind::kFaceB) {
     // A's support vertex along n, onto B.
@@ -660,15 +660,6 @@ void closest_separated(const Matrix3d& R, const Vector3d& t, const Vector3d& a, 
     project_onto_a(R, t, a, &c);
   }
   bool found = certified(c, a, b, tolerance);
-  if (found && tied_support) {
-    if (best.kind == AxisKind::kFaceB) {
-      project_onto_a(R, t, a, &c);
-      project_onto_b(R, t, b, &c);
-    } else {
-      project_onto_b(R, t, b, &c);
-      project_onto_a(R, t, a, &c);
-    }
-  }
   // Alternate, starting with the projection not done first: a round or
   // two settles most vertex–edge and edge–vertex pairs.
   bool onto_b = best.kind != AxisKind::kFaceB;
@@ -728,6 +719,15 @@ void closest_separated(const Matrix3d& R, const Vector3d& t, const Vector3d& a, 
     alternate(2 * kProjectionRounds);
   }
   if (found) {
+    // A certified pair from a tied support set, or from the alternation
+    // (whose last projection leaves the other point lagging): one more
+    // projection onto B and back lands on the closest point of the edge or
+    // face it lies on (kernels_fuzzer found witnesses 1.2e-7 m off along an
+    // edge 4.9e-4 rad from parallel, the distance right).
+    if (tied_support || step > 0) {
+      project_onto_b(R, t, b, &c);
+      project_onto_a(R, t, a, &c);
+    }
     *q_A = c.p_A;
     *q_B = t + R * c.q;
     *u_A = c.u;  // free of the rounding of the far-apart witnesses
