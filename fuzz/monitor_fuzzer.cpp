@@ -20,6 +20,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "clearance/monitor/monitor.h"
@@ -102,6 +104,31 @@ struct Scene {
   std::vector<clearance::MonitorPair> per_link;
   std::vector<clearance::MonitorPair> within;
 
+  /// The obstacles, base pose and q, to 17 digits, for a finding's report.
+  std::string describe_scene() const {
+    std::ostringstream out;
+    out.precision(17);
+    out << "base (" << base.x << ", " << base.y << ", " << base.yaw << "), q [" << q.transpose() << "], obstacles:";
+    for (const clearance::Shape& shape : shapes) {
+      std::visit(
+          [&](const auto& o) {
+            using T = std::decay_t<decltype(o)>;
+            if constexpr (std::is_same_v<T, clearance::Sphere>) {
+              out << " Sphere(c " << o.p_WC.transpose() << ", r " << o.radius << ")";
+            } else if constexpr (std::is_same_v<T, clearance::Capsule>) {
+              out << " Capsule(p " << o.p_WP.transpose() << ", q " << o.p_WQ.transpose() << ", r " << o.radius << ")";
+            } else if constexpr (std::is_same_v<T, clearance::Box>) {
+              out << " Box(R " << o.X_WB.linear().reshaped().transpose() << ", t " << o.X_WB.translation().transpose()
+                  << ", h " << o.half_extents.transpose() << ")";
+            } else {
+              out << " Halfspace(n " << o.n_W.transpose() << ", offset " << o.offset << ")";
+            }
+          },
+          shape);
+    }
+    return out.str();
+  }
+
   void compare(double range, std::size_t capacity) {
     const auto oracle = clearance::testing::oracle_distances(
         model(), arms(), q, clearance::testing::oracle_base_pose(base.x, base.y, base.yaw), shapes);
@@ -113,7 +140,7 @@ struct Scene {
       const char* name = clearance::pair_class_name(static_cast<clearance::PairClass>(c));
       if (!near(have[i].distance(), want[i])) {
         finding(std::string("closest_by_class ") + name + ": monitor " + number(have[i].distance()) + ", oracle " +
-                number(want[i]));
+                number(want[i]) + "; " + describe_scene());
       }
       if (have[i].found() != std::isfinite(want[i])) finding(std::string("closest_by_class ") + name + ": found()");
       if (have[i].found() && have[i].pair_class != static_cast<clearance::PairClass>(c)) {

@@ -4,6 +4,7 @@
 // lower bound on the distance between what they hold.
 
 #include <Eigen/Core>
+#include <cmath>
 #include <limits>
 
 #include "clearance/geometry/shapes.h"
@@ -41,11 +42,20 @@ inline double gap_squared(const Aabb& a, const Aabb& b) noexcept {
   return g.squaredNorm();
 }
 
+/// sqrt(x2) < limit for x2 >= 0 and limit > 0, in squares while limit²
+/// is a normal number; below that (limit < 1e-150 m) limit² underflows, and
+/// a touching pair (x2 = 0) compared with 0 would be pruned against a
+/// positive bound (found by fuzz/monitor_fuzzer.cpp: a floor at offset
+/// -6.7e-287 m made every obstacle box touching the base invisible).
+inline bool root_below(double x2, double limit) noexcept {
+  return limit > 1e-150 ? x2 < limit * limit : std::sqrt(x2) < limit;
+}
+
 /// True when two shapes whose boxes are gap_squared = g2 apart may be at a
 /// signed distance strictly below `bound` (m): the gap is below `bound`, or,
 /// for a bound <= 0 (penetration), the boxes touch.
 inline bool gap_may_be_closer_than(double g2, double bound) noexcept {
-  return bound > 0.0 ? g2 < bound * bound : g2 == 0.0;
+  return bound > 0.0 ? root_below(g2, bound) : g2 == 0.0;
 }
 
 /// gap_may_be_closer_than for the boxes `a` and `b`.
@@ -57,7 +67,8 @@ inline bool may_be_closer_than(const Aabb& a, const Aabb& b, double bound) noexc
 /// most `bound` (m).
 inline bool may_be_within(const Aabb& a, const Aabb& b, double bound) noexcept {
   const double g2 = gap_squared(a, b);
-  return bound >= 0.0 ? g2 <= bound * bound : g2 == 0.0;
+  if (!(bound >= 0.0)) return g2 == 0.0;
+  return bound > 1e-150 ? g2 <= bound * bound : std::sqrt(g2) <= bound;  // see root_below
 }
 
 }  // namespace clearance

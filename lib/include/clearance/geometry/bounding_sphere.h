@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 
+#include "clearance/geometry/aabb.h"
 #include "clearance/geometry/shapes.h"
 
 namespace clearance {
@@ -25,7 +26,7 @@ BoundingSphere bounding_sphere_of(const Shape& shape) noexcept;
 /// strictly below `bound` (m): |c_a - c_b| - r_a - r_b < bound, in squares.
 inline bool may_be_closer_than(const BoundingSphere& a, const BoundingSphere& b, double bound) noexcept {
   const double reach = bound + a.radius + b.radius;
-  return reach > 0.0 && (a.centre - b.centre).squaredNorm() < reach * reach;
+  return reach > 0.0 && root_below((a.centre - b.centre).squaredNorm(), reach);
 }
 
 /// The same for a capsule and a ball, from the distance between the ball's
@@ -39,7 +40,7 @@ inline bool may_be_closer_than(const Capsule& a, const BoundingSphere& b, double
   const double dd = d.squaredNorm();
   // Closest point of the core to the centre at P + t d, t clamped to [0, 1].
   const double t = dd > 0.0 ? std::clamp(w.dot(d) / dd, 0.0, 1.0) : 0.0;
-  return (w - t * d).squaredNorm() < reach * reach;
+  return root_below((w - t * d).squaredNorm(), reach);
 }
 
 }  // namespace clearance
