@@ -408,9 +408,74 @@ std::optional<LargeRobotReport> large_robot_report(const json& raw) {
   return r;
 }
 
+/// The perceived-obstacle rows: PointCloud/<engine>/<points> and
+/// Octomap/<engine>/<leaves> (median CPU time per loop, µs, FCL's over
+/// ours) and OctomapBuild/<leaves> (ms); nothing when none ran. Goals
+/// (issue on perception): the loop against 10^5 points at most 20 µs,
+/// against an OctoMap at least 50x faster than FCL's OcTree, a map loaded
+/// and built in at most 50 ms.
+std::optional<LargeRobotReport> perception_report(const json& raw) {
+  // kind -> size -> engine -> samples
+  std::map<std::string, std::map<long, std::map<std::string, std::vector<double>>>> us;
+  for (const auto& b : raw.at("benchmarks")) {
+    if (b.value("run_type", "iteration") != "iteration" || b.value("error_occurred", false)) continue;
+    const std::string name = b.value("run_name", b.value("name", ""));
+    std::vector<std::string> parts;
+    std::stringstream ss(name);
+    for (std::string p; std::getline(ss, p, '/');) parts.push_back(p);
+    const double t = to_ns(b.at("cpu_time").get<double>(), b.value("time_unit", "ns")) / 1e3;
+    if (parts.size() == 3 && (parts[0] == "PointCloud" || parts[0] == "Octomap")) {
+      us[parts[0]][std::stol(parts[2])][parts[1]].push_back(t);
+    } else if (parts.size() == 2 && parts[0] == "OctomapBuild") {
+      us[parts[0]][std::stol(parts[1])]["clearance"].push_back(t);
+    }
+  }
+  if (us.empty()) return std::nullopt;
+  LargeRobotReport r;
+  std::ostringstream md;
+  json summary = json::object();
+  md << "\n## Perceived obstacles (PointCloud, Octomap)\n\n"
+     << "The dual-arm mobile manipulator's loop (update and the minimum of every pair class) against a scanned "
+        "room: a point cloud (1 cm spheres) or the OcTree of the scan (5 cm leaves, each a box); median CPU time "
+        "per loop. FCL: the points as spheres in the FclMonitor mirror, or FCL's OcTree distance per element.\n\n"
+     << "| obstacles | size | clearance (µs) | FCL (µs) | FCL / clearance | goal |\n|---|--:|--:|--:|--:|---|\n";
+  for (const char* kind : {"PointCloud", "Octomap"}) {
+    json rows = json::array();
+    if (!us.count(kind)) continue;
+    for (const auto& [size, engines] : us.at(kind)) {
+      const double ours = engines.count("clearance") ? median(engines.at("clearance")) : NAN;
+      const double fcl = engines.count("fcl") ? median(engines.at("fcl")) : NAN;
+      std::string goal;
+      if (std::string(kind) == "PointCloud" && size == 100000) goal = ours <= 20.0 ? "<= 20 µs: met" : "<= 20 µs: not met";
+      if (std::string(kind) == "Octomap") goal = fcl / ours >= 50.0 ? ">= 50x: met" : ">= 50x: not met";
+      md << "| " << (std::string(kind) == "PointCloud" ? "points" : "OctoMap leaves") << " | " << size << " | "
+         << fmt(ours, 1) << " | " << fmt(fcl, 1) << " | " << fmt(fcl / ours, 1) << " | " << goal << " |\n";
+      rows.push_back({{"size", size},
+                      {"clearance_us", number_or_null(ours)},
+                      {"fcl_us", number_or_null(fcl)},
+                      {"fcl_over_clearance", number_or_null(fcl / ours)}});
+    }
+    summary[kind] = rows;
+  }
+  if (us.count("OctomapBuild")) {
+    json rows = json::array();
+    md << "\nLoading a map's .bt file and building its ShapeSet (goal <= 50 ms):\n\n| leaves | ms |\n|--:|--:|\n";
+    for (const auto& [size, engines] : us.at("OctomapBuild")) {
+      const double ms = median(engines.at("clearance")) / 1e3;
+      md << "| " << size << " | " << fmt(ms, 1) << " |\n";
+      rows.push_back({{"leaves", size}, {"ms", number_or_null(ms)}});
+    }
+    summary["OctomapBuild"] = rows;
+  }
+  r.summary = summary;
+  r.markdown = md.str();
+  return r;
+}
+
 struct MonitorRun {
   std::optional<MonitorReport> monitor;         // nothing when no monitor row ran (--latency)
   std::optional<LargeRobotReport> large_robot;  // nothing when no LargeRobotLoop row ran
+  std::optional<LargeRobotReport> perception;   // nothing when no perceived-obstacle row ran
   std::optional<LatencyReport> latency;         // nothing when no MonitorLatency row ran
 };
 
@@ -432,6 +497,7 @@ std::optional<MonitorRun> run_monitor_bench(const BenchArgs& args, const std::st
   MonitorRun out;
   if (with_monitor) out.monitor = monitor_report(*raw, kMonitorPlot);
   out.large_robot = large_robot_report(*raw);
+  out.perception = perception_report(*raw);
   out.latency = latency_report(*raw, kLatencyPlot);
   return out;
 }
@@ -532,6 +598,10 @@ int run(const BenchArgs& args) {
     summary["large_robot_loop"] = monitor_run->large_robot->summary;
     md += monitor_run->large_robot->markdown;
   }
+  if (monitor_run && monitor_run->perception) {
+    summary["perception"] = monitor_run->perception->summary;
+    md += monitor_run->perception->markdown;
+  }
   if (latency) {
     summary["latency"] = latency->summary;
     md += latency->markdown;
@@ -569,6 +639,16 @@ int run(const BenchArgs& args) {
   }
 
   if (latency && !plot_latency(args)) status = 1;
+  const fs::path perception_png = fs::path(args.plots_dir) / "perception_loop.png";
+  if (monitor_run && monitor_run->perception) {
+    if (const auto failure = run_program(
+            {args.python, script.string(), "--perception", args.json_path, perception_png.string()})) {
+      std::cerr << "clearance bench: perception plot failed: " << *failure << "\n";
+      status = 1;
+    } else {
+      std::cout << "clearance bench: wrote " << perception_png.string() << "\n";
+    }
+  }
 
   std::cout << "clearance bench: wrote " << args.json_path << ", " << args.markdown_path;
   if (plotted) std::cout << ", " << png.string() << ", " << speedup_png.string();
@@ -605,7 +685,8 @@ void add_bench_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--monitor-bench", args->monitor_bench, "monitor_bench executable (default: next to clearance)");
   cmd->add_option("--monitor-filter", args->monitor_filter,
                   "Regex on monitor case names Seed/<operation>/<engine>, MonitorLoop/<engine>/<obstacles>, "
-                  "LargeRobotLoop/<engine>/<obstacles>, MonitorLatency/<loop>/<obstacles>");
+                  "LargeRobotLoop/<engine>/<obstacles>, MonitorLatency/<loop>/<obstacles>, PointCloud/<engine>/<points>, "
+                  "Octomap/<engine>/<leaves>, OctomapBuild/<leaves>");
   cmd->add_flag("--skip-monitor", args->skip_monitor, "Time the kernels only");
   cmd->add_option("--python", args->python, "Python with matplotlib for the charts");
   cmd->add_flag("--check-goals", args->check_goals, "Exit with status 3 when a speed goal is not met");

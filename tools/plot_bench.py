@@ -124,7 +124,40 @@ def plot_latency(histogram, path):
     plt.close(fig)
 
 
+def plot_perception(summary, path):
+    """Loop time against obstacle-set size, log-log: point clouds and OctoMaps, ours and FCL's."""
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    for kind, marker in (("PointCloud", "o"), ("Octomap", "s")):
+        rows = summary["perception"].get(kind, [])
+        for engine in ("clearance", "fcl"):
+            pts = [(r["size"], r[engine + "_us"]) for r in rows if r.get(engine + "_us")]
+            if pts:
+                xs, ys = zip(*pts)
+                ax.plot(xs, ys, marker=marker, color=colour(engine),
+                        linestyle="-" if kind == "PointCloud" else "--",
+                        label="%s, %s" % (engine, "points" if kind == "PointCloud" else "OctoMap leaves"))
+    ax.axhline(20.0, color="k", linewidth=0.8, linestyle=":", label="goal at 10^5 points: 20 us")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("points (or occupied leaves) in the obstacle set")
+    ax.set_ylabel("loop time (us, median CPU): update + every class minimum")
+    ax.set_title("dual-arm mobile manipulator against perceived obstacles")
+    ax.grid(which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 def main(argv):
+    if len(argv) == 4 and argv[1] == "--perception":
+        with open(argv[2]) as f:
+            summary = json.load(f)
+        if not summary.get("perception"):
+            sys.stderr.write("plot_bench.py: no perception rows in %s\n" % argv[2])
+            return 1
+        plot_perception(summary, argv[3])
+        return 0
     if len(argv) == 4 and argv[1] == "--latency":
         with open(argv[2]) as f:
             histogram = json.load(f)

@@ -35,6 +35,17 @@ double seconds_since(Clock::time_point start) { return std::chrono::duration<dou
 // 2.7 times the 0.39 s of CPU time of a 10,000-obstacle load).
 double cpu_seconds_since(std::clock_t start) { return static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC; }
 
+// The load-time bound (s of processor time): 1 s in an optimised build;
+// AddressSanitizer's allocator makes yaml-cpp's many small allocations
+// several times slower (1.05 s measured for 10,000 obstacles), so the
+// sanitizer build bounds at 5 s and the linearity test below carries the
+// point there.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr double kLoadBound = 5.0;
+#else
+constexpr double kLoadBound = 1.0;
+#endif
+
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   EXPECT_TRUE(in) << path;
@@ -159,8 +170,15 @@ TEST(ScenarioHostile, TenThousandObstaclesLoadInUnderASecond) {
   const std::string path = dir.write("far_10000.yaml", long_scenario(10000, 0));
   const std::clock_t start = std::clock();
   const Scenario sc = load_scenario(path);
-  EXPECT_LT(cpu_seconds_since(start), 1.0);
+  const double seconds = cpu_seconds_since(start);
+  EXPECT_LT(seconds, kLoadBound);
   ASSERT_EQ(sc.obstacles.size(), 10001u);
+  // Linear, not quadratic: a fifth of the obstacles takes about a fifth of
+  // the time (quadratic loading gave a 25th).
+  const std::string small = dir.write("far_2000.yaml", long_scenario(2000, 0));
+  const std::clock_t small_start = std::clock();
+  load_scenario(small);
+  EXPECT_LT(seconds, 12.0 * cpu_seconds_since(small_start) + 0.05) << "10,000 vs 2,000 obstacles";
   const auto& last = std::get<Sphere>(sc.obstacles.back().shape_W);
   EXPECT_DOUBLE_EQ(last.radius, 0.05);
   EXPECT_EQ(sc.obstacles.back().name, "obstacle 10000");
@@ -172,7 +190,7 @@ TEST(ScenarioHostile, FiveThousandViaPointsLoadInUnderASecond) {
   const std::string path = dir.write("via_5000.yaml", long_scenario(0, 5000));
   const std::clock_t start = std::clock();
   const Scenario sc = load_scenario(path);
-  EXPECT_LT(cpu_seconds_since(start), 1.0);
+  EXPECT_LT(cpu_seconds_since(start), kLoadBound);
   ASSERT_EQ(sc.arms.size(), 1u);
   ASSERT_EQ(sc.arms[0].via.size(), 5000u);
   EXPECT_DOUBLE_EQ(sc.arms[0].via[4999].x(), 0.49);

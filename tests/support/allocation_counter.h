@@ -8,7 +8,9 @@
 // realloc are counted too, forwarding to glibc's own (the same heap, so free
 // stays glibc's), and operator new goes straight to glibc so that nothing is
 // counted twice. Under AddressSanitizer, whose runtime owns malloc, only
-// operator new is counted (CLEARANCE_COUNTS_MALLOC is 0 there).
+// operator new is counted (CLEARANCE_COUNTS_MALLOC is 0 there); the same
+// under ThreadSanitizer, whose runtime owns malloc too (a replaced malloc
+// crashed its start-up).
 //
 // This header DEFINES the replaced global functions: include it in exactly
 // one translation unit per test executable (each tests/<area>/<unit>_test.cpp
@@ -18,10 +20,10 @@
 #include <cstdlib>
 #include <new>
 
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define CLEARANCE_COUNTS_MALLOC 0
 #elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
 #define CLEARANCE_COUNTS_MALLOC 0
 #endif
 #endif
