@@ -23,7 +23,9 @@
 //   swapping (signed_distance.h), so distance, witnesses and normal must
 //   match exactly; for one type twice (a second, independent computation)
 //   the distance must agree to 1e-12 · scale and, when separated by more than
-//   1e-6 · scale (where the normal is unique), the normal must be negated;
+//   1e-6 · scale (where the normal is unique), the normal must be negated, to
+//   the witnesses' bound plus what rounding leaves undetermined along nearly
+//   parallel features (see the check);
 // - overlaps(a, b, margin) is distance < margin, away from the boundary.
 
 #include <Eigen/Geometry>
@@ -54,6 +56,8 @@ constexpr double kRelativeTolerance = 1e-12;
 constexpr double kWitnessRelative = 1e-11;
 // Scales below this act as it (shapes.h: lengths ~1e-100 m act as zero).
 constexpr double kMinScale = 1e-80;
+// Scales below this have subnormal squares (shapes.h).
+constexpr double kSubnormalScale = 1e-140;
 
 Eigen::Matrix3d signed_permutation(std::uint8_t code) {
   static const int kPerms[6][3] = {{0, 1, 2}, {1, 2, 0}, {2, 0, 1}, {0, 2, 1}, {2, 1, 0}, {1, 0, 2}};
@@ -178,7 +182,10 @@ void check(const clearance::Shape& a, const clearance::Shape& b) {
   if (!std::isfinite(r.distance) || !r.p_WA.allFinite() || !r.p_WB.allFinite() || !r.n_AB_W.allFinite()) {
     fail("non-finite result");
   }
-  if (!(std::abs(r.n_AB_W.norm() - 1.0) <= 1e-12)) fail("normal not unit");
+  // shapes.h: a query whose every length is below ~1e-140 m has squares in
+  // the subnormal range, and its normal is unit only to ~1e-2 there.
+  const double unit_tolerance = scale_of(a) + scale_of(b) < kSubnormalScale ? 1e-2 : 1e-12;
+  if (!(std::abs(r.n_AB_W.norm() - 1.0) <= unit_tolerance)) fail("normal not unit");
   const double invariant = (r.p_WB - r.p_WA - r.distance * r.n_AB_W).norm();
   if (!(invariant <= tol)) fail("p_WB - p_WA - distance * n_AB_W is " + std::to_string(invariant) + " m");
 
@@ -209,7 +216,16 @@ void check(const clearance::Shape& a, const clearance::Shape& b) {
     }
   } else {
     if (!(std::abs(s.distance - r.distance) <= tol)) fail("the swapped call's distance is " + std::to_string(s.distance));
-    if (r.distance > 1e-6 * scale && !((s.n_AB_W + r.n_AB_W).norm() <= 4.0 * witness_tol / r.distance + 1e-12)) {
+    // Along features parallel to within a small angle (faces or edges
+    // tilted by 1e-9 rad, say) the distance pins a witness down only to
+    // about sqrt(eps * scale * distance): a witness moved by that changes the
+    // length by rounding. The two calls' normals may then differ by about
+    // sqrt(eps * scale / distance) (kernels_fuzzer: 1.9e-9 at distance 1 for
+    // a cube tilted by 1.9e-9 rad against a square's edge, both pairs of
+    // length 1 to 1e-18).
+    const double conditioning = 4.0 * std::sqrt(1e-15 * scale / r.distance);
+    if (r.distance > 1e-6 * scale &&
+        !((s.n_AB_W + r.n_AB_W).norm() <= 4.0 * witness_tol / r.distance + conditioning + 1e-12)) {
       fail("the swapped call's normal is not negated");
     }
   }

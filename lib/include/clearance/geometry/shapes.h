@@ -19,7 +19,11 @@
 // products, ~scale^4 ~ 3e22) is far from overflow, and sizes so small that
 // their squares approach the kernels' zero thresholds (1e-200, i.e. lengths
 // ~1e-100 m) act as zero with an error of at most that size. There is no
-// positive minimum size: a tiny size is answered to the same bound.
+// positive minimum size: a tiny size is answered to the same bound. A query
+// whose every length and coordinate is below ~1e-140 m has squares in the
+// subnormal range: distances and witnesses keep their absolute bound, but
+// the normal is unit only to ~1e-2 there (kernels_fuzzer found 1.0008 for
+// two boxes of 3.4e-161 m).
 
 #include <Eigen/Geometry>
 #include <variant>
