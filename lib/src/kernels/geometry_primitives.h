@@ -54,7 +54,12 @@ inline Eigen::Vector3d any_perpendicular(const Eigen::Vector3d& v) noexcept {
   } else {
     axis.z() = 1.0;
   }
-  const Eigen::Vector3d n = v.cross(axis);
+  // v scaled by its largest component first: the direction is the same, and
+  // a tiny v (1e-161 m, whose squares are subnormal) normalises to unit
+  // length too (kernels_fuzzer found |n| = 1.0001 without it).
+  const double largest = a.maxCoeff();
+  if (!(largest > 0.0)) return Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d n = (v / largest).cross(axis);
   const double norm = n.norm();
   return norm > 0.0 ? Eigen::Vector3d(n / norm) : Eigen::Vector3d::UnitZ();
 }

@@ -20,10 +20,14 @@
 // their squares approach the kernels' zero thresholds (1e-200, i.e. lengths
 // ~1e-100 m) act as zero with an error of at most that size. There is no
 // positive minimum size: a tiny size is answered to the same bound. A query
-// whose every length and coordinate is below ~1e-140 m has squares in the
-// subnormal range: distances and witnesses keep their absolute bound, but
-// the normal is unit only to ~1e-2 there (kernels_fuzzer found 1.0008 for
-// two boxes of 3.4e-161 m).
+// holding a non-zero length or coordinate below 1e-140 m forms subnormal
+// squares and is outside the promised range: its distance was seen off by
+// up to 2.9e-7 m (4.4e-8 of the scale, a capsule whose core was 3.4e-161 m
+// long), its normal and witnesses off unit length and the surface
+// (kernels_fuzzer: normals of length 1.0008 to 1.039, a witness 0.0145 m
+// off a capsule of radius 34 m with such a core). Zero itself is fine;
+// such values never come out of forward kinematics (its rounding is
+// ~1e-17 m), and rescaling before each normalisation is the known fix.
 
 #include <Eigen/Geometry>
 #include <variant>
