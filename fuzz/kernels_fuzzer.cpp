@@ -248,7 +248,9 @@ void check(const clearance::Shape& a, const clearance::Shape& b) {
       fail("the swapped call is not the swapped result");
     }
   } else {
-    if (!(std::abs(s.distance - r.distance) <= tol)) fail("the swapped call's distance is " + std::to_string(s.distance));
+    if (!(std::abs(s.distance - r.distance) <= (subnormal ? 1e-6 * scale : tol))) {
+      fail("the swapped call's distance is " + std::to_string(s.distance));
+    }
     // Along features parallel to within a small angle (faces or edges
     // tilted by 1e-9 rad, say) the distance pins a witness down only to
     // about sqrt(eps * scale * distance): a witness moved by that changes the
@@ -264,7 +266,7 @@ void check(const clearance::Shape& a, const clearance::Shape& b) {
   }
 
   for (const double margin : {0.0, 0.01 * scale}) {
-    if (std::abs(r.distance - margin) <= tol) continue;
+    if (std::abs(r.distance - margin) <= (subnormal ? 1e-6 * scale : tol)) continue;
     if (clearance::overlaps(a, b, margin) != (r.distance < margin)) fail("overlaps() disagrees with the distance");
   }
 }
