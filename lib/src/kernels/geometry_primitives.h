@@ -101,13 +101,20 @@ struct SegmentSegmentClosest {
   double s = 0.0;
   double t = 0.0;
   Eigen::Vector3d n = Eigen::Vector3d::Zero();
-  if (a <= 0.0 && e <= 0.0) {
+  // A segment shorter than 1e-15 of the other acts as its start point (the
+  // answer moves by less than rounding): with a length of 1e-161 m its
+  // products with the other are subnormal, and the general branch below
+  // kept the other's parameter at 0 (kernels_fuzzer: a capsule-capsule
+  // distance 2.4e-5 m off).
+  const bool point1 = a <= kSquaredEpsilon * e;
+  const bool point2 = e <= kSquaredEpsilon * a;
+  if ((a <= 0.0 && e <= 0.0) || (point1 && point2)) {
     // Both points.
-  } else if (a <= 0.0) {
+  } else if (a <= 0.0 || point1) {
     t = clamp01(f / e);
   } else {
     const double c = d1.dot(r);
-    if (e <= 0.0) {
+    if (e <= 0.0 || point2) {
       s = clamp01(-c / a);
     } else {
       const double b = d1.dot(d2);
