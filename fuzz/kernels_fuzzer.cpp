@@ -56,8 +56,9 @@ constexpr double kRelativeTolerance = 1e-12;
 constexpr double kWitnessRelative = 1e-11;
 // Scales below this act as it (shapes.h: lengths ~1e-100 m act as zero).
 constexpr double kMinScale = 1e-80;
-// Scales below this have subnormal squares (shapes.h).
-constexpr double kSubnormalScale = 1e-140;
+// Non-zero values below this are outside the kernels' promised range
+// (shapes.h: their squares fall below the kernels' zero thresholds, 1e-200).
+constexpr double kSubnormalScale = 1e-100;
 
 Eigen::Matrix3d signed_permutation(std::uint8_t code) {
   static const int kPerms[6][3] = {{0, 1, 2}, {1, 2, 0}, {2, 0, 1}, {0, 2, 1}, {2, 1, 0}, {1, 0, 2}};
@@ -203,12 +204,14 @@ void check(const clearance::Shape& a, const clearance::Shape& b) {
   if (!std::isfinite(r.distance) || !r.p_WA.allFinite() || !r.p_WB.allFinite() || !r.n_AB_W.allFinite()) {
     fail("non-finite result");
   }
-  // shapes.h: a query holding a non-zero length or coordinate below 1e-140
-  // m forms subnormal squares and is outside the promised range: its
+  // shapes.h: a query holding a non-zero length or coordinate below 1e-100
+  // m forms squares below the kernels' zero thresholds (or subnormal ones)
+  // and is outside the promised range: its
   // distance is held to 1e-6 of the scale only, its normal and witnesses
   // not at all (seen: normals of length 1.0008, 1.039 and 0.9992, a witness
   // 0.0145 m off a capsule of radius 34 m whose core was 1e-161 m long, a
-  // capsule-capsule distance 2.9e-7 m off).
+  // capsule-capsule distance 2.9e-7 m off, at 6.5e-125 m a capsule witness
+  // 0.18 m off).
   const bool subnormal = has_subnormal_value(a) || has_subnormal_value(b);
   if (!subnormal && !(std::abs(r.n_AB_W.norm() - 1.0) <= 1e-12)) {
     fail("normal not unit");

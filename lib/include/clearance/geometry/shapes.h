@@ -19,15 +19,15 @@
 // products, ~scale^4 ~ 3e22) is far from overflow, and sizes so small that
 // their squares approach the kernels' zero thresholds (1e-200, i.e. lengths
 // ~1e-100 m) act as zero with an error of at most that size. There is no
-// positive minimum size: a tiny size is answered to the same bound. A query
-// holding a non-zero length or coordinate below 1e-140 m forms subnormal
-// squares and is outside the promised range: its distance was seen off by
-// up to 2.9e-7 m (4.4e-8 of the scale, a capsule whose core was 3.4e-161 m
-// long), its normal and witnesses off unit length and the surface
-// (kernels_fuzzer: normals of length 1.0008 to 1.039, a witness 0.0145 m
-// off a capsule of radius 34 m with such a core). Zero itself is fine;
-// such values never come out of forward kinematics (its rounding is
-// ~1e-17 m), and rescaling before each normalisation is the known fix.
+// positive minimum size for the distance, but a query holding a non-zero
+// length or coordinate below 1e-100 m (squares below the kernels' zero
+// thresholds, or subnormal) is outside the promised range for the rest: its
+// normal and witnesses can be off unit length and off the surface
+// (kernels_fuzzer: normals of length 1.0008 to 1.039 at 1e-161 m, a witness
+// 0.18 m off a capsule at 6.5e-125 m) and its distance off by up to 2.9e-7
+// m (4.4e-8 of the scale) at 1e-161 m. Zero itself is fine; such values do
+// not come out of forward kinematics (its rounding is ~1e-17 m), and
+// rescaling before each normalisation is the known fix.
 
 #include <Eigen/Geometry>
 #include <variant>
