@@ -104,20 +104,6 @@ TEST(MobileManipulator, HomeHasNoCollisionAndNoFrozenNearPair) {
 // The arms as the URDF's link names state them: each arm's base link to its
 // end effector (robots/README.md); the wheels and suspensions, though named
 // left_ and right_, are the base's.
-std::vector<std::string> arm_prefixes() {
-  std::vector<std::string> out;
-  for (const std::string side : {"left_", "right_"}) {
-    std::string p;
-    for (const char* link :
-         {"base_link", "shoulder_link", "half_arm_1_link", "half_arm_2_link", "forearm_link", "spherical_wrist_1_link",
-          "spherical_wrist_2_link", "bracelet_link", "end_effector_link"}) {
-      p += (p.empty() ? "" : "|") + side + link;
-    }
-    out.push_back(p);
-  }
-  return out;
-}
-
 // The pair list from the oracle (support/monitor_oracle.h), which re-derives
 // rigid bodies and adjacency from the joints: 24 links with geometry make
 // C(24, 2) = 276 pairs, 32 of them adjacent and 106 more disabled as Never
@@ -126,7 +112,7 @@ std::vector<std::string> arm_prefixes() {
 TEST(MobileManipulator, PairsAreTheOraclesWithTheSrdf) {
   const Monitor m(default_robot());
   const RobotModel& model = m.model();
-  const std::vector<int> arms = testing::arms_by_prefix(model, arm_prefixes());
+  const std::vector<int> arms = testing::arms_by_prefix(model, testing::mobile_manipulator_arm_prefixes());
   for (int l = 0; l < model.num_links(); ++l) {
     EXPECT_EQ(m.arm_of_link(l), arms[static_cast<std::size_t>(l)]) << model.links()[static_cast<std::size_t>(l)].name;
   }
@@ -168,7 +154,7 @@ TEST(MobileManipulator, ClassMinimumsAreTheOracles) {
   // The oracle's shapes differ from the monitor's by rounding in their poses.
   constexpr double kOracleTol = 1e-10;
   Monitor m(default_robot());
-  const std::vector<int> arms = testing::arms_by_prefix(m.model(), arm_prefixes());
+  const std::vector<int> arms = testing::arms_by_prefix(m.model(), testing::mobile_manipulator_arm_prefixes());
   std::mt19937_64 rng(5);
   for (int scene = 0; scene < 40; ++scene) {
     SCOPED_TRACE("scene " + std::to_string(scene));

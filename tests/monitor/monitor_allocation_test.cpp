@@ -87,17 +87,7 @@ TEST(MonitorAllocation, ObstacleStreamKeepsMemoryFlat) {
   const int frames = std::max(1000, static_cast<int>(1e6 * scale));
   constexpr int kPerFrame = 100;
   Monitor m(load_urdf(std::string(CLEARANCE_PROJECT_DIR) + "/robots/mobile_manipulator.urdf"));
-  // Each arm's links by name (a bare "left_" would take the left wheel too).
-  std::vector<std::string> arms;
-  for (const std::string side : {"left_", "right_"}) {
-    std::string alternatives;
-    for (const char* link : {"base_link", "shoulder_link", "half_arm_1_link", "half_arm_2_link", "forearm_link",
-                             "spherical_wrist_1_link", "spherical_wrist_2_link", "bracelet_link", "end_effector_link"}) {
-      alternatives += (alternatives.empty() ? "" : "|") + side + link;
-    }
-    arms.push_back(alternatives);
-  }
-  const std::vector<int> arm_of_link = testing::arms_by_prefix(m.model(), arms);
+  const std::vector<int> arm_of_link = testing::arms_by_prefix(m.model(), testing::mobile_manipulator_arm_prefixes());
   std::mt19937_64 rng(8);
   std::vector<std::vector<Shape>> scenes(8);
   for (auto& scene : scenes) {

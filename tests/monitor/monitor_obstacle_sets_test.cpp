@@ -30,20 +30,6 @@ constexpr double kTolerance = 1e-12;
 
 RobotModel robot() { return load_urdf(std::string(CLEARANCE_PROJECT_DIR) + "/robots/mobile_manipulator.urdf"); }
 
-std::vector<std::string> arm_prefixes() {
-  std::vector<std::string> out;
-  for (const std::string side : {"left_", "right_"}) {
-    std::string p;
-    for (const char* link :
-         {"base_link", "shoulder_link", "half_arm_1_link", "half_arm_2_link", "forearm_link", "spherical_wrist_1_link",
-          "spherical_wrist_2_link", "bracelet_link", "end_effector_link"}) {
-      p += (p.empty() ? "" : "|") + side + link;
-    }
-    out.push_back(p);
-  }
-  return out;
-}
-
 /// Points uniform in a box around the robot, some inside its links.
 std::vector<Eigen::Vector3d> room_points(std::mt19937_64& rng, int n) {
   std::uniform_real_distribution<double> x(-1.6, 1.6);
@@ -104,7 +90,7 @@ double recomputed(const Monitor& m, const MonitorPair& pair) {
 
 TEST(MonitorObstacleSets, EveryQueryMatchesTheOracle) {
   Monitor m(robot());
-  const std::vector<int> arms = testing::arms_by_prefix(m.model(), arm_prefixes());
+  const std::vector<int> arms = testing::arms_by_prefix(m.model(), testing::mobile_manipulator_arm_prefixes());
   std::mt19937_64 rng(12);
   Scene scene;
   for (int i = 0; i < 5; ++i) scene.primitives.push_back(testing::random_obstacle(rng, Eigen::Vector3d(0, 0, 0.8), 1.5));

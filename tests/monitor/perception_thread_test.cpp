@@ -60,20 +60,6 @@ struct Record {
   double arm_obstacle;
 };
 
-std::vector<std::string> arm_prefixes() {
-  std::vector<std::string> out;
-  for (const std::string side : {"left_", "right_"}) {
-    std::string p;
-    for (const char* link :
-         {"base_link", "shoulder_link", "half_arm_1_link", "half_arm_2_link", "forearm_link", "spherical_wrist_1_link",
-          "spherical_wrist_2_link", "bracelet_link", "end_effector_link"}) {
-      p += (p.empty() ? "" : "|") + side + link;
-    }
-    out.push_back(p);
-  }
-  return out;
-}
-
 TEST(PerceptionThread, ProducerAt30HzConsumerAt1kHz) {
   Monitor monitor(load_urdf(std::string(CLEARANCE_PROJECT_DIR) + "/robots/mobile_manipulator.urdf"));
   const int camera = monitor.add_obstacle_set("camera");
@@ -128,7 +114,7 @@ TEST(PerceptionThread, ProducerAt30HzConsumerAt1kHz) {
   EXPECT_GE(last_frame, 10u);
 
   // Every 25th answer against the oracle for the frame it saw.
-  const std::vector<int> arms = testing::arms_by_prefix(monitor.model(), arm_prefixes());
+  const std::vector<int> arms = testing::arms_by_prefix(monitor.model(), testing::mobile_manipulator_arm_prefixes());
   std::vector<Eigen::Vector3d> points(kPoints);
   int checked = 0;
   for (std::size_t cycle = 0; cycle < kCycles; cycle += 25) {

@@ -305,6 +305,22 @@ inline std::vector<double> oracle_per_link_minimums(const RobotModel& model,
   return best;
 }
 
+/// robots/mobile_manipulator.urdf's two arms as arms_by_prefix alternatives,
+/// by link name (a bare "left_" would take the left wheel too).
+inline std::vector<std::string> mobile_manipulator_arm_prefixes() {
+  std::vector<std::string> out;
+  for (const std::string side : {"left_", "right_"}) {
+    std::string p;
+    for (const char* link :
+         {"base_link", "shoulder_link", "half_arm_1_link", "half_arm_2_link", "forearm_link", "spherical_wrist_1_link",
+          "spherical_wrist_2_link", "bracelet_link", "end_effector_link"}) {
+      p += (p.empty() ? "" : "|") + side + link;
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
 /// The root pose the monitor's planar BasePose stands for, by hand: (x, y, 0)
 /// and a rotation by yaw about +z.
 inline Eigen::Isometry3d oracle_base_pose(double x, double y, double yaw) {
