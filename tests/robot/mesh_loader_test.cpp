@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "clearance/robot/mesh_fit.h"
 #include "clearance/robot/urdf_loader.h"
 #include "support/expect_throw_naming.h"
 #include "support/mesh_vertices.h"
@@ -231,6 +232,22 @@ TEST(MeshLoaderErrors, BadScale) {
   const std::string stl = dir.write("tetra.stl", binary_stl(0.001));
   expect_mesh_error([&] { load_mesh(stl, Eigen::Vector3d(1, 0, -1)); }, {stl, "scale y is zero"});
   expect_mesh_error([&] { load_mesh(stl, Eigen::Vector3d(1, 1, NAN)); }, {stl, "scale z is not finite"});
+}
+
+// The fit's primitives must be valid shapes (shapes.h). The tetrahedron's
+// largest coordinate is 0.3 m (z), its extents 0.09, 0.18 and 0.27 m.
+TEST(MeshLoaderErrors, BeyondTheShapesRange) {
+  TempDir dir;
+  const std::string stl = dir.write("tetra.stl", ascii_stl(0.001));
+  // z up to 0.3 * 1e6 = 3e5 m > kMaxCoordinate.
+  expect_mesh_error([&] { load_mesh(stl, Eigen::Vector3d(1, 1, 1e6)); }, {stl, "vertex", "beyond +-100000 m"});
+  // Coordinates up to 2e4 m, but the diagonal is over 0.18 * 1e5 = 18,000 m.
+  expect_mesh_error([&] { load_mesh(stl, Eigen::Vector3d(1e5, 1e5, 1)); },
+                    {stl, "bounding box's diagonal", "beyond 10000 m"});
+  // Extents 9,000 x 0.18 x 0.27 m: diagonal just under 1e4 m, loads and fits.
+  const TriangleMesh long_mesh = load_mesh(stl, Eigen::Vector3d(1e5, 1, 1));
+  EXPECT_EQ(long_mesh.vertices.size(), 4u);
+  EXPECT_NO_THROW(fit_enclosing_primitive(long_mesh.vertices));
 }
 
 TEST(MeshLoaderErrors, ColladaPrescan) {

@@ -16,6 +16,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "clearance/geometry/shapes.h"
+
 namespace clearance {
 namespace {
 
@@ -270,6 +272,31 @@ void check_volume(const std::string& path, const std::vector<Eigen::Vector3d>& p
   }
 }
 
+// The fit's primitives must be shapes (shapes.h): every vertex within
+// ±kMaxCoordinate keeps their centres and endpoints there, and a bounding box
+// whose diagonal is at most kMaxShapeSize keeps every size (a radius or half
+// extent is at most the mesh's diameter) within kMaxShapeSize.
+void check_range(const std::string& path, const std::vector<Eigen::Vector3d>& p) {
+  Eigen::Vector3d lo = p[0];
+  Eigen::Vector3d hi = p[0];
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!(p[i].cwiseAbs().maxCoeff() <= kMaxCoordinate)) {
+      std::ostringstream why;
+      why << ": vertex " << i << " (" << p[i].transpose() << ") m, scaled, is beyond +-" << kMaxCoordinate
+          << " m";
+      fail(path, why.str());
+    }
+    lo = lo.cwiseMin(p[i]);
+    hi = hi.cwiseMax(p[i]);
+  }
+  const double diagonal = (hi - lo).norm();
+  if (!(diagonal <= kMaxShapeSize)) {
+    std::ostringstream why;
+    why << ": its bounding box's diagonal, " << diagonal << " m scaled, is beyond " << kMaxShapeSize << " m";
+    fail(path, why.str());
+  }
+}
+
 }  // namespace
 
 TriangleMesh load_mesh(const std::string& path, const Eigen::Vector3d& scale) {
@@ -297,6 +324,7 @@ TriangleMesh load_mesh(const std::string& path, const Eigen::Vector3d& scale) {
   TriangleMesh out;
   append_scene(path, *scene, X_MRoot, scale, out);
   if (out.vertices.empty()) fail(path, " has no vertices");
+  check_range(path, out.vertices);
   check_volume(path, out.vertices);
   return out;
 }

@@ -66,8 +66,11 @@ constexpr int kMaxXmlDepth = 100;
 ///         assimp's validation; COLLADA that is malformed XML, nested deeper
 ///         than kMaxXmlDepth, with a unit meter that is zero, negative or not
 ///         finite, or an index that is not a plain integer below 2^31; a face
-///         index out of range, a non-finite vertex; fewer than four vertices,
-///         or all of them in one plane (no volume to fit).
+///         index out of range, a non-finite vertex, a scaled vertex beyond
+///         ±kMaxCoordinate or a bounding box whose diagonal exceeds
+///         kMaxShapeSize (shapes.h: the fitted primitives must be valid
+///         shapes); fewer than four vertices, or all of them in one plane (no
+///         volume to fit).
 TriangleMesh load_mesh(const std::string& path, const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
 
 }  // namespace clearance
