@@ -1,4 +1,4 @@
-add_executable(kernel_bench kernel_bench.cpp)
+add_executable(kernel_bench kernel_bench.cpp kernel_batch_bench.cpp)
 target_link_libraries(kernel_bench PRIVATE clearance::validation benchmark::benchmark)
 # Recorded in the benchmark context so a report says what was timed.
 target_compile_definitions(kernel_bench PRIVATE CLEARANCE_BUILD_TYPE="$<IF:$<CONFIG:>,none,$<CONFIG>>")

@@ -28,6 +28,9 @@
 // one query on every pair of the pool, so the reported Time is per pass; all
 // inputs (FclPair, CcdPair, BulletPair) are built before the loop.
 //
+// The batched kernels' rows, Batch/<pair>/<count>/<engine>, are registered
+// by kernel_batch_bench.cpp (its header comment describes them).
+//
 // Counters: ns_per_query (wall time of the timed loop / queries), pool
 // (pairs timed, = queries per iteration), screened (candidates put through FCL and Bullet), fcl_dropped (of
 // those, dropped for a crash, stall or exception, or no Bullet answer), nan_results (pool pairs
@@ -55,6 +58,7 @@
 #include "clearance/validation/fcl_pool.h"
 #include "clearance/validation/generators.h"
 #include "clearance/validation/reference.h"
+#include "kernel_batch_bench.h"
 
 namespace {
 
@@ -409,6 +413,7 @@ void register_all() {
 
 int main(int argc, char** argv) {
   register_all();
+  clearance::bench::register_batch_benchmarks();
   // Google Benchmark's own "library_build_type" describes Debian's
   // libbenchmark, not this code; these describe what is timed.
   benchmark::AddCustomContext("clearance_build_type", CLEARANCE_BUILD_TYPE);

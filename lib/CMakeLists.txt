@@ -17,6 +17,7 @@ add_library(clearance_core
   src/kernels/box_box.cpp
   src/kernels/box_halfspace.cpp
   src/kernels/signed_distance.cpp
+  src/kernels/batch.cpp
 )
 add_library(clearance::core ALIAS clearance_core)
 target_include_directories(clearance_core
@@ -24,7 +25,8 @@ target_include_directories(clearance_core
          $<BUILD_INTERFACE:${CLEARANCE_GENERATED_INCLUDE_DIR}>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(clearance_core PUBLIC Eigen3::Eigen)
+# Highway stays private: batch.h does not include it.
+target_link_libraries(clearance_core PUBLIC Eigen3::Eigen PRIVATE hwy::hwy)
 # Code generation chosen in the top-level CMakeLists.txt (CLEARANCE_AVX2),
 # carried to everything that links the core, here and after installation.
 target_compile_options(clearance_core INTERFACE ${CLEARANCE_CODEGEN_OPTIONS})

@@ -7,7 +7,7 @@ packages=(
   libeigen3-dev libfcl-dev libccd-dev
   libgtest-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
-  liburdfdom-dev libassimp-dev libtinyxml2-dev liborocos-kdl-dev libyaml-cpp-dev liboctomap-dev libbullet-dev
+  liburdfdom-dev libassimp-dev libtinyxml2-dev liborocos-kdl-dev libyaml-cpp-dev liboctomap-dev libbullet-dev libhwy-dev
   python3 python3-matplotlib python3-dev python3-numpy python3-pytest pybind11-dev doxygen pkgconf
   clang libfuzzer-14-dev
   nodejs chromium

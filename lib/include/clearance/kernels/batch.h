@@ -1,0 +1,110 @@
+#pragma once
+// Batched signed distances: one shape against many primitives of one type,
+// or many pairs at once, vectorised with Google Highway. Highway compiles the
+// loops for every x86 instruction set from SSSE3 to AVX-512 (and a portable
+// fallback) and picks the widest the CPU runs at the first call, so the
+// library's ABI stays at the default target: no -mavx2 reaches users or FCL.
+//
+// The primitives live in columns (structure of arrays) padded to
+// kBatchPadding with far-away entries, so the vector loops read whole
+// vectors. Lengths in metres, world frame W.
+//
+// Distances are the scalar kernels' formulas evaluated lane by lane (the same
+// branches as masks), so they agree with signed_distance() to rounding: a
+// few ε of the query's scale (tests hold them to 1e-12 of it). The closest
+// queries return the scalar kernel's full answer (witnesses, normal) for
+// the winner. Every function is noexcept, allocation-free and safe to call
+// concurrently on shared columns.
+
+#include <cstddef>
+#include <vector>
+
+#include "clearance/geometry/shapes.h"
+#include "clearance/kernels/signed_distance_result.h"
+
+namespace clearance {
+
+/// Column storage is padded to a multiple of this many entries (the widest
+/// vector, AVX-512, holds 8 doubles).
+inline constexpr std::size_t kBatchPadding = 8;
+
+/// Spheres as columns: centres x, y, z and radius.
+class SphereColumns {
+ public:
+  SphereColumns() = default;
+  /// Room for n spheres: push_back allocates nothing until size() exceeds n.
+  void reserve(std::size_t n);
+  /// Drops every sphere; keeps the storage.
+  void clear() noexcept { size_ = 0; }
+  /// Appends s (assumed valid, see Sphere's constructor).
+  void push_back(const Sphere& s);
+  /// Overwrites sphere i < size().
+  void set(std::size_t i, const Sphere& s) noexcept;
+  Sphere operator[](std::size_t i) const noexcept;
+  std::size_t size() const noexcept { return size_; }
+
+  const double* x() const noexcept { return x_.data(); }
+  const double* y() const noexcept { return y_.data(); }
+  const double* z() const noexcept { return z_.data(); }
+  const double* radius() const noexcept { return radius_.data(); }
+
+ private:
+  std::vector<double> x_, y_, z_, radius_;
+  std::size_t size_ = 0;
+};
+
+/// Capsules as columns: core endpoints P and Q and radius.
+class CapsuleColumns {
+ public:
+  CapsuleColumns() = default;
+  void reserve(std::size_t n);
+  void clear() noexcept { size_ = 0; }
+  void push_back(const Capsule& c);
+  void set(std::size_t i, const Capsule& c) noexcept;
+  Capsule operator[](std::size_t i) const noexcept;
+  std::size_t size() const noexcept { return size_; }
+
+  /// Column k of 7: P x, y, z, Q x, y, z, radius.
+  const double* column(int k) const noexcept { return columns_[k].data(); }
+
+ private:
+  std::vector<double> columns_[7];
+  std::size_t size_ = 0;
+};
+
+/// The closest primitive of a batch: its index and the scalar kernel's
+/// answer for it (A the single shape, B the batch's primitive). An empty
+/// range gives index = size_t(-1) and distance +inf (other fields NaN).
+struct BatchClosest {
+  std::size_t index = static_cast<std::size_t>(-1);
+  SignedDistanceResult result;
+};
+
+/// out[i - begin] = signed_distance(a, b[i]).distance for i in [begin, end)
+/// (end <= b.size()); out holds end - begin doubles.
+void batch_distances(const Sphere& a, const SphereColumns& b, std::size_t begin, std::size_t end,
+                     double* out) noexcept;
+void batch_distances(const Capsule& a, const SphereColumns& b, std::size_t begin, std::size_t end,
+                     double* out) noexcept;
+void batch_distances(const Box& a, const SphereColumns& b, std::size_t begin, std::size_t end,
+                     double* out) noexcept;
+void batch_distances(const Capsule& a, const CapsuleColumns& b, std::size_t begin, std::size_t end,
+                     double* out) noexcept;
+
+/// Many pairs at once: out[i] = signed_distance(a[i], b[i]).distance for
+/// i < n (n <= a.size(), b.size()).
+void batch_pair_distances(const CapsuleColumns& a, const CapsuleColumns& b, std::size_t n, double* out) noexcept;
+void batch_pair_distances(const CapsuleColumns& a, const SphereColumns& b, std::size_t n, double* out) noexcept;
+
+/// The b[i], i in [begin, end), closest to a (the lowest index among equal
+/// distances), with the scalar kernel's answer.
+BatchClosest batch_closest(const Sphere& a, const SphereColumns& b, std::size_t begin, std::size_t end) noexcept;
+BatchClosest batch_closest(const Capsule& a, const SphereColumns& b, std::size_t begin, std::size_t end) noexcept;
+BatchClosest batch_closest(const Box& a, const SphereColumns& b, std::size_t begin, std::size_t end) noexcept;
+BatchClosest batch_closest(const Capsule& a, const CapsuleColumns& b, std::size_t begin, std::size_t end) noexcept;
+
+/// The instruction set the batch functions dispatch to on this CPU
+/// ("AVX3", "AVX2", "SSE4", ..., Highway's names).
+const char* batch_target_name() noexcept;
+
+}  // namespace clearance

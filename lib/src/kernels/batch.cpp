@@ -1,0 +1,507 @@
+// Batched kernels (batch.h). Highway's foreach_target re-includes this file
+// once per instruction set; the code between HWY_BEFORE_NAMESPACE and
+// HWY_AFTER_NAMESPACE is compiled for each, the rest (HWY_ONCE) once.
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "kernels/batch.cpp"
+#include <hwy/foreach_target.h>  // must come before highway.h
+#include <hwy/highway.h>
+
+#ifndef CLEARANCE_BATCH_ONCE_
+#define CLEARANCE_BATCH_ONCE_
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+
+#include "clearance/kernels/batch.h"
+#include "clearance/kernels/signed_distance.h"
+#include "kernels/geometry_primitives.h"
+
+namespace clearance::batch_detail {
+
+/// Padding entries sit this far away (m): farther than any valid shape
+/// (kMaxCoordinate = 1e5 m), small enough that squares stay finite.
+constexpr double kFar = 1e30;
+
+/// Raw inputs of one vector loop. A shape "broadcast" has one value per
+/// field; a batch has a column per field, indexed from `begin`.
+struct SphereSoA {
+  const double* x;
+  const double* y;
+  const double* z;
+  const double* r;
+};
+struct CapsuleSoA {
+  const double* c[7];
+};
+struct BoxValues {
+  double R[9];  // row-major R_WB
+  double t[3];  // p_WB
+  double h[3];  // half extents
+};
+
+}  // namespace clearance::batch_detail
+
+#endif  // CLEARANCE_BATCH_ONCE_
+
+HWY_BEFORE_NAMESPACE();
+namespace clearance::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+namespace bd = clearance::batch_detail;
+
+using D = hn::ScalableTag<double>;
+using V = decltype(hn::Zero(D()));
+using M = decltype(hn::Eq(V(), V()));
+
+struct V3 {
+  V x, y, z;
+};
+
+HWY_INLINE V3 Sub3(const V3& a, const V3& b) { return {hn::Sub(a.x, b.x), hn::Sub(a.y, b.y), hn::Sub(a.z, b.z)}; }
+HWY_INLINE V3 Add3(const V3& a, const V3& b) { return {hn::Add(a.x, b.x), hn::Add(a.y, b.y), hn::Add(a.z, b.z)}; }
+HWY_INLINE V3 Scale3(const V& s, const V3& a) { return {hn::Mul(s, a.x), hn::Mul(s, a.y), hn::Mul(s, a.z)}; }
+HWY_INLINE V Dot3(const V3& a, const V3& b) {
+  return hn::Add(hn::Add(hn::Mul(a.x, b.x), hn::Mul(a.y, b.y)), hn::Mul(a.z, b.z));
+}
+HWY_INLINE V3 Cross3(const V3& a, const V3& b) {
+  return {hn::Sub(hn::Mul(a.y, b.z), hn::Mul(a.z, b.y)), hn::Sub(hn::Mul(a.z, b.x), hn::Mul(a.x, b.z)),
+          hn::Sub(hn::Mul(a.x, b.y), hn::Mul(a.y, b.x))};
+}
+HWY_INLINE V Clamp01(const V& t) { return hn::Min(hn::Set(D(), 1.0), hn::Max(hn::Zero(D()), t)); }
+// num / den where den > 0, else `otherwise`: the divisor of masked-off lanes
+// is replaced by 1 so that no lane divides by zero.
+HWY_INLINE V DivIfPositive(const V& num, const V& den, const V& otherwise) {
+  const M positive = hn::Gt(den, hn::Zero(D()));
+  return hn::IfThenElse(positive, hn::Div(num, hn::IfThenElse(positive, den, hn::Set(D(), 1.0))), otherwise);
+}
+
+HWY_INLINE V3 Broadcast3(double x, double y, double z) {
+  const D d;
+  return {hn::Set(d, x), hn::Set(d, y), hn::Set(d, z)};
+}
+HWY_INLINE V3 Load3(const double* x, const double* y, const double* z, std::size_t i) {
+  const D d;
+  return {hn::LoadU(d, x + i), hn::LoadU(d, y + i), hn::LoadU(d, z + i)};
+}
+
+// ---- lane formulas, mirroring the scalar kernels ----
+
+// Squared distance from x to segment p + t d, t in [0, 1], with dd = |d|^2
+// (closest_parameter_on_segment: a zero-length segment gives t = 0).
+HWY_INLINE V SegmentPointSquared(const V3& x, const V3& p, const V3& d, const V& dd) {
+  const V t = Clamp01(DivIfPositive(Dot3(Sub3(x, p), d), dd, hn::Zero(D())));
+  const V3 offset = Sub3(Add3(p, Scale3(t, d)), x);
+  return Dot3(offset, offset);
+}
+
+// |c1 - c2|^2 of the closest points of segments p1 + s d1 and p2 + t d2
+// (closest_points_segment_segment, its branches as masks).
+HWY_INLINE V SegmentSegmentSquared(const V3& p1, const V3& q1, const V3& p2, const V3& q2) {
+  const D d;
+  const V zero = hn::Zero(d);
+  const V one = hn::Set(d, 1.0);
+  const V eps = hn::Set(d, detail::kSquaredEpsilon);
+  const V3 d1 = Sub3(q1, p1);
+  const V3 d2 = Sub3(q2, p2);
+  const V3 r = Sub3(p1, p2);
+  const V a = Dot3(d1, d1);
+  const V e = Dot3(d2, d2);
+  const V f = Dot3(d2, r);
+  const V c = Dot3(d1, r);
+  const V b = Dot3(d1, d2);
+  const M point1 = hn::Le(a, hn::Mul(eps, e));
+  const M point2 = hn::Le(e, hn::Mul(eps, a));
+  const M a_zero = hn::Le(a, zero);
+  const M e_zero = hn::Le(e, zero);
+  const M both = hn::Or(hn::And(a_zero, e_zero), hn::And(point1, point2));
+  const M only1 = hn::AndNot(both, hn::Or(a_zero, point1));
+  const M only2 = hn::AndNot(hn::Or(both, only1), hn::Or(e_zero, point2));
+  // General case.
+  const V3 n = Cross3(d1, d2);
+  const V denom = Dot3(n, n);
+  const M solvable = hn::Gt(denom, hn::Mul(hn::Mul(eps, a), e));
+  const V s_lines = hn::IfThenElse(
+      solvable, Clamp01(DivIfPositive(Dot3(Cross3(Sub3(p2, p1), d2), n), hn::IfThenElse(solvable, denom, zero), zero)),
+      zero);
+  const V t_nom = hn::Add(hn::Mul(b, s_lines), f);
+  const M below = hn::Lt(t_nom, zero);
+  const M above = hn::AndNot(below, hn::Gt(t_nom, e));
+  const V s_at_t0 = Clamp01(DivIfPositive(hn::Neg(c), a, zero));
+  const V s_at_t1 = Clamp01(DivIfPositive(hn::Sub(b, c), a, zero));
+  V s = hn::IfThenElse(below, s_at_t0, hn::IfThenElse(above, s_at_t1, s_lines));
+  V t = hn::IfThenElse(below, zero, hn::IfThenElse(above, one, DivIfPositive(t_nom, e, zero)));
+  // Degenerate cases override.
+  s = hn::IfThenElse(only2, s_at_t0, s);
+  t = hn::IfThenElse(only2, zero, t);
+  s = hn::IfThenZeroElse(hn::Or(both, only1), s);
+  t = hn::IfThenElse(only1, Clamp01(DivIfPositive(f, e, zero)), t);
+  t = hn::IfThenZeroElse(both, t);
+  const V3 offset = Sub3(Add3(p1, Scale3(s, d1)), Add3(p2, Scale3(t, d2)));
+  return Dot3(offset, offset);
+}
+
+// Signed distance from a box (rotation R row-major, translation, half
+// extents) to point x: Ericson 5.1.3 outside, minus the nearest face's
+// depth inside (sphere_box's two branches).
+HWY_INLINE V BoxPointSigned(const bd::BoxValues& box, const V3& x) {
+  const D d;
+  const V3 rel = Sub3(x, Broadcast3(box.t[0], box.t[1], box.t[2]));
+  // p_B = R^T rel: component k is column k of R dotted with rel.
+  V excess[3];
+  for (int k = 0; k < 3; ++k) {
+    const V3 axis = Broadcast3(box.R[k], box.R[3 + k], box.R[6 + k]);
+    excess[k] = hn::Sub(hn::Abs(Dot3(axis, rel)), hn::Set(d, box.h[k]));
+  }
+  const V zero = hn::Zero(d);
+  const V3 out{hn::Max(excess[0], zero), hn::Max(excess[1], zero), hn::Max(excess[2], zero)};
+  const V outside = hn::Sqrt(Dot3(out, out));
+  const V largest = hn::Max(hn::Max(excess[0], excess[1]), excess[2]);
+  return hn::IfThenElse(hn::Gt(largest, zero), outside, largest);
+}
+
+// ---- loops ----
+
+// Evaluates lane(i) for i = begin, begin + N, ... < end and stores the
+// first end - begin results to out; the last vector may read past end (the
+// columns' padding) but stores only its valid lanes.
+template <class Lane>
+HWY_INLINE void ForEachVector(std::size_t begin, std::size_t end, double* HWY_RESTRICT out, const Lane& lane) {
+  const D d;
+  const std::size_t N = hn::Lanes(d);
+  std::size_t i = begin;
+  for (; i + N <= end; i += N) hn::StoreU(lane(i), d, out + (i - begin));
+  if (i < end) {
+    HWY_ALIGN double tail[HWY_MAX_BYTES / sizeof(double)];
+    hn::Store(lane(i), d, tail);
+    std::copy(tail, tail + (end - i), out + (i - begin));
+  }
+}
+
+// Index of the smallest lane(i) over [begin, end) (the lowest index among
+// ties), or end for an empty range.
+template <class Lane>
+HWY_INLINE std::size_t ArgMin(std::size_t begin, std::size_t end, const Lane& lane) {
+  const D d;
+  const std::size_t N = hn::Lanes(d);
+  if (begin >= end) return end;
+  V best = hn::Set(d, std::numeric_limits<double>::infinity());
+  V best_index = hn::Set(d, static_cast<double>(begin));
+  const V step = hn::Set(d, static_cast<double>(N));
+  const V last = hn::Set(d, static_cast<double>(end));
+  V index = hn::Iota(d, static_cast<double>(begin));
+  for (std::size_t i = begin; i < end; i += N) {
+    const V value = lane(i);
+    // Lanes past end are excluded; strict < keeps the first of equal values.
+    const M better = hn::And(hn::Lt(value, best), hn::Lt(index, last));
+    best = hn::IfThenElse(better, value, best);
+    best_index = hn::IfThenElse(better, index, best_index);
+    index = hn::Add(index, step);
+  }
+  const V lowest = hn::MinOfLanes(d, best);
+  // Among lanes holding the minimum, the smallest index.
+  const V candidates = hn::IfThenElse(hn::Eq(best, lowest), best_index, hn::Set(d, static_cast<double>(end)));
+  const double winner = hn::GetLane(hn::MinOfLanes(d, candidates));
+  // NaN-free inputs always find a winner; an all-NaN range falls back to begin.
+  return winner < static_cast<double>(end) ? static_cast<std::size_t>(winner) : begin;
+}
+
+// ---- lane functors per pair ----
+
+struct SphereSpheres {
+  V3 c;
+  V r;
+  bd::SphereSoA b;
+  HWY_INLINE V operator()(std::size_t i) const {
+    const D d;
+    const V3 offset = Sub3(Load3(b.x, b.y, b.z, i), c);
+    return hn::Sub(hn::Sub(hn::Sqrt(Dot3(offset, offset)), r), hn::LoadU(d, b.r + i));
+  }
+};
+
+struct CapsuleSpheres {
+  V3 p, dir;
+  V dd, r;
+  bd::SphereSoA b;
+  HWY_INLINE V operator()(std::size_t i) const {
+    const D d;
+    const V squared = SegmentPointSquared(Load3(b.x, b.y, b.z, i), p, dir, dd);
+    return hn::Sub(hn::Sub(hn::Sqrt(squared), r), hn::LoadU(d, b.r + i));
+  }
+};
+
+struct BoxSpheres {
+  const bd::BoxValues* box;
+  bd::SphereSoA b;
+  HWY_INLINE V operator()(std::size_t i) const {
+    const D d;
+    return hn::Sub(BoxPointSigned(*box, Load3(b.x, b.y, b.z, i)), hn::LoadU(d, b.r + i));
+  }
+};
+
+struct CapsuleCapsules {
+  V3 p, q;
+  V r;
+  bd::CapsuleSoA b;
+  HWY_INLINE V operator()(std::size_t i) const {
+    const D d;
+    const V3 p2 = Load3(b.c[0], b.c[1], b.c[2], i);
+    const V3 q2 = Load3(b.c[3], b.c[4], b.c[5], i);
+    return hn::Sub(hn::Sub(hn::Sqrt(SegmentSegmentSquared(p, q, p2, q2)), r), hn::LoadU(d, b.c[6] + i));
+  }
+};
+
+struct CapsuleCapsulePairs {
+  bd::CapsuleSoA a, b;
+  HWY_INLINE V operator()(std::size_t i) const {
+    const D d;
+    const V3 p1 = Load3(a.c[0], a.c[1], a.c[2], i);
+    const V3 q1 = Load3(a.c[3], a.c[4], a.c[5], i);
+    const V3 p2 = Load3(b.c[0], b.c[1], b.c[2], i);
+    const V3 q2 = Load3(b.c[3], b.c[4], b.c[5], i);
+    const V radii = hn::Add(hn::LoadU(d, a.c[6] + i), hn::LoadU(d, b.c[6] + i));
+    return hn::Sub(hn::Sqrt(SegmentSegmentSquared(p1, q1, p2, q2)), radii);
+  }
+};
+
+struct CapsuleSpherePairs {
+  bd::CapsuleSoA a;
+  bd::SphereSoA b;
+  HWY_INLINE V operator()(std::size_t i) const {
+    const D d;
+    const V3 p = Load3(a.c[0], a.c[1], a.c[2], i);
+    const V3 dir = Sub3(Load3(a.c[3], a.c[4], a.c[5], i), p);
+    const V squared = SegmentPointSquared(Load3(b.x, b.y, b.z, i), p, dir, Dot3(dir, dir));
+    const V radii = hn::Add(hn::LoadU(d, a.c[6] + i), hn::LoadU(d, b.r + i));
+    return hn::Sub(hn::Sqrt(squared), radii);
+  }
+};
+
+SphereSpheres MakeLane(const Sphere& a, const bd::SphereSoA& b) {
+  return {Broadcast3(a.p_WC.x(), a.p_WC.y(), a.p_WC.z()), hn::Set(D(), a.radius), b};
+}
+CapsuleSpheres MakeLane(const Capsule& a, const bd::SphereSoA& b) {
+  const Eigen::Vector3d dir = a.p_WQ - a.p_WP;
+  return {Broadcast3(a.p_WP.x(), a.p_WP.y(), a.p_WP.z()), Broadcast3(dir.x(), dir.y(), dir.z()),
+          hn::Set(D(), dir.squaredNorm()), hn::Set(D(), a.radius), b};
+}
+BoxSpheres MakeLane(const bd::BoxValues& a, const bd::SphereSoA& b) { return {&a, b}; }
+CapsuleCapsules MakeLane(const Capsule& a, const bd::CapsuleSoA& b) {
+  return {Broadcast3(a.p_WP.x(), a.p_WP.y(), a.p_WP.z()), Broadcast3(a.p_WQ.x(), a.p_WQ.y(), a.p_WQ.z()),
+          hn::Set(D(), a.radius), b};
+}
+
+// ---- per-target entry points (exported below) ----
+
+template <class A, class B>
+void DistancesT(const A& a, const B& b, std::size_t begin, std::size_t end, double* out) {
+  ForEachVector(begin, end, out, MakeLane(a, b));
+}
+template <class A, class B>
+std::size_t ArgMinT(const A& a, const B& b, std::size_t begin, std::size_t end) {
+  return ArgMin(begin, end, MakeLane(a, b));
+}
+
+void SphereSphereDistances(const Sphere& a, const bd::SphereSoA& b, std::size_t begin, std::size_t end,
+                           double* out) {
+  DistancesT(a, b, begin, end, out);
+}
+void CapsuleSphereDistances(const Capsule& a, const bd::SphereSoA& b, std::size_t begin, std::size_t end,
+                            double* out) {
+  DistancesT(a, b, begin, end, out);
+}
+void BoxSphereDistances(const bd::BoxValues& a, const bd::SphereSoA& b, std::size_t begin, std::size_t end,
+                        double* out) {
+  DistancesT(a, b, begin, end, out);
+}
+void CapsuleCapsuleDistances(const Capsule& a, const bd::CapsuleSoA& b, std::size_t begin, std::size_t end,
+                             double* out) {
+  DistancesT(a, b, begin, end, out);
+}
+std::size_t SphereSphereArgMin(const Sphere& a, const bd::SphereSoA& b, std::size_t begin, std::size_t end) {
+  return ArgMinT(a, b, begin, end);
+}
+std::size_t CapsuleSphereArgMin(const Capsule& a, const bd::SphereSoA& b, std::size_t begin, std::size_t end) {
+  return ArgMinT(a, b, begin, end);
+}
+std::size_t BoxSphereArgMin(const bd::BoxValues& a, const bd::SphereSoA& b, std::size_t begin, std::size_t end) {
+  return ArgMinT(a, b, begin, end);
+}
+std::size_t CapsuleCapsuleArgMin(const Capsule& a, const bd::CapsuleSoA& b, std::size_t begin, std::size_t end) {
+  return ArgMinT(a, b, begin, end);
+}
+void CapsuleCapsulePairDistances(const bd::CapsuleSoA& a, const bd::CapsuleSoA& b, std::size_t n, double* out) {
+  ForEachVector(0, n, out, CapsuleCapsulePairs{a, b});
+}
+void CapsuleSpherePairDistances(const bd::CapsuleSoA& a, const bd::SphereSoA& b, std::size_t n, double* out) {
+  ForEachVector(0, n, out, CapsuleSpherePairs{a, b});
+}
+const char* TargetName() { return hwy::TargetName(HWY_TARGET); }
+
+}  // namespace clearance::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+
+namespace clearance {
+
+HWY_EXPORT(SphereSphereDistances);
+HWY_EXPORT(CapsuleSphereDistances);
+HWY_EXPORT(BoxSphereDistances);
+HWY_EXPORT(CapsuleCapsuleDistances);
+HWY_EXPORT(SphereSphereArgMin);
+HWY_EXPORT(CapsuleSphereArgMin);
+HWY_EXPORT(BoxSphereArgMin);
+HWY_EXPORT(CapsuleCapsuleArgMin);
+HWY_EXPORT(CapsuleCapsulePairDistances);
+HWY_EXPORT(CapsuleSpherePairDistances);
+HWY_EXPORT(TargetName);
+
+namespace {
+
+namespace bd = batch_detail;
+
+/// Grows a column to hold entry i, filling new slots with `fill`, in blocks of
+/// kBatchPadding so a vector read from any index below size() stays inside.
+void ensure_slot(std::vector<double>& column, std::size_t i, double fill) {
+  if (i < column.size()) return;
+  const std::size_t padded = (i / kBatchPadding + 1) * kBatchPadding;
+  column.resize(padded + kBatchPadding, fill);
+}
+
+void reserve_column(std::vector<double>& column, std::size_t n) {
+  column.reserve((n / kBatchPadding + 2) * kBatchPadding);
+}
+
+bd::SphereSoA soa(const SphereColumns& s) { return {s.x(), s.y(), s.z(), s.radius()}; }
+bd::CapsuleSoA soa(const CapsuleColumns& c) {
+  bd::CapsuleSoA out{};
+  for (int k = 0; k < 7; ++k) out.c[k] = c.column(k);
+  return out;
+}
+bd::BoxValues values(const Box& box) {
+  bd::BoxValues out{};
+  const Eigen::Matrix3d& R = box.X_WB.linear();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) out.R[3 * r + c] = R(r, c);
+    out.t[r] = box.X_WB.translation()[r];
+    out.h[r] = box.half_extents[r];
+  }
+  return out;
+}
+
+Sphere unchecked_sphere(const Eigen::Vector3d& c, double r) {
+  Sphere s;
+  s.p_WC = c;
+  s.radius = r;
+  return s;
+}
+
+template <class A, class B>
+BatchClosest closest_of(const A& a, const B& b, std::size_t begin, std::size_t end, std::size_t winner) {
+  BatchClosest out;
+  if (begin >= end) {
+    out.result.distance = std::numeric_limits<double>::infinity();
+    return out;
+  }
+  out.index = winner;
+  out.result = signed_distance(a, b[winner]);
+  return out;
+}
+
+}  // namespace
+
+void SphereColumns::reserve(std::size_t n) {
+  for (auto* column : {&x_, &y_, &z_, &radius_}) reserve_column(*column, n);
+}
+
+void SphereColumns::push_back(const Sphere& s) {
+  ensure_slot(x_, size_, bd::kFar);
+  ensure_slot(y_, size_, bd::kFar);
+  ensure_slot(z_, size_, bd::kFar);
+  ensure_slot(radius_, size_, 0.0);
+  ++size_;
+  set(size_ - 1, s);
+}
+
+void SphereColumns::set(std::size_t i, const Sphere& s) noexcept {
+  x_[i] = s.p_WC.x();
+  y_[i] = s.p_WC.y();
+  z_[i] = s.p_WC.z();
+  radius_[i] = s.radius;
+}
+
+Sphere SphereColumns::operator[](std::size_t i) const noexcept {
+  return unchecked_sphere(Eigen::Vector3d(x_[i], y_[i], z_[i]), radius_[i]);
+}
+
+void CapsuleColumns::reserve(std::size_t n) {
+  for (auto& column : columns_) reserve_column(column, n);
+}
+
+void CapsuleColumns::push_back(const Capsule& c) {
+  for (int k = 0; k < 7; ++k) ensure_slot(columns_[k], size_, k < 6 ? bd::kFar : 0.0);
+  ++size_;
+  set(size_ - 1, c);
+}
+
+void CapsuleColumns::set(std::size_t i, const Capsule& c) noexcept {
+  for (int k = 0; k < 3; ++k) {
+    columns_[k][i] = c.p_WP[k];
+    columns_[3 + k][i] = c.p_WQ[k];
+  }
+  columns_[6][i] = c.radius;
+}
+
+Capsule CapsuleColumns::operator[](std::size_t i) const noexcept {
+  Capsule c;
+  c.p_WP = Eigen::Vector3d(columns_[0][i], columns_[1][i], columns_[2][i]);
+  c.p_WQ = Eigen::Vector3d(columns_[3][i], columns_[4][i], columns_[5][i]);
+  c.radius = columns_[6][i];
+  return c;
+}
+
+void batch_distances(const Sphere& a, const SphereColumns& b, std::size_t begin, std::size_t end,
+                     double* out) noexcept {
+  HWY_DYNAMIC_DISPATCH(SphereSphereDistances)(a, soa(b), begin, end, out);
+}
+void batch_distances(const Capsule& a, const SphereColumns& b, std::size_t begin, std::size_t end,
+                     double* out) noexcept {
+  HWY_DYNAMIC_DISPATCH(CapsuleSphereDistances)(a, soa(b), begin, end, out);
+}
+void batch_distances(const Box& a, const SphereColumns& b, std::size_t begin, std::size_t end,
+                     double* out) noexcept {
+  const bd::BoxValues box = values(a);
+  HWY_DYNAMIC_DISPATCH(BoxSphereDistances)(box, soa(b), begin, end, out);
+}
+void batch_distances(const Capsule& a, const CapsuleColumns& b, std::size_t begin, std::size_t end,
+                     double* out) noexcept {
+  HWY_DYNAMIC_DISPATCH(CapsuleCapsuleDistances)(a, soa(b), begin, end, out);
+}
+
+void batch_pair_distances(const CapsuleColumns& a, const CapsuleColumns& b, std::size_t n, double* out) noexcept {
+  HWY_DYNAMIC_DISPATCH(CapsuleCapsulePairDistances)(soa(a), soa(b), n, out);
+}
+void batch_pair_distances(const CapsuleColumns& a, const SphereColumns& b, std::size_t n, double* out) noexcept {
+  HWY_DYNAMIC_DISPATCH(CapsuleSpherePairDistances)(soa(a), soa(b), n, out);
+}
+
+BatchClosest batch_closest(const Sphere& a, const SphereColumns& b, std::size_t begin, std::size_t end) noexcept {
+  return closest_of(a, b, begin, end, HWY_DYNAMIC_DISPATCH(SphereSphereArgMin)(a, soa(b), begin, end));
+}
+BatchClosest batch_closest(const Capsule& a, const SphereColumns& b, std::size_t begin, std::size_t end) noexcept {
+  return closest_of(a, b, begin, end, HWY_DYNAMIC_DISPATCH(CapsuleSphereArgMin)(a, soa(b), begin, end));
+}
+BatchClosest batch_closest(const Box& a, const SphereColumns& b, std::size_t begin, std::size_t end) noexcept {
+  const bd::BoxValues box = values(a);
+  return closest_of(a, b, begin, end, HWY_DYNAMIC_DISPATCH(BoxSphereArgMin)(box, soa(b), begin, end));
+}
+BatchClosest batch_closest(const Capsule& a, const CapsuleColumns& b, std::size_t begin, std::size_t end) noexcept {
+  return closest_of(a, b, begin, end, HWY_DYNAMIC_DISPATCH(CapsuleCapsuleArgMin)(a, soa(b), begin, end));
+}
+
+const char* batch_target_name() noexcept { return HWY_DYNAMIC_DISPATCH(TargetName)(); }
+
+}  // namespace clearance
+
+#endif  // HWY_ONCE
