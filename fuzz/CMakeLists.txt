@@ -31,6 +31,9 @@ foreach(name urdf mesh scenario kernels monitor)
     add_executable(${target} ${name}_fuzzer.cpp replay_main.cpp)
     add_test(NAME fuzz_replay_${name}
       COMMAND ${target} --max-seconds=5 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name} ${CLEARANCE_FUZZ_${name}_FINDINGS})
+    # Leaks inside assimp itself are suppressed (lsan.supp says which).
+    set_tests_properties(fuzz_replay_${name} PROPERTIES
+      ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
   endif()
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(${target} PRIVATE ${CLEARANCE_FUZZ_${name}_LIBS})

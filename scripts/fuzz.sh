@@ -42,6 +42,8 @@ echo "fuzz: built in $(( $(date +%s) - start )) s"
 share=$(( total / ${#harnesses[@]} ))
 if [ "$share" -lt 1 ]; then share=1; fi
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0}"
+# Leaks allocated inside assimp are its own (fuzz/lsan.supp says which).
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$root/fuzz/lsan.supp:print_suppressions=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 scratch="$(mktemp -d "${TMPDIR:-/tmp}/clearance_fuzz_corpus_XXXXXX")"
 trap 'rm -rf "$scratch"' EXIT
