@@ -66,9 +66,9 @@ find_package(fcl REQUIRED)
 find_package(ccd REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
-# Google Highway: the batched kernels (lib/src/kernels/batch.cpp) are compiled
-# for every x86 instruction set there and dispatched at run time.
-find_package(hwy REQUIRED CONFIG)
+# Google Highway's headers: the batched kernels (lib/src/kernels/batch.cpp)
+# are compiled for every x86 instruction set there and dispatched at run time.
+find_package(hwy 1.0 REQUIRED CONFIG)
 
 include(GNUInstallDirs)
 add_subdirectory(lib)

@@ -20,13 +20,19 @@ add_library(clearance_core
   src/kernels/batch.cpp
 )
 add_library(clearance::core ALIAS clearance_core)
+# The kernels never read errno, and every square root they take is of a sum
+# of squares (never negative): without errno, sqrt is one instruction and no
+# call that blocks the scheduling around it. No value changes, nor the ABI.
+set_source_files_properties(src/kernels/sphere_sphere.cpp src/kernels/sphere_capsule.cpp src/kernels/sphere_box.cpp
+  src/kernels/capsule_capsule.cpp src/kernels/capsule_box.cpp src/kernels/box_box.cpp
+  PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_include_directories(clearance_core
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
          $<BUILD_INTERFACE:${CLEARANCE_GENERATED_INCLUDE_DIR}>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-# Highway stays private: batch.h does not include it.
-target_link_libraries(clearance_core PUBLIC Eigen3::Eigen PRIVATE hwy::hwy)
+# Highway is used through its headers only (batch.cpp; no libhwy.so).
+target_link_libraries(clearance_core PUBLIC Eigen3::Eigen)
 # Code generation chosen in the top-level CMakeLists.txt (CLEARANCE_AVX2),
 # carried to everything that links the core, here and after installation.
 target_compile_options(clearance_core INTERFACE ${CLEARANCE_CODEGEN_OPTIONS})

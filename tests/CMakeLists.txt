@@ -30,11 +30,6 @@ if(TARGET fcl_octree_test)
   target_link_libraries(fcl_octree_test PRIVATE clearance::fcl clearance::perception_io octomap)
 endif()
 
-# The batched kernels, forced onto each instruction set Highway compiled.
-if(TARGET batch_test)
-  target_link_libraries(batch_test PRIVATE hwy::hwy)
-endif()
-
 # Perception tests: the point-cloud obstacle sets.
 if(TARGET point_cloud_test)
   target_link_libraries(point_cloud_test PRIVATE clearance::perception)

@@ -1,12 +1,11 @@
 // Batched kernels against the scalar kernels (themselves checked against the
 // exact reference by the validation), on the validation's generated pairs
-// (random, degenerate and near-touching), for every instruction set Highway
-// compiled that this CPU runs: each is forced in turn.
+// (random, degenerate and near-touching), for every instruction set compiled
+// in that this CPU runs: each is forced in turn.
 
 #include "clearance/kernels/batch.h"
 
 #include <gtest/gtest.h>
-#include <hwy/highway.h>
 
 #include <algorithm>
 #include <cmath>
@@ -57,17 +56,18 @@ bool same(const Capsule& a, const Capsule& b) {
 // Every target this CPU runs, forced in turn; restores the default after.
 template <class Body>
 void for_each_target(const Body& body) {
-  const std::vector<std::int64_t> targets = hwy::SupportedAndGeneratedTargets();
+  const std::vector<const char*> targets = batch_targets();
+  // At least the portable fallback; on x86-64 also SSSE3 and up.
   ASSERT_FALSE(targets.empty());
-  for (const std::int64_t target : targets) {
-    hwy::SetSupportedTargetsForTest(target);
-    hwy::GetChosenTarget().Update(hwy::SupportedTargets());
-    SCOPED_TRACE(hwy::TargetName(target));
-    EXPECT_STREQ(batch_target_name(), hwy::TargetName(target));
+  for (const char* target : targets) {
+    ASSERT_TRUE(force_batch_target(target));
+    SCOPED_TRACE(target);
+    EXPECT_STREQ(batch_target_name(), target);
     body();
   }
-  hwy::SetSupportedTargetsForTest(0);
-  hwy::GetChosenTarget().Update(hwy::SupportedTargets());
+  EXPECT_FALSE(force_batch_target("no such target"));
+  ASSERT_TRUE(force_batch_target(nullptr));
+  EXPECT_STREQ(batch_target_name(), targets.front());
 }
 
 // The generated pairs of `type` as (single, batch element) with A's and B's

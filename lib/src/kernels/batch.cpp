@@ -10,9 +10,15 @@
 #ifndef CLEARANCE_BATCH_ONCE_
 #define CLEARANCE_BATCH_ONCE_
 
+#include <cpuid.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cstdint>
+#include <cstring>
+#include <iterator>
 #include <limits>
+#include <utility>
 
 #include "clearance/kernels/batch.h"
 #include "clearance/kernels/signed_distance.h"
@@ -336,7 +342,6 @@ void CapsuleCapsulePairDistances(const bd::CapsuleSoA& a, const bd::CapsuleSoA& 
 void CapsuleSpherePairDistances(const bd::CapsuleSoA& a, const bd::SphereSoA& b, std::size_t n, double* out) {
   ForEachVector(0, n, out, CapsuleSpherePairs{a, b});
 }
-const char* TargetName() { return hwy::TargetName(HWY_TARGET); }
 
 }  // namespace clearance::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
@@ -345,21 +350,119 @@ HWY_AFTER_NAMESPACE();
 
 namespace clearance {
 
-HWY_EXPORT(SphereSphereDistances);
-HWY_EXPORT(CapsuleSphereDistances);
-HWY_EXPORT(BoxSphereDistances);
-HWY_EXPORT(CapsuleCapsuleDistances);
-HWY_EXPORT(SphereSphereArgMin);
-HWY_EXPORT(CapsuleSphereArgMin);
-HWY_EXPORT(BoxSphereArgMin);
-HWY_EXPORT(CapsuleCapsuleArgMin);
-HWY_EXPORT(CapsuleCapsulePairDistances);
-HWY_EXPORT(CapsuleSpherePairDistances);
-HWY_EXPORT(TargetName);
+// ---- dispatch ----
+// Our own, rather than HWY_DYNAMIC_DISPATCH: that needs libhwy.so, whose
+// load-time initialiser executes RDTSCP, which valgrind 3.19 cannot run
+// (every program linking it died with SIGILL under callgrind). The per-target
+// code is header-only Highway; here cpuid picks the widest target whose
+// instruction sets (Highway's HWY_TARGET_STR_* lists) the CPU and OS enable.
 
 namespace {
 
 namespace bd = batch_detail;
+
+#if HWY_TARGETS & HWY_EMU128
+namespace portable = N_EMU128;
+constexpr const char* kPortableName = "EMU128";
+#else
+namespace portable = N_SCALAR;
+constexpr const char* kPortableName = "SCALAR";
+#endif
+
+struct Table {
+  const char* name;
+  bool (*runs)();
+  decltype(&portable::SphereSphereDistances) sphere_sphere;
+  decltype(&portable::CapsuleSphereDistances) capsule_sphere;
+  decltype(&portable::BoxSphereDistances) box_sphere;
+  decltype(&portable::CapsuleCapsuleDistances) capsule_capsule;
+  decltype(&portable::SphereSphereArgMin) sphere_sphere_min;
+  decltype(&portable::CapsuleSphereArgMin) capsule_sphere_min;
+  decltype(&portable::BoxSphereArgMin) box_sphere_min;
+  decltype(&portable::CapsuleCapsuleArgMin) capsule_capsule_min;
+  decltype(&portable::CapsuleCapsulePairDistances) capsule_capsule_pairs;
+  decltype(&portable::CapsuleSpherePairDistances) capsule_sphere_pairs;
+};
+
+#define CLEARANCE_BATCH_TABLE(NS, NAME, RUNS)                                                                  \
+  Table {                                                                                                      \
+    NAME, RUNS, &NS::SphereSphereDistances, &NS::CapsuleSphereDistances, &NS::BoxSphereDistances,             \
+        &NS::CapsuleCapsuleDistances, &NS::SphereSphereArgMin, &NS::CapsuleSphereArgMin, &NS::BoxSphereArgMin, \
+        &NS::CapsuleCapsuleArgMin, &NS::CapsuleCapsulePairDistances, &NS::CapsuleSpherePairDistances          \
+  }
+
+struct CpuFeatures {
+  bool ssse3 = false, sse4 = false, avx2 = false, avx3 = false;
+};
+
+CpuFeatures detect() {
+  CpuFeatures f;
+#if defined(__x86_64__) || defined(__i386__)
+  unsigned a = 0, b = 0, c = 0, d = 0;
+  if (!__get_cpuid(1, &a, &b, &c, &d)) return f;
+  const auto bit = [](unsigned r, int i) { return ((r >> i) & 1u) != 0; };
+  f.ssse3 = bit(c, 9);
+  // SSE4.1, SSE4.2, PCLMUL, AES.
+  f.sse4 = f.ssse3 && bit(c, 19) && bit(c, 20) && bit(c, 1) && bit(c, 25);
+  const bool osxsave = bit(c, 27);
+  const bool avx = bit(c, 28), fma = bit(c, 12), f16c = bit(c, 29);
+  unsigned xcr0 = 0;
+  if (osxsave) {
+    unsigned xcr0_high = 0;
+    __asm__ volatile("xgetbv" : "=a"(xcr0), "=d"(xcr0_high) : "c"(0));
+  }
+  unsigned a7 = 0, b7 = 0, c7 = 0, d7 = 0;
+  if (__get_cpuid_max(0, nullptr) >= 7) __cpuid_count(7, 0, a7, b7, c7, d7);
+  // The OS saves the YMM (XCR0 bits 1-2) and ZMM and mask (bits 5-7) state.
+  const bool ymm = (xcr0 & 0x6u) == 0x6u;
+  const bool zmm = (xcr0 & 0xE6u) == 0xE6u;
+  f.avx2 = f.sse4 && ymm && avx && fma && f16c && bit(b7, 3) && bit(b7, 5) && bit(b7, 8);  // BMI1, AVX2, BMI2
+  f.avx3 = f.avx2 && zmm && bit(b7, 16) && bit(b7, 17) && bit(b7, 30) && bit(b7, 31);    // F, DQ, BW, VL
+#endif
+  return f;
+}
+
+const CpuFeatures& cpu() {
+  static const CpuFeatures features = detect();
+  return features;
+}
+
+bool always() { return true; }
+
+// Widest first; the last always runs.
+const Table kTables[] = {
+#if HWY_TARGETS & HWY_AVX3
+    CLEARANCE_BATCH_TABLE(N_AVX3, "AVX3", [] { return cpu().avx3; }),
+#endif
+#if HWY_TARGETS & HWY_AVX2
+    CLEARANCE_BATCH_TABLE(N_AVX2, "AVX2", [] { return cpu().avx2; }),
+#endif
+#if HWY_TARGETS & HWY_SSE4
+    CLEARANCE_BATCH_TABLE(N_SSE4, "SSE4", [] { return cpu().sse4; }),
+#endif
+#if HWY_TARGETS & HWY_SSSE3
+    CLEARANCE_BATCH_TABLE(N_SSSE3, "SSSE3", [] { return cpu().ssse3; }),
+#endif
+    CLEARANCE_BATCH_TABLE(portable, kPortableName, always),
+};
+
+const Table* widest() {
+  for (const Table& t : kTables) {
+    if (t.runs()) return &t;
+  }
+  return &kTables[std::size(kTables) - 1];
+}
+
+std::atomic<const Table*> g_table{nullptr};
+
+const Table& table() {
+  const Table* t = g_table.load(std::memory_order_acquire);
+  if (t == nullptr) {
+    t = widest();
+    g_table.store(t, std::memory_order_release);
+  }
+  return *t;
+}
 
 /// Grows a column to hold entry i, filling new slots with `fill`, in blocks of
 /// kBatchPadding so a vector read from any index below size() stays inside.
@@ -424,6 +527,14 @@ void SphereColumns::push_back(const Sphere& s) {
   set(size_ - 1, s);
 }
 
+void SphereColumns::swap(SphereColumns& other) noexcept {
+  x_.swap(other.x_);
+  y_.swap(other.y_);
+  z_.swap(other.z_);
+  radius_.swap(other.radius_);
+  std::swap(size_, other.size_);
+}
+
 void SphereColumns::set(std::size_t i, const Sphere& s) noexcept {
   x_[i] = s.p_WC.x();
   y_[i] = s.p_WC.y();
@@ -463,44 +574,66 @@ Capsule CapsuleColumns::operator[](std::size_t i) const noexcept {
 
 void batch_distances(const Sphere& a, const SphereColumns& b, std::size_t begin, std::size_t end,
                      double* out) noexcept {
-  HWY_DYNAMIC_DISPATCH(SphereSphereDistances)(a, soa(b), begin, end, out);
+  table().sphere_sphere(a, soa(b), begin, end, out);
 }
 void batch_distances(const Capsule& a, const SphereColumns& b, std::size_t begin, std::size_t end,
                      double* out) noexcept {
-  HWY_DYNAMIC_DISPATCH(CapsuleSphereDistances)(a, soa(b), begin, end, out);
+  table().capsule_sphere(a, soa(b), begin, end, out);
 }
 void batch_distances(const Box& a, const SphereColumns& b, std::size_t begin, std::size_t end,
                      double* out) noexcept {
   const bd::BoxValues box = values(a);
-  HWY_DYNAMIC_DISPATCH(BoxSphereDistances)(box, soa(b), begin, end, out);
+  table().box_sphere(box, soa(b), begin, end, out);
 }
 void batch_distances(const Capsule& a, const CapsuleColumns& b, std::size_t begin, std::size_t end,
                      double* out) noexcept {
-  HWY_DYNAMIC_DISPATCH(CapsuleCapsuleDistances)(a, soa(b), begin, end, out);
+  table().capsule_capsule(a, soa(b), begin, end, out);
 }
 
 void batch_pair_distances(const CapsuleColumns& a, const CapsuleColumns& b, std::size_t n, double* out) noexcept {
-  HWY_DYNAMIC_DISPATCH(CapsuleCapsulePairDistances)(soa(a), soa(b), n, out);
+  table().capsule_capsule_pairs(soa(a), soa(b), n, out);
 }
 void batch_pair_distances(const CapsuleColumns& a, const SphereColumns& b, std::size_t n, double* out) noexcept {
-  HWY_DYNAMIC_DISPATCH(CapsuleSpherePairDistances)(soa(a), soa(b), n, out);
+  table().capsule_sphere_pairs(soa(a), soa(b), n, out);
 }
 
 BatchClosest batch_closest(const Sphere& a, const SphereColumns& b, std::size_t begin, std::size_t end) noexcept {
-  return closest_of(a, b, begin, end, HWY_DYNAMIC_DISPATCH(SphereSphereArgMin)(a, soa(b), begin, end));
+  return closest_of(a, b, begin, end, table().sphere_sphere_min(a, soa(b), begin, end));
 }
 BatchClosest batch_closest(const Capsule& a, const SphereColumns& b, std::size_t begin, std::size_t end) noexcept {
-  return closest_of(a, b, begin, end, HWY_DYNAMIC_DISPATCH(CapsuleSphereArgMin)(a, soa(b), begin, end));
+  return closest_of(a, b, begin, end, table().capsule_sphere_min(a, soa(b), begin, end));
 }
 BatchClosest batch_closest(const Box& a, const SphereColumns& b, std::size_t begin, std::size_t end) noexcept {
   const bd::BoxValues box = values(a);
-  return closest_of(a, b, begin, end, HWY_DYNAMIC_DISPATCH(BoxSphereArgMin)(box, soa(b), begin, end));
+  return closest_of(a, b, begin, end, table().box_sphere_min(box, soa(b), begin, end));
 }
 BatchClosest batch_closest(const Capsule& a, const CapsuleColumns& b, std::size_t begin, std::size_t end) noexcept {
-  return closest_of(a, b, begin, end, HWY_DYNAMIC_DISPATCH(CapsuleCapsuleArgMin)(a, soa(b), begin, end));
+  return closest_of(a, b, begin, end, table().capsule_capsule_min(a, soa(b), begin, end));
 }
 
-const char* batch_target_name() noexcept { return HWY_DYNAMIC_DISPATCH(TargetName)(); }
+const char* batch_target_name() noexcept { return table().name; }
+
+std::vector<const char*> batch_targets() {
+  std::vector<const char*> out;
+  for (const Table& t : kTables) {
+    if (t.runs()) out.push_back(t.name);
+  }
+  return out;
+}
+
+bool force_batch_target(const char* name) noexcept {
+  if (name == nullptr) {
+    g_table.store(widest(), std::memory_order_release);
+    return true;
+  }
+  for (const Table& t : kTables) {
+    if (t.runs() && std::strcmp(t.name, name) == 0) {
+      g_table.store(&t, std::memory_order_release);
+      return true;
+    }
+  }
+  return false;
+}
 
 }  // namespace clearance
 

@@ -6,9 +6,11 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <variant>
 
+#include "clearance/kernels/batch.h"
 #include "clearance/kernels/signed_distance.h"
 
 namespace clearance {
@@ -201,10 +203,10 @@ struct StackItem {
 
 // Depth-first branch and bound over the implicit tree, the child with the
 // smaller lower bound first. `threshold()` is read afresh at every test (the
-// closest query lowers it as it finds points); `prune(lower, t)` says whether
-// a node bound or point key fails t; `visit(k, key)` sees each passing entry.
-template <class Metric, class Tree, class Threshold, class Fails, class Visit>
-void branch_and_bound(const Metric& m, const Tree& tree, Threshold&& threshold, Fails&& fails, Visit&& visit) {
+// closest query lowers it as it finds points); `fails(lower, t)` says whether
+// a node bound fails t; `scan_leaf(begin, end)` sees each leaf that passes.
+template <class Metric, class Tree, class Threshold, class Fails, class ScanLeaf>
+void branch_and_bound(const Metric& m, const Tree& tree, Threshold&& threshold, Fails&& fails, ScanLeaf&& scan_leaf) {
   const auto& nodes = tree.nodes;
   const std::size_t first_leaf = tree.leaf_count - 1;
   StackItem stack[kStackDepth];
@@ -216,10 +218,7 @@ void branch_and_bound(const Metric& m, const Tree& tree, Threshold&& threshold, 
     const StackItem item = stack[--top];
     if (fails(item.lower, threshold())) continue;
     if (item.node >= first_leaf) {
-      for (std::uint32_t k = item.begin; k < item.end; ++k) {
-        const double key = m.key(tree.entries[k].p_W);
-        if (!fails(key, threshold())) visit(k, key);
-      }
+      scan_leaf(item.begin, item.end);
       continue;
     }
     const std::uint32_t mid = item.begin + (item.end - item.begin) / 2;
@@ -237,6 +236,21 @@ void branch_and_bound(const Metric& m, const Tree& tree, Threshold&& threshold, 
   }
 }
 
+// Calls each(k, d) for every entry k of a leaf [begin, end) with d its
+// signed distance to `s` (m) by the batched kernels, or for a half-space
+// (no batch) its key, which is that distance plus the radius.
+template <class S, class Metric, class Entries, class Each>
+void scan_leaf_distances(const S& s, const Metric& m, const SphereColumns& columns, const Entries& entries,
+                         double radius, std::uint32_t begin, std::uint32_t end, Each&& each) {
+  if constexpr (std::is_same_v<S, Halfspace>) {
+    for (std::uint32_t k = begin; k < end; ++k) each(k, m.key(entries[k].p_W) - radius);
+  } else {
+    double d[PointCloud::kLeafSize];
+    batch_distances(s, columns, begin, end, d);
+    for (std::uint32_t k = begin; k < end; ++k) each(k, d[k - begin]);
+  }
+}
+
 }  // namespace
 
 void PointCloud::reserve(std::size_t count) {
@@ -244,6 +258,7 @@ void PointCloud::reserve(std::size_t count) {
   std::size_t leaves = 1;
   while (leaves * kLeafSize < count) leaves *= 2;
   entries_.reserve(count);
+  columns_.reserve(count);
   slot_of_input_.reserve(count);
   nodes_.reserve(2 * leaves - 1);
 }
@@ -267,6 +282,7 @@ void PointCloud::build_from(const Source& source, std::size_t count, const Eigen
     if (in_range(p)) entries_.push_back({p, static_cast<std::uint32_t>(i)});
   }
   dropped_ = count - entries_.size();
+  columns_.clear();
   radius_ = radius;
   const std::size_t n = entries_.size();
   if (n == 0) return;
@@ -275,6 +291,12 @@ void PointCloud::build_from(const Source& source, std::size_t count, const Eigen
   while (leaf_count_ * kLeafSize < n) leaf_count_ *= 2;
   nodes_.resize(2 * leaf_count_ - 1);
   build_tree(0, 0, n);
+  for (const Entry& e : entries_) {
+    Sphere point;
+    point.p_WC = e.p_W;
+    point.radius = radius_;
+    columns_.push_back(point);
+  }
   for (std::size_t k = 0; k < n; ++k) slot_of_input_[entries_[k].input_index] = static_cast<std::uint32_t>(k);
 }
 
@@ -332,6 +354,7 @@ Eigen::Vector3d PointCloud::point(std::size_t input_index) const noexcept {
 
 void PointCloud::swap(PointCloud& other) noexcept {
   entries_.swap(other.entries_);
+  columns_.swap(other.columns_);
   slot_of_input_.swap(other.slot_of_input_);
   nodes_.swap(other.nodes_);
   std::swap(leaf_count_, other.leaf_count_);
@@ -354,9 +377,14 @@ bool PointCloud::closest(const Shape& shape_W, double bound, PointHit* hit) cons
         double best = m.key_of(bound, radius_);
         branch_and_bound(
             m, tree, [&best] { return best; }, [](double value, double t) { return !(value < t); },
-            [&](std::uint32_t k, double key) {
-              best = key;
-              best_slot = k;
+            [&](std::uint32_t begin, std::uint32_t end) {
+              scan_leaf_distances(s, m, columns_, entries_, radius_, begin, end, [&](std::uint32_t k, double d) {
+                const double key = m.key_of(d, radius_);
+                if (key < best) {
+                  best = key;
+                  best_slot = k;
+                }
+              });
             });
       },
       shape_W);
@@ -383,11 +411,14 @@ void PointCloud::visit_within(const Shape& shape_W, double max_distance, HitCall
         const double limit = m.key_of(max_distance + kScreenSlack, radius_);
         branch_and_bound(
             m, tree, [limit] { return limit; }, [](double value, double t) { return !(value <= t); },
-            [&](std::uint32_t k, double) {
-              PointHit hit;
-              hit.index = entries_[k].input_index;
-              hit.result = point_sphere_distance(shape_W, entries_[k].p_W, radius_);
-              if (hit.result.distance <= max_distance) f(context, hit);
+            [&](std::uint32_t begin, std::uint32_t end) {
+              scan_leaf_distances(s, m, columns_, entries_, radius_, begin, end, [&](std::uint32_t k, double d) {
+                if (!(d <= max_distance + kScreenSlack)) return;
+                PointHit hit;
+                hit.index = entries_[k].input_index;
+                hit.result = point_sphere_distance(shape_W, entries_[k].p_W, radius_);
+                if (hit.result.distance <= max_distance) f(context, hit);
+              });
             });
       },
       shape_W);

@@ -1,9 +1,10 @@
 #pragma once
 // Batched signed distances: one shape against many primitives of one type,
-// or many pairs at once, vectorised with Google Highway. Highway compiles the
-// loops for every x86 instruction set from SSSE3 to AVX-512 (and a portable
-// fallback) and picks the widest the CPU runs at the first call, so the
-// library's ABI stays at the default target: no -mavx2 reaches users or FCL.
+// or many pairs at once, vectorised with Google Highway's headers. The loops
+// are compiled for every x86 instruction set from SSSE3 to AVX-512 (and a
+// portable fallback) and the widest this CPU runs is picked (cpuid) at the
+// first call, so the library's ABI stays at the default target: no -mavx2
+// reaches users or FCL, and no Highway library is needed at run time.
 //
 // The primitives live in columns (structure of arrays) padded to
 // kBatchPadding with far-away entries, so the vector loops read whole
@@ -42,6 +43,7 @@ class SphereColumns {
   void set(std::size_t i, const Sphere& s) noexcept;
   Sphere operator[](std::size_t i) const noexcept;
   std::size_t size() const noexcept { return size_; }
+  void swap(SphereColumns& other) noexcept;
 
   const double* x() const noexcept { return x_.data(); }
   const double* y() const noexcept { return y_.data(); }
@@ -103,8 +105,20 @@ BatchClosest batch_closest(const Capsule& a, const SphereColumns& b, std::size_t
 BatchClosest batch_closest(const Box& a, const SphereColumns& b, std::size_t begin, std::size_t end) noexcept;
 BatchClosest batch_closest(const Capsule& a, const CapsuleColumns& b, std::size_t begin, std::size_t end) noexcept;
 
-/// The instruction set the batch functions dispatch to on this CPU
-/// ("AVX3", "AVX2", "SSE4", ..., Highway's names).
+/// The instruction set the batch functions dispatch to ("AVX3", "AVX2",
+/// "SSE4", "SSSE3" or the portable "SCALAR"/"EMU128", Highway's names): the
+/// widest this CPU and OS run, unless force_batch_target chose another.
 const char* batch_target_name() noexcept;
+
+/// Every instruction set compiled into the batch functions that this CPU
+/// runs, widest first.
+std::vector<const char*> batch_targets();
+
+/// Makes the batch functions use target `name` (one of batch_targets()), or
+/// the widest again for nullptr; false (nothing changed) for a name not in
+/// batch_targets(). For tests and timing: every target gives the same
+/// answers to rounding. Safe to call while other threads run batch
+/// functions (they see the old or the new target).
+bool force_batch_target(const char* name) noexcept;
 
 }  // namespace clearance

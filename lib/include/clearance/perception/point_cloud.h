@@ -16,7 +16,7 @@
 //
 // Cost:
 // - build: O(N log N) (a median partition per tree level), ~60–80 ns a point
-//   at 10^5 points on one core; memory ~70 bytes a point, reused between
+//   at 10^5 points on one core; memory ~100 bytes a point, reused between
 //   builds (reserve()).
 // - closest(): O(log N + k), k the points in the leaves whose boxes come
 //   closer to the shape than the nearest point sphere. k grows with the
@@ -59,6 +59,7 @@
 
 #include "clearance/geometry/aabb.h"
 #include "clearance/geometry/shapes.h"
+#include "clearance/kernels/batch.h"
 #include "clearance/kernels/signed_distance_result.h"
 
 namespace clearance {
@@ -91,9 +92,12 @@ class PointCloud {
  public:
   /// Largest accepted input count (points, dropped ones included).
   static constexpr std::size_t kMaxPoints = 50'000'000;
-  /// Most points in a leaf of the tree: the leaf loop (a few multiply-adds a
-  /// point) against the cost of a node's bound (a few times that).
-  static constexpr std::size_t kLeafSize = 8;
+  /// Most points in a leaf of the tree. Leaves are scanned with the batched
+  /// kernels (batch.h), a fraction of a nanosecond a point; measured at 10^5
+  /// points (perception_bench PointCloudClosest, AVX-512), 64 gave box
+  /// queries 27% and within queries 13% less time than 8, sphere and capsule
+  /// queries the same to noise.
+  static constexpr std::size_t kLeafSize = 64;
 
   /// Row-major N × 3 matrix of points, one x, y, z row each (m). A matrix of
   /// another layout converts through a temporary copy (an allocation).
@@ -188,6 +192,9 @@ class PointCloud {
   // consecutive runs of entries_, a node over [begin, end) splitting it at
   // begin + (end - begin) / 2.
   std::vector<Entry> entries_;
+  /// entries_' centres (and radius_) as columns, for the batched kernels
+  /// that scan a leaf.
+  SphereColumns columns_;
   std::vector<std::uint32_t> slot_of_input_;
   std::vector<Node> nodes_;
   std::size_t leaf_count_ = 0;
