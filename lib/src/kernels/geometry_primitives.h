@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "clearance/kernels/signed_distance_result.h"
+
 namespace clearance::detail {
 
 /// A squared length below this (relative to the squared scale involved) is
@@ -37,6 +39,25 @@ inline Eigen::Vector3d perpendicular_part(const Eigen::Vector3d& v, const Eigen:
 inline Eigen::Vector3d normalized_or(const Eigen::Vector3d& v, const Eigen::Vector3d& fallback) noexcept {
   const double squared_norm = v.squaredNorm();
   return squared_norm > kNormalisableSquaredNorm ? Eigen::Vector3d(v / std::sqrt(squared_norm)) : fallback;
+}
+
+/// 1 / root for root = sqrt(squared) (squared > kNormalisableSquaredNorm and
+/// finite): the division of 1 by `squared` runs beside the square root
+/// instead of after it, and one reciprocal serves every component. Within
+/// 2 ulps of 1 / root.
+inline double inverse_of_root(double root, double squared) noexcept { return root * (1.0 / squared); }
+
+/// The result from values computed beforehand: stored as the last step, the
+/// compiler need not reload inputs that the result might alias, and no field
+/// is written twice (first NaN).
+inline SignedDistanceResult make_result(double distance, const Eigen::Vector3d& p_WA, const Eigen::Vector3d& p_WB,
+                                        const Eigen::Vector3d& n_AB_W) noexcept {
+  SignedDistanceResult r;
+  r.distance = distance;
+  r.p_WA = p_WA;
+  r.p_WB = p_WB;
+  r.n_AB_W = n_AB_W;
+  return r;
 }
 
 inline double clamp01(double t) noexcept { return std::min(1.0, std::max(0.0, t)); }
@@ -89,9 +110,10 @@ struct SegmentSegmentClosest {
   double d2_squared;
 };
 
-[[gnu::always_inline]] inline SegmentSegmentClosest closest_points_segment_segment(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1,
-                                                            const Eigen::Vector3d& p2,
-                                                            const Eigen::Vector3d& q2) noexcept {
+[[gnu::always_inline]] inline SegmentSegmentClosest closest_points_segment_segment(const Eigen::Vector3d& p1,
+                                                                                   const Eigen::Vector3d& q1,
+                                                                                   const Eigen::Vector3d& p2,
+                                                                                   const Eigen::Vector3d& q2) noexcept {
   const Eigen::Vector3d d1 = q1 - p1;
   const Eigen::Vector3d d2 = q2 - p2;
   const Eigen::Vector3d r = p1 - p2;
