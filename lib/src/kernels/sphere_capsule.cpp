@@ -6,27 +6,37 @@ namespace clearance {
 
 SignedDistanceResult signed_distance(const Sphere& a, const Capsule& b) noexcept {
   const Eigen::Vector3d core = b.p_WQ - b.p_WP;
-  const double t = detail::closest_parameter_on_segment(a.p_WC, b.p_WP, b.p_WQ);
+  const double core_squared = core.squaredNorm();
+  // One reciprocal serves the parameter and the projection below. A core
+  // shorter than 1e-100 m (outside the promised range, shapes.h) acts as its
+  // start point, which keeps the reciprocal finite.
+  const double inv_core_squared = core_squared > detail::kNormalisableSquaredNorm ? 1.0 / core_squared : 0.0;
+  const double t_line = (a.p_WC - b.p_WP).dot(core) * inv_core_squared;
+  const double t = detail::clamp01(t_line);
   const Eigen::Vector3d p_WCore = b.p_WP + t * core;
   const Eigen::Vector3d d = p_WCore - a.p_WC;
   // At an interior core point the offset is perpendicular to the core; drop
   // the rounding left along it so the witness stays on the capsule's surface.
-  const bool interior = t > 0.0 && t < 1.0;
-  const Eigen::Vector3d offset = interior ? detail::perpendicular_part(d, core) : d;
-  const double coordinates = std::max({a.p_WC.cwiseAbs().maxCoeff(), b.p_WP.cwiseAbs().maxCoeff(),
-                                       b.p_WQ.cwiseAbs().maxCoeff()});
-  SignedDistanceResult r;
-  if (offset.norm() > detail::kCoincidentRelative * coordinates &&
-      offset.squaredNorm() > detail::kNormalisableSquaredNorm) {
-    r.n_AB_W = offset.normalized();
+  const bool interior = t_line > 0.0 && t_line < 1.0;
+  const double along = interior ? d.dot(core) * inv_core_squared : 0.0;
+  const Eigen::Vector3d offset = d - along * core;
+  const double coordinates =
+      std::max({a.p_WC.cwiseAbs().maxCoeff(), b.p_WP.cwiseAbs().maxCoeff(), b.p_WQ.cwiseAbs().maxCoeff()});
+  const double offset_squared = offset.squaredNorm();
+  // |offset| is the centre's distance from the core (what was dropped is
+  // rounding), so it gives the distance too: one square root.
+  const double offset_norm = std::sqrt(offset_squared);
+  Eigen::Vector3d n;
+  if (offset_norm > detail::kCoincidentRelative * coordinates && offset_squared > detail::kNormalisableSquaredNorm) {
+    n = offset * detail::inverse_of_root(offset_norm, offset_squared);
   } else {
     // Centre on the core: any direction perpendicular to the core separates fastest.
-    r.n_AB_W = core.squaredNorm() > 0.0 ? detail::any_perpendicular(core) : Eigen::Vector3d::UnitZ();
+    n = core_squared > 0.0 ? detail::any_perpendicular(core) : Eigen::Vector3d::UnitZ();
   }
-  r.distance = d.norm() - a.radius - b.radius;
-  r.p_WA = a.p_WC + a.radius * r.n_AB_W;
-  r.p_WB = p_WCore - b.radius * r.n_AB_W;
-  return r;
+  const double distance = offset_norm - a.radius - b.radius;
+  const Eigen::Vector3d p_WA = a.p_WC + a.radius * n;
+  const Eigen::Vector3d p_WB = p_WCore - b.radius * n;
+  return detail::make_result(distance, p_WA, p_WB, n);
 }
 
 }  // namespace clearance
