@@ -10,15 +10,17 @@ SignedDistanceResult signed_distance(const Sphere& a, const Box& b) noexcept {
   const Eigen::Vector3d p_BC = R_WB.transpose() * (a.p_WC - b.X_WB.translation());
   const Eigen::Vector3d p_BClosest = detail::clamp_to_box(p_BC, h);
   const Eigen::Vector3d d_B = p_BClosest - p_BC;
-  SignedDistanceResult r;
-  if (d_B.squaredNorm() > detail::kNormalisableSquaredNorm) {
+  const double squared_distance = d_B.squaredNorm();
+  if (squared_distance > detail::kNormalisableSquaredNorm) {
     // Centre outside: the clamp is the closest point (Ericson 5.1.3).
-    const double centre_distance = d_B.norm();
-    r.n_AB_W = R_WB * (d_B / centre_distance);
-    r.distance = centre_distance - a.radius;
-    r.p_WB = b.X_WB * p_BClosest;
-    r.p_WA = a.p_WC + a.radius * r.n_AB_W;
-    return r;
+    const double centre_distance = std::sqrt(squared_distance);
+    // Rotated before the square root, not after: the rotation leaves the
+    // chain of dependent steps (the kernel is latency-bound).
+    const Eigen::Vector3d d_W = R_WB * d_B;
+    const Eigen::Vector3d n_AB_W = d_W * detail::inverse_of_root(centre_distance, squared_distance);
+    const Eigen::Vector3d p_WB = b.X_WB * p_BClosest;
+    const Eigen::Vector3d p_WA = a.p_WC + a.radius * n_AB_W;
+    return detail::make_result(centre_distance - a.radius, p_WA, p_WB, n_AB_W);
   }
   // Centre inside or on the surface. Distance to the face on the centre's
   // side of each axis (the + side when the centre is on the mid-plane).
@@ -44,11 +46,9 @@ SignedDistanceResult signed_distance(const Sphere& a, const Box& b) noexcept {
     outward_B.normalize();
   }
   const Eigen::Vector3d outward_W = R_WB * outward_B;
-  r.n_AB_W = -outward_W;
-  r.distance = -(depth_of_centre + a.radius);
-  r.p_WB = a.p_WC + depth_of_centre * outward_W;
-  r.p_WA = a.p_WC - a.radius * outward_W;
-  return r;
+  const Eigen::Vector3d p_WB = a.p_WC + depth_of_centre * outward_W;
+  const Eigen::Vector3d p_WA = a.p_WC - a.radius * outward_W;
+  return detail::make_result(-(depth_of_centre + a.radius), p_WA, p_WB, -outward_W);
 }
 
 }  // namespace clearance
