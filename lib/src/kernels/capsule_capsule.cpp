@@ -24,15 +24,14 @@ Eigen::Vector3d crossing_normal(const Capsule& a, const Capsule& b, const Eigen:
 }  // namespace
 
 SignedDistanceResult signed_distance(const Capsule& a, const Capsule& b) noexcept {
-  const detail::SegmentSegmentClosest closest =
-      detail::closest_points_segment_segment(a.p_WP, a.p_WQ, b.p_WP, b.p_WQ);
+  const detail::SegmentSegmentClosest closest = detail::closest_points_segment_segment(a.p_WP, a.p_WQ, b.p_WP, b.p_WQ);
   const Eigen::Vector3d d_a = a.p_WQ - a.p_WP;
   const Eigen::Vector3d d_b = b.p_WQ - b.p_WP;
   const Eigen::Vector3d& plane_normal = closest.d1_cross_d2;
   const double sin2_scaled = plane_normal.squaredNorm();
   const double lengths_squared = closest.d1_squared * closest.d2_squared;
-  const bool cores_parallel = !(sin2_scaled > detail::kParallelSinSquared * lengths_squared &&
-                                sin2_scaled > detail::kNormalisableSquaredNorm);
+  const bool cores_parallel =
+      !(sin2_scaled > detail::kParallelSinSquared * lengths_squared && sin2_scaled > detail::kNormalisableSquaredNorm);
   const bool interior_a = closest.s > 0.0 && closest.s < 1.0;
   const bool interior_b = closest.t > 0.0 && closest.t < 1.0;
   const double coordinates = std::max({a.p_WP.cwiseAbs().maxCoeff(), a.p_WQ.cwiseAbs().maxCoeff(),
@@ -45,31 +44,34 @@ SignedDistanceResult signed_distance(const Capsule& a, const Capsule& b) noexcep
   const Eigen::Vector3d d = closest.c2 - closest.c1;
   const double core_distance = std::sqrt(closest.squared_distance);
   Eigen::Vector3d offset = d;
-  // |offset| when offset is d itself: saves a square root on the common path.
+  // |offset|² and |offset| when offset is d itself: saves a square root on
+  // the common path.
+  double offset_squared = closest.squared_distance;
   double offset_norm = core_distance;
   if (interior_a && interior_b && !cores_parallel) {
     if (closest.squared_distance * lengths_squared < sin2_scaled * coordinates * coordinates) {
       offset = (d.dot(plane_normal) / sin2_scaled) * plane_normal;
-      offset_norm = offset.norm();
+      offset_squared = offset.squaredNorm();
+      offset_norm = std::sqrt(offset_squared);
     }
   } else if (interior_a) {
     offset = detail::perpendicular_part(d, d_a);
-    offset_norm = offset.norm();
+    offset_squared = offset.squaredNorm();
+    offset_norm = std::sqrt(offset_squared);
   } else if (interior_b) {
     offset = detail::perpendicular_part(d, d_b);
-    offset_norm = offset.norm();
+    offset_squared = offset.squaredNorm();
+    offset_norm = std::sqrt(offset_squared);
   }
-  SignedDistanceResult r;
-  if (offset_norm > detail::kCoincidentRelative * coordinates &&
-      offset_norm * offset_norm > detail::kNormalisableSquaredNorm) {
-    r.n_AB_W = offset / offset_norm;
+  Eigen::Vector3d n;
+  if (offset_norm > detail::kCoincidentRelative * coordinates && offset_squared > detail::kNormalisableSquaredNorm) {
+    n = offset * detail::inverse_of_root(offset_norm, offset_squared);
   } else {
-    r.n_AB_W = crossing_normal(a, b, plane_normal, cores_parallel);
+    n = crossing_normal(a, b, plane_normal, cores_parallel);
   }
-  r.distance = core_distance - a.radius - b.radius;
-  r.p_WA = closest.c1 + a.radius * r.n_AB_W;
-  r.p_WB = closest.c2 - b.radius * r.n_AB_W;
-  return r;
+  const Eigen::Vector3d p_WA = closest.c1 + a.radius * n;
+  const Eigen::Vector3d p_WB = closest.c2 - b.radius * n;
+  return detail::make_result(core_distance - a.radius - b.radius, p_WA, p_WB, n);
 }
 
 }  // namespace clearance
