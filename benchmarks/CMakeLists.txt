@@ -4,7 +4,7 @@ target_link_libraries(kernel_bench PRIVATE clearance::validation benchmark::benc
 target_compile_definitions(kernel_bench PRIVATE CLEARANCE_BUILD_TYPE="$<IF:$<CONFIG:>,none,$<CONFIG>>")
 
 add_executable(monitor_bench monitor_bench.cpp monitor_perception_bench.cpp)
-target_link_libraries(monitor_bench PRIVATE clearance::fcl clearance::monitor clearance::perception_io octomap
+target_link_libraries(monitor_bench PRIVATE clearance::fcl clearance::monitor clearance::perception_io clearance::validation octomap
   benchmark::benchmark)
 target_compile_definitions(monitor_bench PRIVATE CLEARANCE_BUILD_TYPE="$<IF:$<CONFIG:>,none,$<CONFIG>>"
                                                  CLEARANCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -69,6 +69,7 @@
 #include "clearance/monitor/monitor.h"
 #include "clearance/robot/srdf.h"
 #include "clearance/robot/urdf_loader.h"
+#include "clearance/validation/large_robot.h"
 
 namespace {
 
@@ -389,42 +390,15 @@ constexpr double kLargeArmRadius = 0.012;
 /// Joint range (rad): the arms bend into gentle curves, not knots.
 constexpr double kLargeArmJointLimit = 0.3;
 
-/// URDF of the large robot: base_link (box) -> torso_link (prismatic lift,
-/// box column) -> left_/right_ arms of kLargeArmLinks revolute links with
-/// axes alternating between x and y, mounted at the torso's top and tilted
-/// outwards by 0.6 rad.
+/// URDF of the large robot (validation/large_robot.h) with the constants above.
 std::string large_robot_urdf() {
-  std::ostringstream u;
-  u << "<?xml version=\"1.0\"?>\n<robot name=\"large_dual_arm\">\n"
-    << "  <link name=\"base_link\"><collision><origin xyz=\"0 0 0.15\"/><geometry><box size=\"0.6 0.6 "
-       "0.3\"/></geometry></collision></link>\n"
-    << "  <joint name=\"torso_joint\" type=\"prismatic\"><parent link=\"base_link\"/><child link=\"torso_link\"/>"
-       "<origin xyz=\"0 0 0.3\"/><axis xyz=\"0 0 1\"/><limit lower=\"0\" upper=\"0.3\" effort=\"100\" "
-       "velocity=\"0.1\"/></joint>\n"
-    << "  <link name=\"torso_link\"><collision><origin xyz=\"0 0 0.3\"/><geometry><box size=\"0.2 0.3 "
-       "0.6\"/></geometry></collision></link>\n";
-  for (const char* side : {"left", "right"}) {
-    const double sign = std::strcmp(side, "left") == 0 ? 1.0 : -1.0;
-    std::string parent = "torso_link";
-    for (int k = 0; k < kLargeArmLinks; ++k) {
-      const std::string link = std::string(side) + "_link_" + std::to_string(k);
-      u << "  <joint name=\"" << side << "_joint_" << k << "\" type=\"revolute\"><parent link=\"" << parent
-        << "\"/><child link=\"" << link << "\"/>";
-      if (k == 0) {
-        u << "<origin xyz=\"0 " << sign * 0.2 << " 0.65\" rpy=\"" << -sign * 0.6 << " 0 0\"/>";
-      } else {
-        u << "<origin xyz=\"0 0 " << kLargeArmLink << "\"/>";
-      }
-      u << "<axis xyz=\"" << (k % 2 == 0 ? "1 0 0" : "0 1 0") << "\"/><limit lower=\"" << -kLargeArmJointLimit
-        << "\" upper=\"" << kLargeArmJointLimit << "\" effort=\"10\" velocity=\"1\"/></joint>\n";
-      u << "  <link name=\"" << link << "\"><collision><origin xyz=\"0 0 " << 0.5 * kLargeArmLink
-        << "\"/><geometry><cylinder radius=\"" << kLargeArmRadius << "\" length=\"" << kLargeArmCore
-        << "\"/></geometry></collision></link>\n";
-      parent = link;
-    }
-  }
-  u << "</robot>\n";
-  return u.str();
+  clearance::validation::LargeRobotOptions options;
+  options.arm_links = kLargeArmLinks;
+  options.link_length = kLargeArmLink;
+  options.core = kLargeArmCore;
+  options.radius = kLargeArmRadius;
+  options.joint_limit = kLargeArmJointLimit;
+  return clearance::validation::large_robot_urdf(options);
 }
 
 /// The large robot's model, loaded from a temporary copy of its URDF.

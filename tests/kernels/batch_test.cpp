@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <random>
 #include <string>
 #include <variant>
 #include <vector>
@@ -189,6 +190,45 @@ TEST(Batch, PairDistances) {
     for (std::size_t i = 0; i < n; ++i) {
       const double scalar = signed_distance(cs.singles[i], cs.elements[i]).distance;
       ASSERT_LE(std::abs(out[i] - scalar), kRelative * cs.scales[i]) << "capsule-sphere pair " << i;
+    }
+  });
+}
+
+// Box gaps against geometry/aabb.h's gap_squared, and the candidate list
+// against a plain filter, on random boxes (some overlapping, some apart).
+TEST(Batch, BoxGaps) {
+  std::mt19937_64 rng(kSeed);
+  std::uniform_real_distribution<double> centre(-2.0, 2.0), half(0.0, 0.6);
+  const auto random_box = [&] {
+    const Eigen::Vector3d c(centre(rng), centre(rng), centre(rng));
+    const Eigen::Vector3d h(half(rng), half(rng), half(rng));
+    return Aabb{c - h, c + h};
+  };
+  std::vector<Aabb> boxes(1000);
+  for (Aabb& b : boxes) b = random_box();
+  AabbColumns columns;
+  for (const Aabb& b : boxes) columns.push_back(b);
+  for_each_target([&] {
+    std::vector<double> out(boxes.size() + kBatchPadding);
+    std::vector<std::uint16_t> candidates(boxes.size());
+    for (int trial = 0; trial < 20; ++trial) {
+      const Aabb box = random_box();
+      const std::size_t begin = static_cast<std::size_t>(trial) * 7, end = boxes.size() - static_cast<std::size_t>(trial);
+      batch_gap_squared(box, columns, begin, end, out.data());
+      // Equal to rounding (the sum's order and fused multiply-adds differ).
+      for (std::size_t i = begin; i < end; ++i) {
+        const double g2 = gap_squared(box, boxes[i]);
+        ASSERT_NEAR(out[i - begin], g2, 1e-15 * (1.0 + g2)) << i;
+      }
+      const double limit2 = 0.25 * trial * 0.1;
+      const std::size_t count = batch_gaps_below(box, columns, begin, end, limit2, out.data(), candidates.data());
+      std::vector<std::uint16_t> expected;
+      for (std::size_t i = begin; i < end; ++i) {
+        if (out[i - begin] < limit2) expected.push_back(static_cast<std::uint16_t>(i - begin));
+      }
+      ASSERT_EQ(std::vector<std::uint16_t>(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(count)),
+                expected)
+          << "trial " << trial;
     }
   });
 }

@@ -14,10 +14,12 @@
 #include <vector>
 
 #include "clearance/robot/urdf_loader.h"
+#include "clearance/validation/large_robot.h"
 #include "support/expect_throw_naming.h"
 #include "support/monitor_oracle.h"
 #include "support/monitor_scenes.h"
 #include "support/robot_configurations.h"
+#include "support/temp_files.h"
 
 namespace clearance {
 namespace {
@@ -317,6 +319,37 @@ TEST(Monitor, OracleAgreesOnHandModel) {
   const auto moved = testing::oracle_minimums(model, arms, Eigen::Vector3d(0.0, kPi / 2, 0.0),
                                               testing::oracle_base_pose(2.0, -1.0, kPi / 2), {});
   EXPECT_NEAR(moved[static_cast<int>(PairClass::kArmArm)], 0.2 - 0.09, kHandTol);
+}
+
+// Two 30-link capsule arms: long runs of pairs sharing an element, the path
+// where the box gaps come from the batched kernels (closest_robot_pair),
+// against the oracle's every pair.
+TEST(Monitor, GeneratedLargeRobotAgreesWithOracle) {
+  validation::LargeRobotOptions options;
+  options.arm_links = 30;
+  options.joint_limit = 0.8;  // curled enough for the arms to come close
+  testing::TempDir dir;
+  const RobotModel model = load_urdf(dir.write("large.urdf", validation::large_robot_urdf(options)));
+  const std::vector<int> arms = testing::arms_by_prefix(model, {"left_", "right_"});
+  Monitor monitor(model);
+  ASSERT_GT(monitor.num_robot_pairs(), 1500);
+  const std::vector<Shape> obstacles = {Sphere(Vector3d(0.3, 0.4, 1.2), 0.1), Sphere(Vector3d(-0.2, -0.5, 1.0), 0.05)};
+  for (const Shape& o : obstacles) monitor.add_obstacle(o);
+  std::mt19937_64 rng(20261218);
+  for (int trial = 0; trial < 40; ++trial) {
+    const Eigen::VectorXd q = testing::random_q(model, rng);
+    ASSERT_EQ(monitor.update(q, BasePose{}), KinematicsStatus::kOk);
+    const auto expected = testing::oracle_minimums(model, arms, q, Eigen::Isometry3d::Identity(), obstacles);
+    for (int c = 0; c < kNumPairClasses; ++c) {
+      const double got = monitor.closest(static_cast<PairClass>(c)).distance();
+      const double want = expected[static_cast<std::size_t>(c)];
+      if (std::isinf(want)) {
+        EXPECT_TRUE(std::isinf(got)) << "trial " << trial << " class " << c;
+      } else {
+        EXPECT_NEAR(got, want, 1e-12) << "trial " << trial << " class " << c;
+      }
+    }
+  }
 }
 
 TEST(Monitor, ExplicitArms) {

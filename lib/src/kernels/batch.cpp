@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <iterator>
 #include <limits>
@@ -283,6 +284,24 @@ struct CapsuleSpherePairs {
   }
 };
 
+struct BoxGaps {
+  V lower[3], upper[3];
+  const double* const* columns;
+  HWY_INLINE V operator()(std::size_t i) const {
+    const D d;
+    const V zero = hn::Zero(d);
+    V sum = zero;
+    for (int k = 0; k < 3; ++k) {
+      const V b_lower = hn::LoadU(d, columns[k] + i);
+      const V b_upper = hn::LoadU(d, columns[3 + k] + i);
+      // gap_squared: max(a.lower - b.upper, b.lower - a.upper, 0) per axis.
+      const V g = hn::Max(hn::Max(hn::Sub(lower[k], b_upper), hn::Sub(b_lower, upper[k])), zero);
+      sum = hn::Add(sum, hn::Mul(g, g));
+    }
+    return sum;
+  }
+};
+
 SphereSpheres MakeLane(const Sphere& a, const bd::SphereSoA& b) {
   return {Broadcast3(a.p_WC.x(), a.p_WC.y(), a.p_WC.z()), hn::Set(D(), a.radius), b};
 }
@@ -342,6 +361,42 @@ void CapsuleCapsulePairDistances(const bd::CapsuleSoA& a, const bd::CapsuleSoA& 
 void CapsuleSpherePairDistances(const bd::CapsuleSoA& a, const bd::SphereSoA& b, std::size_t n, double* out) {
   ForEachVector(0, n, out, CapsuleSpherePairs{a, b});
 }
+BoxGaps MakeBoxGaps(const Aabb& box, const double* const* columns) {
+  const D d;
+  BoxGaps lane{};
+  for (int k = 0; k < 3; ++k) {
+    lane.lower[k] = hn::Set(d, box.lower[k]);
+    lane.upper[k] = hn::Set(d, box.upper[k]);
+  }
+  lane.columns = columns;
+  return lane;
+}
+void GapSquared(const Aabb& box, const double* const* columns, std::size_t begin, std::size_t end, double* out) {
+  ForEachVector(begin, end, out, MakeBoxGaps(box, columns));
+}
+std::size_t GapsBelow(const Aabb& box, const double* const* columns, std::size_t begin, std::size_t end,
+                      double limit2, double* HWY_RESTRICT gaps, std::uint16_t* HWY_RESTRICT candidates) {
+  const D d;
+  const std::size_t N = hn::Lanes(d);
+  const BoxGaps lane = MakeBoxGaps(box, columns);
+  const V limit = hn::Set(d, limit2);
+  std::size_t count = 0;
+  for (std::size_t i = begin; i < end; i += N) {
+    const V g2 = lane(i);
+    // gaps holds whole vectors (batch.h): lanes past end are written, not listed.
+    hn::StoreU(g2, d, gaps + (i - begin));
+    std::uint8_t bits[8] = {};
+    hn::StoreMaskBits(d, hn::Lt(g2, limit), bits);
+    std::uint64_t mask = 0;
+    std::memcpy(&mask, bits, sizeof bits);
+    if (end - i < N) mask &= (std::uint64_t{1} << (end - i)) - 1;
+    while (mask != 0) {
+      candidates[count++] = static_cast<std::uint16_t>(i - begin + static_cast<std::size_t>(__builtin_ctzll(mask)));
+      mask &= mask - 1;
+    }
+  }
+  return count;
+}
 
 }  // namespace clearance::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
@@ -382,13 +437,16 @@ struct Table {
   decltype(&portable::CapsuleCapsuleArgMin) capsule_capsule_min;
   decltype(&portable::CapsuleCapsulePairDistances) capsule_capsule_pairs;
   decltype(&portable::CapsuleSpherePairDistances) capsule_sphere_pairs;
+  decltype(&portable::GapSquared) gap_squared;
+  decltype(&portable::GapsBelow) gaps_below;
 };
 
 #define CLEARANCE_BATCH_TABLE(NS, NAME, RUNS)                                                                  \
   Table {                                                                                                      \
     NAME, RUNS, &NS::SphereSphereDistances, &NS::CapsuleSphereDistances, &NS::BoxSphereDistances,             \
         &NS::CapsuleCapsuleDistances, &NS::SphereSphereArgMin, &NS::CapsuleSphereArgMin, &NS::BoxSphereArgMin, \
-        &NS::CapsuleCapsuleArgMin, &NS::CapsuleCapsulePairDistances, &NS::CapsuleSpherePairDistances          \
+        &NS::CapsuleCapsuleArgMin, &NS::CapsuleCapsulePairDistances, &NS::CapsuleSpherePairDistances,         \
+        &NS::GapSquared, &NS::GapsBelow                                                                      \
   }
 
 struct CpuFeatures {
@@ -455,10 +513,22 @@ const Table* widest() {
 
 std::atomic<const Table*> g_table{nullptr};
 
+// The environment's CLEARANCE_BATCH_TARGET, if it names a target this CPU
+// runs, else the widest.
+const Table* initial() {
+  const char* name = std::getenv("CLEARANCE_BATCH_TARGET");
+  if (name != nullptr) {
+    for (const Table& t : kTables) {
+      if (t.runs() && std::strcmp(t.name, name) == 0) return &t;
+    }
+  }
+  return widest();
+}
+
 const Table& table() {
   const Table* t = g_table.load(std::memory_order_acquire);
   if (t == nullptr) {
-    t = widest();
+    t = initial();
     g_table.store(t, std::memory_order_release);
   }
   return *t;
@@ -609,6 +679,37 @@ BatchClosest batch_closest(const Box& a, const SphereColumns& b, std::size_t beg
 }
 BatchClosest batch_closest(const Capsule& a, const CapsuleColumns& b, std::size_t begin, std::size_t end) noexcept {
   return closest_of(a, b, begin, end, table().capsule_capsule_min(a, soa(b), begin, end));
+}
+
+void AabbColumns::reserve(std::size_t n) {
+  for (auto& column : columns_) reserve_column(column, n);
+}
+
+void AabbColumns::push_back(const Aabb& box) {
+  for (auto& column : columns_) ensure_slot(column, size_, 0.0);
+  ++size_;
+  set(size_ - 1, box);
+}
+
+void AabbColumns::set(std::size_t i, const Aabb& box) noexcept {
+  for (int k = 0; k < 3; ++k) {
+    columns_[k][i] = box.lower[k];
+    columns_[3 + k][i] = box.upper[k];
+  }
+}
+
+void batch_gap_squared(const Aabb& box, const AabbColumns& b, std::size_t begin, std::size_t end,
+                       double* out) noexcept {
+  const double* columns[6];
+  for (int k = 0; k < 6; ++k) columns[k] = b.column(k);
+  table().gap_squared(box, columns, begin, end, out);
+}
+
+std::size_t batch_gaps_below(const Aabb& box, const AabbColumns& b, std::size_t begin, std::size_t end,
+                             double limit2, double* gaps, std::uint16_t* candidates) noexcept {
+  const double* columns[6];
+  for (int k = 0; k < 6; ++k) columns[k] = b.column(k);
+  return table().gaps_below(box, columns, begin, end, limit2, gaps, candidates);
 }
 
 const char* batch_target_name() noexcept { return table().name; }

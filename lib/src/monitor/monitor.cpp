@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
 
+#include "clearance/kernels/batch.h"
 #include "clearance/kernels/signed_distance.h"
 #include "clearance/monitor/shape_set.h"
 #include "clearance/perception/point_cloud.h"
@@ -115,6 +117,9 @@ std::string common_prefix_name(const RobotModel& model, const std::vector<int>& 
 constexpr int kElementsPerGroup = 4;
 // Element gaps a leaf keeps between its two passes; larger groups recompute.
 constexpr std::size_t kCachedGaps = 64;
+/// Runs shorter than this test their pairs' boxes one by one (a batch call
+/// costs about as much as a few scalar tests).
+constexpr int kMinBatchedRun = 4;
 
 bool is_halfspace(const Shape& shape) noexcept { return std::holds_alternative<Halfspace>(shape); }
 
@@ -159,6 +164,9 @@ Monitor::Monitor(RobotModel model, MonitorOptions options) : model_(std::move(mo
   element_shapes_W_.resize(elements_.size());
   element_boxes_.resize(elements_.size());
   element_spheres_.resize(elements_.size());
+  element_box_columns_.reserve(elements_.size());
+  for (std::size_t e = 0; e < elements_.size(); ++e) element_box_columns_.push_back(Aabb{});
+  list_pair_runs();
   update(model_.home_configuration(), BasePose{});
 }
 
@@ -267,6 +275,39 @@ void Monitor::list_pairs(const MonitorOptions& options) {
                          [](const RobotPair& p, int cls) { return static_cast<int>(p.pair_class) < cls; }) -
         robot_pairs_.begin());
   }
+}
+
+void Monitor::list_pair_runs() {
+  pair_runs_.clear();
+  const auto other = [](const RobotPair& p, int pivot) { return p.a == pivot ? p.b : p.a; };
+  for (int c = 0; c < kNumPairClasses; ++c) {
+    run_begin_[static_cast<std::size_t>(c)] = static_cast<int>(pair_runs_.size());
+    const int end = class_begin_[static_cast<std::size_t>(c) + 1];
+    for (int k = class_begin_[static_cast<std::size_t>(c)]; k < end;) {
+      const RobotPair& p = robot_pairs_[static_cast<std::size_t>(k)];
+      // Pivot: the element the next pair shares (arm-base pairs list the
+      // arm's element first, so a run may share b).
+      int pivot = p.a;
+      if (k + 1 < end) {
+        const RobotPair& q = robot_pairs_[static_cast<std::size_t>(k) + 1];
+        if (q.a != p.a && (q.b == p.b || q.a == p.b)) pivot = p.b;
+      }
+      PairRun run{k, k + 1, pivot, other(p, pivot), other(p, pivot)};
+      // Others strictly increasing (the query merges them with the batch's
+      // candidates) and within kMaxRunSpan of the first.
+      while (run.end < end) {
+        const RobotPair& q = robot_pairs_[static_cast<std::size_t>(run.end)];
+        if (q.a != pivot && q.b != pivot) break;
+        const int o = other(q, pivot);
+        if (o <= run.last || o - run.first >= kMaxRunSpan) break;
+        run.last = o;
+        ++run.end;
+      }
+      pair_runs_.push_back(run);
+      k = run.end;
+    }
+  }
+  run_begin_[kNumPairClasses] = static_cast<int>(pair_runs_.size());
 }
 
 // --- Obstacles.
@@ -475,6 +516,7 @@ void Monitor::place_elements() noexcept {
                                        link.collisions[static_cast<std::size_t>(el.element)].shape_L);
     element_boxes_[e] = aabb_of(element_shapes_W_[e]);
     element_spheres_[e] = bounding_sphere_of(element_shapes_W_[e]);
+    element_box_columns_.set(e, element_boxes_[e]);
   }
   auto fit = [this](ElementGroup& group) {
     group.box = Aabb{};
@@ -507,14 +549,51 @@ MonitorPair Monitor::robot_pair_result(const RobotPair& pair, const SignedDistan
 // Pruned by the boxes against the best so far. (Visiting the pair with the
 // nearest boxes first cost more instructions than it saved on our robots.)
 void Monitor::closest_robot_pair(PairClass pair_class, MonitorPair& best) const noexcept {
-  const int c = static_cast<int>(pair_class);
-  for (int i = class_begin_[static_cast<std::size_t>(c)]; i < class_begin_[static_cast<std::size_t>(c) + 1]; ++i) {
-    const RobotPair& p = robot_pairs_[static_cast<std::size_t>(i)];
-    const std::size_t a = static_cast<std::size_t>(p.a);
-    const std::size_t b = static_cast<std::size_t>(p.b);
-    if (!may_be_closer_than(element_boxes_[a], element_boxes_[b], best.result.distance)) continue;
-    const SignedDistanceResult r = signed_distance(element_shapes_W_[a], element_shapes_W_[b]);
+  const std::size_t c = static_cast<std::size_t>(pair_class);
+  auto consider = [&](const RobotPair& p, double g2) {
+    if (!gap_may_be_closer_than(g2, best.result.distance)) return;
+    const SignedDistanceResult r = signed_distance(element_shapes_W_[static_cast<std::size_t>(p.a)],
+                                                   element_shapes_W_[static_cast<std::size_t>(p.b)]);
     if (r.distance < best.result.distance) best = robot_pair_result(p, r);
+  };
+  // Robots with thousands of pairs spend most of this query on box tests:
+  // a run's gaps come from one batch call (one box against a contiguous
+  // range), which also lists the pairs below the bound at the call; each is
+  // then pruned as pair by pair, against the bound as it falls.
+  std::array<double, kMaxRunSpan + kBatchPadding> gaps;
+  std::array<std::uint16_t, kMaxRunSpan> candidates;
+  // Another pair of the run is a candidate while its gap squared is below
+  // the bound squared; for bounds whose square is not a normal number every
+  // pair is listed and the exact rule decides.
+  const auto limit2 = [&best] {
+    const double bound = best.result.distance;
+    return bound > 1e-150 ? bound * bound : std::numeric_limits<double>::infinity();
+  };
+  for (int r = run_begin_[c]; r < run_begin_[c + 1]; ++r) {
+    const PairRun& run = pair_runs_[static_cast<std::size_t>(r)];
+    if (run.end - run.begin < kMinBatchedRun) {
+      for (int k = run.begin; k < run.end; ++k) {
+        const RobotPair& p = robot_pairs_[static_cast<std::size_t>(k)];
+        consider(p, gap_squared(element_boxes_[static_cast<std::size_t>(p.a)],
+                                element_boxes_[static_cast<std::size_t>(p.b)]));
+      }
+      continue;
+    }
+    // Offsets o = other - first of the run's pairs, in order, pair k at o.
+    const std::size_t count =
+        batch_gaps_below(element_boxes_[static_cast<std::size_t>(run.pivot)], element_box_columns_,
+                         static_cast<std::size_t>(run.first), static_cast<std::size_t>(run.last) + 1, limit2(),
+                         gaps.data(), candidates.data());
+    if (count == 0) continue;
+    // Pairs list their others in increasing order within a run, so the
+    // candidates are matched by a merge.
+    std::size_t next = 0;
+    for (int k = run.begin; k < run.end && next < count; ++k) {
+      const RobotPair& p = robot_pairs_[static_cast<std::size_t>(k)];
+      const int offset = (p.a == run.pivot ? p.b : p.a) - run.first;
+      while (next < count && candidates[next] < offset) ++next;
+      if (next < count && candidates[next] == offset) consider(p, gaps[static_cast<std::size_t>(offset)]);
+    }
   }
 }
 

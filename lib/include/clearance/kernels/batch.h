@@ -18,8 +18,10 @@
 // concurrently on shared columns.
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
+#include "clearance/geometry/aabb.h"
 #include "clearance/geometry/shapes.h"
 #include "clearance/kernels/signed_distance_result.h"
 
@@ -74,6 +76,38 @@ class CapsuleColumns {
   std::size_t size_ = 0;
 };
 
+/// Axis-aligned boxes as columns: lower and upper corners (m).
+class AabbColumns {
+ public:
+  AabbColumns() = default;
+  void reserve(std::size_t n);
+  void clear() noexcept { size_ = 0; }
+  void push_back(const Aabb& box);
+  /// Overwrites box i < size().
+  void set(std::size_t i, const Aabb& box) noexcept;
+  std::size_t size() const noexcept { return size_; }
+  /// Column k of 6: lower x, y, z, upper x, y, z.
+  const double* column(int k) const noexcept { return columns_[k].data(); }
+
+ private:
+  std::vector<double> columns_[6];
+  std::size_t size_ = 0;
+};
+
+/// out[i - begin] = gap_squared(box, b[i]) (geometry/aabb.h) for i in
+/// [begin, end) (end <= b.size()).
+void batch_gap_squared(const Aabb& box, const AabbColumns& b, std::size_t begin, std::size_t end,
+                       double* out) noexcept;
+
+/// batch_gap_squared into gaps (which must hold end - begin rounded up to
+/// kBatchPadding: whole vectors are stored), and the offsets i - begin of
+/// the boxes whose squared gap is below `limit2` listed in order into
+/// candidates (at most end - begin entries; end - begin <= 65536); returns
+/// how many. For pruning against a bound b > 0 pass b * b (the caller re-checks
+/// its exact rule on each candidate), +inf to list every box.
+std::size_t batch_gaps_below(const Aabb& box, const AabbColumns& b, std::size_t begin, std::size_t end,
+                             double limit2, double* gaps, std::uint16_t* candidates) noexcept;
+
 /// The closest primitive of a batch: its index and the scalar kernel's
 /// answer for it (A the single shape, B the batch's primitive). An empty
 /// range gives index = size_t(-1) and distance +inf (other fields NaN).
@@ -107,7 +141,9 @@ BatchClosest batch_closest(const Capsule& a, const CapsuleColumns& b, std::size_
 
 /// The instruction set the batch functions dispatch to ("AVX3", "AVX2",
 /// "SSE4", "SSSE3" or the portable "SCALAR"/"EMU128", Highway's names): the
-/// widest this CPU and OS run, unless force_batch_target chose another.
+/// widest this CPU and OS run, unless the environment variable
+/// CLEARANCE_BATCH_TARGET names another this CPU runs (read at the first
+/// batch call) or force_batch_target chose one.
 const char* batch_target_name() noexcept;
 
 /// Every instruction set compiled into the batch functions that this CPU

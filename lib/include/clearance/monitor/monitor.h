@@ -76,6 +76,7 @@
 #include "clearance/geometry/aabb.h"
 #include "clearance/geometry/bounding_sphere.h"
 #include "clearance/geometry/shapes.h"
+#include "clearance/kernels/batch.h"
 #include "clearance/kernels/signed_distance_result.h"
 #include "clearance/monitor/aabb_tree.h"
 #include "clearance/robot/kinematics.h"
@@ -361,6 +362,7 @@ class Monitor {
 
   void group_links(const MonitorOptions& options);
   void list_pairs(const MonitorOptions& options);
+  void list_pair_runs();
   void place_elements() noexcept;
   int slot_of(ObstacleHandle handle) const;
   Body element_body(int e) const noexcept;
@@ -387,7 +389,17 @@ class Monitor {
   std::vector<Shape> element_shapes_W_;
   std::vector<Aabb> element_boxes_;
   std::vector<BoundingSphere> element_spheres_;
-  std::vector<RobotPair> robot_pairs_;                  // sorted by class
+  AabbColumns element_box_columns_;     // element_boxes_, for batch_gap_squared
+  std::vector<RobotPair> robot_pairs_;  // sorted by class, then a, then b
+  /// A run of robot_pairs_ [begin, end) of one class sharing element
+  /// `pivot`, the others in [first, last] (fewer than kMaxRunSpan): one
+  /// batch of box gaps each.
+  struct PairRun {
+    int begin, end, pivot, first, last;
+  };
+  static constexpr int kMaxRunSpan = 256;
+  std::vector<PairRun> pair_runs_;                    // in robot_pairs_ order
+  std::array<int, kNumPairClasses + 1> run_begin_{};  // pair_runs_ of class c: [begin[c], begin[c + 1])
   std::array<int, kNumPairClasses + 1> class_begin_{};  // robot_pairs_ of class c: [begin[c], begin[c + 1])
   std::vector<ElementGroup> arm_groups_;
   std::vector<ElementGroup> base_groups_;
