@@ -408,6 +408,61 @@ std::optional<LargeRobotReport> large_robot_report(const json& raw) {
   return r;
 }
 
+/// The Batch/<pair>/<count>/<engine> rows of kernel_bench: median CPU ns per
+/// pair (items = pairs) of the batch call, the scalar loop and FCL, with
+/// the goals (ns per pair at the largest count); nothing when none
+/// ran.
+std::optional<LargeRobotReport> batch_report(const json& raw) {
+  std::map<std::string, std::map<long, std::map<std::string, std::vector<double>>>> ns;  // pair -> count -> engine
+  for (const auto& b : raw.at("benchmarks")) {
+    if (b.value("run_type", "iteration") != "iteration" || b.value("error_occurred", false)) continue;
+    const std::string name = b.value("run_name", b.value("name", ""));
+    std::vector<std::string> parts;
+    std::stringstream ss(name);
+    for (std::string p; std::getline(ss, p, '/');) parts.push_back(p);
+    if (parts.size() != 4 || parts[0] != "Batch") continue;
+    const double pairs = counter(b, "pairs");
+    if (!(pairs > 0)) continue;
+    ns[parts[1]][std::stol(parts[2])][parts[3]].push_back(
+        to_ns(b.at("cpu_time").get<double>(), b.value("time_unit", "ns")) / pairs);
+  }
+  if (ns.empty()) return std::nullopt;
+  const std::map<std::string, double> goals = {
+      {"sphere-sphere", 1.0}, {"sphere-capsule", 1.0}, {"capsule-capsule", 2.0}, {"capsule-capsule-pairs", 2.0}};
+  const std::string target =
+      raw.contains("context") ? raw["context"].value("batch_target", std::string("?")) : std::string("?");
+  LargeRobotReport r;
+  std::ostringstream md;
+  md << "\n## Batched kernels (Batch)\n\n"
+     << "One shape against `count` primitives (batch_distances), or `count` independent pairs (-pairs), on the "
+        "instruction set "
+     << target << "; median CPU ns per pair.\n\n"
+     << "| pair | count | batch | scalar loop | FCL | scalar / batch | FCL / batch | goal | met |\n"
+     << "|---|--:|--:|--:|--:|--:|--:|--:|---|\n";
+  json rows = json::array();
+  for (const auto& [pair, counts] : ns) {
+    for (const auto& [count, engines] : counts) {
+      const auto med = [&](const char* e) { return engines.count(e) ? median(engines.at(e)) : NAN; };
+      const double batch = med("clearance"), scalar = med("clearance_scalar"), fcl = med("fcl");
+      const bool has_goal = goals.count(pair) > 0 && count == counts.rbegin()->first;
+      const double goal = has_goal ? goals.at(pair) : NAN;
+      md << "| " << pair << " | " << count << " | " << fmt(batch, 2) << " | " << fmt(scalar, 2) << " | "
+         << fmt(fcl, 1) << " | " << fmt(scalar / batch, 1) << " | " << fmt(fcl / batch, 0) << " | "
+         << (has_goal ? "<= " + fmt(goal, 0) : "") << " | "
+         << (has_goal ? (batch <= goal ? "yes" : "no") : "") << " |\n";
+      rows.push_back({{"pair", pair},
+                      {"count", count},
+                      {"clearance_ns_per_pair", number_or_null(batch)},
+                      {"scalar_ns_per_pair", number_or_null(scalar)},
+                      {"fcl_ns_per_pair", number_or_null(fcl)},
+                      {"goal_ns_per_pair", number_or_null(goal)}});
+    }
+  }
+  r.summary = {{"target", target}, {"rows", rows}};
+  r.markdown = md.str();
+  return r;
+}
+
 /// The perceived-obstacle rows: PointCloud/<engine>/<points> and
 /// Octomap/<engine>/<leaves> (median CPU time per loop, µs, FCL's over
 /// ours) and OctomapBuild/<leaves> (ms); nothing when none ran. Goals
@@ -582,6 +637,10 @@ int run(const BenchArgs& args) {
 
   json summary = summary_json(parsed, goals, raw, args, kernel_bench.string());
   std::string md = markdown(parsed, goals, raw, args);
+  if (const std::optional<LargeRobotReport> batch = batch_report(raw)) {
+    summary["batch"] = batch->summary;
+    md += batch->markdown;
+  }
   int status = 0;
   create_plots_dir(args);
   const std::optional<MonitorRun> monitor_run =
@@ -678,7 +737,7 @@ void add_bench_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--plots", args->plots_dir, "Folder for the PNG bar charts (created)")->required();
   cmd->add_option("--min-time", args->min_time_s, "Minimum seconds per case and repetition (kernel_bench default 0.5)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--filter", args->filter, "Regex on case names Kernel/<pair>/<state>/<engine>");
+  cmd->add_option("--filter", args->filter, "Regex on case names Kernel/<pair>/<state>/<engine> and Batch/<pair>/<count>/<engine>");
   cmd->add_option("--repetitions", args->repetitions, "Repetitions per case; medians are reported")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--kernel-bench", args->kernel_bench, "kernel_bench executable (default: next to clearance)");
