@@ -587,6 +587,21 @@ TEST(CapsuleBox, LatticeDegenerateConfigurations) {
 
 // Continuity through touching: a capsule lowered onto, then into, the top
 // face; the distance is the core's height above the face minus r throughout.
+// kernels_fuzzer: a core 5.4e-160 m long at the origin, deep inside a box of
+// half extent 1e4 m centred at z = 39: the depth is the way out through the
+// face z = -9961 (hand algebra). Its cross axes have subnormal squared lengths
+// and must not decide the depth (they gave -9952.34, |n| = 0.99913). The
+// query is below the promised range (shapes.h), so only the distance is held.
+TEST(CapsuleBox, SubnormalCoreInsideBox) {
+  const Capsule capsule(Vector3d(-3.4028118247724601e-161, -5.5799421815974053e-272, 0.0),
+                        Vector3d(-2.7447411590318349e-163, -5.4448000077721154e-160, 0.0), 0.0);
+  Isometry3d X_WB = Isometry3d::Identity();
+  X_WB.translation() = Vector3d(0.0, 0.0, 39.0);
+  const Box box(X_WB, Vector3d(1e4, 1e4, 1e4));
+  const SignedDistanceResult r = signed_distance(capsule, box);
+  EXPECT_NEAR(r.distance, -9961.0, 1e-12 * 3e4);
+}
+
 TEST(CapsuleBox, ContinuousAcrossTouching) {
   Box box;
   box.half_extents = Vector3d(1, 2, 3);

@@ -40,6 +40,14 @@ constexpr double kParallelTolerance = 1e-13;
 // by at most angle · |d|.
 constexpr double kCrossAxisSquaredTolerance = detail::kSquaredEpsilon;
 
+// A cross axis is also skipped when |e_i × d|² <= kNormalisableSquaredNorm:
+// a subnormal square normalises it inexactly (kernels_fuzzer: a 5e-160 m core
+// in a box gave |n| = 0.99913 and a depth 8.7 m off), and the face axes then
+// bound the depth to within |e_i × d| <= 1e-100 m.
+inline bool cross_axis_used(double uu, double dd) noexcept {
+  return uu > kCrossAxisSquaredTolerance * dd && uu > detail::kNormalisableSquaredNorm;
+}
+
 inline double clamp_to(double x, double h) noexcept { return std::min(std::max(x, -h), h); }
 
 // Shrinks [t0, t1] to the parameters t of p + t·d with |p + t·d| <= h (one
@@ -167,8 +175,8 @@ inline bool tied_run_midpoint(const double p[3], const double d[3], const double
   return true;
 }
 
-inline bool separated_core(const double p[3], const double q[3], const double d[3], const double h[3],
-                           double radius, double max_change, BoxFrameResult& out) noexcept {
+inline bool separated_core(const double p[3], const double q[3], const double d[3], const double h[3], double radius,
+                           double max_change, BoxFrameResult& out) noexcept {
   const double slope_0 = half_slope(p, d, h, 0.0);
   double s[3];
   double e[3];
@@ -272,8 +280,8 @@ inline bool separated_core(const double p[3], const double q[3], const double d[
 // Unit normal n_AB_B of the first separating axis (faces x, y, z, then
 // e_x × d, e_y × d, e_z × d), pointing −u when moving B along −u clears it
 // (`lo` the smaller side). Only for a gap that underflowed to zero.
-void separating_axis_normal(const double p[3], const double q[3], const double d[3], const double h[3],
-                            double touch, double n[3]) noexcept {
+void separating_axis_normal(const double p[3], const double q[3], const double d[3], const double h[3], double touch,
+                            double n[3]) noexcept {
   n[0] = n[1] = n[2] = 0.0;
   for (int k = 0; k < 3; ++k) {
     const double lo = h[k] - std::min(p[k], q[k]);
@@ -290,7 +298,7 @@ void separating_axis_normal(const double p[3], const double q[3], const double d
     const double u_j = -d[l];
     const double u_l = d[j];
     const double uu = u_j * u_j + u_l * u_l;
-    if (uu <= kCrossAxisSquaredTolerance * dd) continue;
+    if (!cross_axis_used(uu, dd)) continue;
     const double support = h[j] * std::abs(u_j) + h[l] * std::abs(u_l);
     const double pu = p[j] * u_j + p[l] * u_l;
     const double qu = q[j] * u_j + q[l] * u_l;
@@ -356,7 +364,7 @@ SignedDistanceResult signed_distance(const Capsule& a, const Box& b) noexcept {
       const double u_j = -d[l];
       const double u_l = d[j];
       const double uu = u_j * u_j + u_l * u_l;
-      const bool used = uu > kCrossAxisSquaredTolerance * dd;
+      const bool used = cross_axis_used(uu, dd);
       norm_sq[i] = used ? uu : 0.0;
       const double support = h[j] * std::abs(u_j) + h[l] * std::abs(u_l);
       const double pu = p[j] * u_j + p[l] * u_l;
