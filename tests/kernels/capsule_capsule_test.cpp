@@ -85,6 +85,25 @@ TEST(CapsuleCapsule, NearlyParallelCrossingAbove) {
   }
 }
 
+// A capsule far shorter than the other (1e-28 m, a point to it) sitting on
+// the other's core end: every direction suits the point, but B's witness
+// p_WB = end - r n is on B's surface only for n across B's core (by hand:
+// the rim circle at the end). kernels_fuzzer found n across A's own core,
+// B's witness then 0.32 m inside B.
+TEST(CapsuleCapsule, PointLikeCapsuleOnTheOthersCoreEnd) {
+  const Capsule point({1e-28, 3e-28, 0}, {2e-28, 1e-28, 0}, 0.0);
+  const Capsule b({24, 0.5, 22.5}, {0, 0, 0}, 1.0);
+  for (const bool swap : {false, true}) {
+    const SignedDistanceResult r = swap ? signed_distance(b, point) : signed_distance(point, b);
+    EXPECT_NEAR(r.distance, -1.0, 1e-15);
+    EXPECT_NEAR(r.n_AB_W.norm(), 1.0, 1e-15);
+    const Vector3d axis = (b.p_WP - b.p_WQ).normalized();
+    const Vector3d on_b = swap ? r.p_WA : r.p_WB;
+    EXPECT_NEAR(on_b.dot(axis), 0.0, 1e-14) << "B's witness on the rim at its end";
+    EXPECT_NEAR(on_b.norm(), 1.0, 1e-14);
+  }
+}
+
 TEST(CapsuleCapsule, IdenticalCapsules) {
   const SignedDistanceResult r = signed_distance(kRod, kRod);
   EXPECT_NEAR(r.distance, -0.5, 1e-15);

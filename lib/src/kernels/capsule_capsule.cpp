@@ -6,7 +6,11 @@ namespace clearance {
 namespace {
 
 // Direction along which crossing or collinear cores separate fastest: the
-// normal of the plane holding both cores, else any perpendicular.
+// normal of the plane holding both cores, else a perpendicular of the longer
+// core. Parallel cores share their perpendiculars; a core that acts as a
+// point next to the other takes any direction, the other only one across it
+// (kernels_fuzzer: a 3e-28 m capsule at a core's end got a perpendicular of
+// its own direction, and B's witness landed 0.32 m inside B).
 Eigen::Vector3d crossing_normal(const Capsule& a, const Capsule& b, const Eigen::Vector3d& plane_normal,
                                 bool cores_parallel) noexcept {
   const Eigen::Vector3d d_a = a.p_WQ - a.p_WP;
@@ -16,8 +20,10 @@ Eigen::Vector3d crossing_normal(const Capsule& a, const Capsule& b, const Eigen:
     const Eigen::Vector3d centres = 0.5 * (b.p_WP + b.p_WQ - a.p_WP - a.p_WQ);
     return n.dot(centres) < 0.0 ? Eigen::Vector3d(-n) : n;
   }
-  if (d_a.squaredNorm() > 0.0) return detail::any_perpendicular(d_a);
-  if (d_b.squaredNorm() > 0.0) return detail::any_perpendicular(d_b);
+  const double length_a = d_a.squaredNorm();
+  const double length_b = d_b.squaredNorm();
+  if (length_a >= length_b && length_a > 0.0) return detail::any_perpendicular(d_a);
+  if (length_b > 0.0) return detail::any_perpendicular(d_b);
   return Eigen::Vector3d::UnitZ();
 }
 
