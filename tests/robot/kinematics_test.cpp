@@ -17,11 +17,15 @@
 #include <new>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "clearance/robot/urdf_loader.h"
+#include "clearance/validation/large_robot.h"
 #include "support/allocation_counter.h"
 #include "support/expect_throw_naming.h"
 #include "support/robot_configurations.h"
+#include "support/temp_files.h"
 
 namespace clearance {
 namespace {
@@ -132,6 +136,36 @@ TEST(Kinematics, Gen3AgreesWithKdl) {
 TEST(Kinematics, PandaAgreesWithKdl) {
   const KdlAgreement a = compare_with_kdl(kPanda, shared_packages());
   std::printf("Panda vs KDL, %d configurations, every link: max position error %.3g m, max rotation error %.3g rad\n",
+              kKdlConfigurations, a.max_position_error, a.max_rotation_error);
+  EXPECT_LE(a.max_position_error, kKdlTolerance);
+  EXPECT_LE(a.max_rotation_error, kKdlTolerance);
+}
+
+// Joints about +-x and +-y (and a prismatic lift) as well as z: the
+// generated robot of validation/large_robot.h, its right arm's axes
+// negated, and a joint about a skew axis.
+TEST(Kinematics, AxesOtherThanZAgreeWithKdl) {
+  validation::LargeRobotOptions options;
+  options.arm_links = 8;
+  options.joint_limit = 2.0;
+  std::string urdf = validation::large_robot_urdf(options);
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"right_joint_1\" type=\"revolute\"><parent link=\"right_link_0\"/><child link=\"right_link_1\"/><origin xyz=\"0 0 0.05\"/><axis xyz=\"0 1 0\"",
+            "right_joint_1\" type=\"revolute\"><parent link=\"right_link_0\"/><child link=\"right_link_1\"/><origin xyz=\"0 0 0.05\"/><axis xyz=\"0 -1 0\""},
+           {"right_joint_2\" type=\"revolute\"><parent link=\"right_link_1\"/><child link=\"right_link_2\"/><origin xyz=\"0 0 0.05\"/><axis xyz=\"1 0 0\"",
+            "right_joint_2\" type=\"revolute\"><parent link=\"right_link_1\"/><child link=\"right_link_2\"/><origin xyz=\"0 0 0.05\"/><axis xyz=\"-1 0 0\""},
+           {"right_joint_3\" type=\"revolute\"><parent link=\"right_link_2\"/><child link=\"right_link_3\"/><origin xyz=\"0 0 0.05\"/><axis xyz=\"0 1 0\"",
+            "right_joint_3\" type=\"revolute\"><parent link=\"right_link_2\"/><child link=\"right_link_3\"/><origin xyz=\"0 0 0.05\"/><axis xyz=\"0 0 -1\""},
+           {"right_joint_4\" type=\"revolute\"><parent link=\"right_link_3\"/><child link=\"right_link_4\"/><origin xyz=\"0 0 0.05\"/><axis xyz=\"1 0 0\"",
+            "right_joint_4\" type=\"revolute\"><parent link=\"right_link_3\"/><child link=\"right_link_4\"/><origin xyz=\"0 0 0.05\"/><axis xyz=\"0.6 0 0.8\""}}) {
+    const std::size_t at = urdf.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    urdf.replace(at, from.size(), to);
+  }
+  testing::TempDir dir;
+  const KdlAgreement a = compare_with_kdl(dir.write("axes.urdf", urdf), UrdfOptions{});
+  std::printf("x, y, z and skew axes vs KDL, %d configurations, every link: max position error %.3g m, max rotation "
+              "error %.3g rad\n",
               kKdlConfigurations, a.max_position_error, a.max_rotation_error);
   EXPECT_LE(a.max_position_error, kKdlTolerance);
   EXPECT_LE(a.max_rotation_error, kKdlTolerance);

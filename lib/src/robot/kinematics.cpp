@@ -33,6 +33,36 @@ const char* kinematics_status_name(KinematicsStatus status) noexcept {
   return "unknown";
 }
 
+namespace {
+
+// X's rotation R <- R R_axis(theta) for a unit axis. About +-x, +-y or +-z (nearly every
+// joint of a real robot) the product mixes two of R's columns, without
+// building the rotation: R Rz = [c x + s y, c y - s x, z],
+// R Rx = [x, c y + s z, c z - s y], R Ry = [c x - s z, y, s x + c z].
+void rotate_about_joint_axis(const Eigen::Vector3d& axis, double theta, Eigen::Isometry3d& X) noexcept {
+  auto R = X.linear();
+  int along = -1;
+  if (axis.y() == 0.0 && axis.z() == 0.0) along = 0;
+  if (axis.x() == 0.0 && axis.z() == 0.0) along = 1;
+  if (axis.x() == 0.0 && axis.y() == 0.0) along = 2;
+  if (along < 0) {
+    X.linear() = X.linear() * Eigen::AngleAxisd(theta, axis).toRotationMatrix();
+    return;
+  }
+  const double angle = axis[along] > 0.0 ? theta : -theta;
+  const double c = std::cos(angle);
+  const double s = std::sin(angle);
+  // Columns (u, v) mixed as u' = c u + s v, v' = c v - s u, the third kept.
+  const int u = (along + 1) % 3;
+  const int v = (along + 2) % 3;
+  const Eigen::Vector3d col_u = R.col(u);
+  const Eigen::Vector3d col_v = R.col(v);
+  R.col(u) = c * col_u + s * col_v;
+  R.col(v) = c * col_v - s * col_u;
+}
+
+}  // namespace
+
 KinematicsStatus forward_kinematics(const RobotModel& model, RobotState& state,
                                     const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
   return forward_kinematics(model, state, Eigen::Isometry3d::Identity(), q);
@@ -55,19 +85,7 @@ KinematicsStatus forward_kinematics(const RobotModel& model, RobotState& state, 
     switch (joint.type) {
       case JointType::kRevolute:
       case JointType::kContinuous:
-        if (joint.axis_J.x() == 0.0 && joint.axis_J.y() == 0.0) {
-          // About +-z, the common case: R Rz(theta) mixes only R's first two
-          // columns, without building the rotation.
-          const double theta = joint.axis_J.z() > 0.0 ? q[joint.q_index] : -q[joint.q_index];
-          const double c = std::cos(theta);
-          const double s = std::sin(theta);
-          const Eigen::Vector3d x = X_WJ.linear().col(0);
-          const Eigen::Vector3d y = X_WJ.linear().col(1);
-          X_WJ.linear().col(0) = c * x + s * y;
-          X_WJ.linear().col(1) = c * y - s * x;
-        } else {
-          X_WJ.linear() = X_WJ.linear() * Eigen::AngleAxisd(q[joint.q_index], joint.axis_J).toRotationMatrix();
-        }
+        rotate_about_joint_axis(joint.axis_J, q[joint.q_index], X_WJ);
         break;
       case JointType::kPrismatic:
         X_WJ.translation() += X_WJ.linear() * (q[joint.q_index] * joint.axis_J);
