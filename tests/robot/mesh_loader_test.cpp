@@ -288,6 +288,37 @@ TEST(MeshLoaderErrors, ColladaPrescan) {
   }
 }
 
+// The tetrahedron as an ASCII PLY, body lines replaced where asked.
+std::string ascii_ply(const std::string& vertex_3 = "0.01 0.02 0.3", const std::string& face_3 = "3 1 2 3") {
+  std::ostringstream out;
+  out << "ply\nformat ascii 1.0\ncomment the test's tetrahedron (m)\nelement vertex 4\nproperty float x\n"
+         "property float y\nproperty float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n"
+      << "0.01 0.02 0.03\n0.1 0.02 0.03\n0.01 0.2 0.03\n" << vertex_3 << "\n"
+      << "3 0 2 1\n3 0 1 3\n3 0 3 2\n" << face_3 << "\n";
+  return out.str();
+}
+
+// ASCII PLY bodies are read through before assimp, which aborts the process
+// on some malformed face lines and leaks on malformed vertex lines
+// (mesh_fuzzer). Line numbers count from the file's first line.
+TEST(MeshLoaderErrors, MalformedPlyData) {
+  TempDir dir;
+  const std::string good = dir.write("good.ply", ascii_ply());
+  EXPECT_EQ(load_mesh(good).vertices.size(), 4u);
+  const std::string garbage = dir.write("garbage.ply", ascii_ply("0.01 \xd3\xd3 0.3"));
+  expect_mesh_error([&] { load_mesh(garbage); }, {garbage, "line 14", "'vertex' element 3", "not a number"});
+  const std::string fractional_index = dir.write("fraction.ply", ascii_ply("0.01 0.02 0.3", "3 1 2.5 3"));
+  expect_mesh_error([&] { load_mesh(fractional_index); }, {fractional_index, "line 18", "'face' element 3"});
+  const std::string short_list = dir.write("short.ply", ascii_ply("0.01 0.02 0.3", "200 1 2 3"));
+  expect_mesh_error([&] { load_mesh(short_list); }, {short_list, "fewer values than its properties"});
+  const std::string extra = dir.write("extra.ply", ascii_ply("0.01 0.02 0.3 7"));
+  expect_mesh_error([&] { load_mesh(extra); }, {extra, "more values than its properties"});
+  const std::string negative = dir.write("negative.ply", ascii_ply("0.01 0.02 0.3", "-3 1 2 3"));
+  expect_mesh_error([&] { load_mesh(negative); }, {negative, "a list of -3 items"});
+  const std::string cut = dir.write("cut.ply", ascii_ply().substr(0, ascii_ply().size() - 8));
+  expect_mesh_error([&] { load_mesh(cut); }, {cut, "ends after 3 of 4 'face' elements"});
+}
+
 TEST(MeshLoaderErrors, MissingOrDirectory) {
   TempDir dir;
   const std::string missing = (dir.path / "none.stl").string();

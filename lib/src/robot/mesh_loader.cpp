@@ -15,6 +15,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "clearance/geometry/shapes.h"
 
@@ -58,6 +60,46 @@ bool is_collada(const std::string& path) {
 // property lines and end with end_header within its first 64 KiB. assimp 5.2
 // loops forever on a header line it does not know ("prop@rty", found by
 // fuzz/mesh_fuzzer.cpp: tests/data/fuzz-findings/ply_bad_keyword.ply).
+// An ASCII body is then read through as the header declares it, one
+// element a line, every value a number of its type and every list no longer
+// than kMaxPlyList: assimp aborts the process on some malformed face lines
+// and leaks on malformed vertex lines (mesh_fuzzer).
+constexpr long kMaxPlyList = 1 << 16;
+
+struct PlyProperty {
+  bool list = false;
+  bool integer = false;  // the value's type (a list's items)
+};
+struct PlyElement {
+  std::string name;
+  unsigned long long count = 0;
+  std::vector<PlyProperty> properties;
+};
+
+bool is_ply_integer_type(const std::string& type) {
+  static const char* const kIntegers[] = {"char",  "uchar",  "short",  "ushort",  "int",    "uint",
+                                          "int8",  "uint8",  "int16",  "uint16",  "int32",  "uint32"};
+  return std::any_of(std::begin(kIntegers), std::end(kIntegers), [&](const char* t) { return type == t; });
+}
+bool is_ply_type(const std::string& type) {
+  return is_ply_integer_type(type) || type == "float" || type == "double" || type == "float32" ||
+         type == "float64";
+}
+
+// Whole token a number: an integer for integer types.
+bool is_number(const std::string& token, bool integer) {
+  if (token.empty()) return false;
+  const char* begin = token.c_str();
+  char* end = nullptr;
+  errno = 0;
+  if (integer) {
+    std::strtoll(begin, &end, 10);
+  } else {
+    std::strtod(begin, &end);
+  }
+  return end == begin + token.size() && errno == 0;
+}
+
 void prescan_ply(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::string head(std::size_t{64} << 10, '\0');
@@ -68,23 +110,91 @@ void prescan_ply(const std::string& path) {
   std::istringstream lines(head);
   std::string line;
   int number = 0;
-  while (std::getline(lines, line)) {
+  bool ascii = false;
+  std::vector<PlyElement> elements;
+  const auto malformed_header = [&](const std::string& why) {
+    fail(path, ": malformed PLY header (line " + std::to_string(number) + ": " + why + ")");
+  };
+  bool ended = false;
+  while (!ended && std::getline(lines, line)) {
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream words(line);
     std::string keyword;
     words >> keyword;
     if (number == 1 ? keyword == "ply" : keyword == "end_header") {
-      if (number > 1) return;
+      ended = number > 1;
       continue;
     }
-    if (keyword != "format" && keyword != "comment" && keyword != "obj_info" && keyword != "element" &&
-        keyword != "property") {
-      fail(path, ": malformed PLY header (line " + std::to_string(number) + ": '" + keyword.substr(0, 40) +
-                     "' is not a PLY header keyword)");
+    if (keyword == "format") {
+      std::string format;
+      words >> format;
+      ascii = format == "ascii";
+    } else if (keyword == "element") {
+      PlyElement e;
+      std::string count;
+      words >> e.name >> count;
+      if (!is_number(count, true) || count[0] == '-') malformed_header("element count '" + count.substr(0, 40) + "'");
+      e.count = std::strtoull(count.c_str(), nullptr, 10);
+      elements.push_back(e);
+    } else if (keyword == "property") {
+      if (elements.empty()) malformed_header("a property before any element");
+      std::string type;
+      words >> type;
+      PlyProperty property;
+      if (type == "list") {
+        std::string count_type, item_type;
+        words >> count_type >> item_type;
+        if (!is_ply_integer_type(count_type) || !is_ply_type(item_type)) {
+          malformed_header("list types '" + count_type.substr(0, 40) + "' '" + item_type.substr(0, 40) + "'");
+        }
+        property.list = true;
+        property.integer = is_ply_integer_type(item_type);
+      } else {
+        if (!is_ply_type(type)) malformed_header("property type '" + type.substr(0, 40) + "'");
+        property.integer = is_ply_integer_type(type);
+      }
+      elements.back().properties.push_back(property);
+    } else if (keyword != "comment" && keyword != "obj_info") {
+      malformed_header("'" + keyword.substr(0, 40) + "' is not a PLY header keyword");
     }
   }
-  fail(path, ": malformed PLY header (no end_header in the first 64 KiB)");
+  if (!ended) fail(path, ": malformed PLY header (no end_header in the first 64 KiB)");
+  if (!ascii) return;
+  // The body: from just after end_header's line, through the whole file.
+  in.clear();
+  in.seekg(static_cast<std::streamoff>(lines.tellg() < 0 ? head.size() : static_cast<std::size_t>(lines.tellg())));
+  for (const PlyElement& e : elements) {
+    for (unsigned long long i = 0; i < e.count; ++i) {
+      do {
+        if (!std::getline(in, line)) {
+          fail(path, ": PLY data ends after " + std::to_string(i) + " of " + std::to_string(e.count) + " '" +
+                         e.name.substr(0, 40) + "' elements (line " + std::to_string(number) + ")");
+        }
+        ++number;
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+      } while (line.find_first_not_of(" \t") == std::string::npos);
+      std::istringstream tokens(line);
+      const auto bad = [&](const std::string& why) {
+        fail(path, ": malformed PLY data (line " + std::to_string(number) + ", '" + e.name.substr(0, 40) +
+                       "' element " + std::to_string(i) + ": " + why + ")");
+      };
+      std::string token;
+      for (const PlyProperty& property : e.properties) {
+        long items = 1;
+        if (property.list) {
+          if (!(tokens >> token) || !is_number(token, true)) bad("a list count that is not an integer");
+          items = std::strtol(token.c_str(), nullptr, 10);
+          if (items < 0 || items > kMaxPlyList) bad("a list of " + token.substr(0, 40) + " items");
+        }
+        for (long k = 0; k < items; ++k) {
+          if (!(tokens >> token)) bad("fewer values than its properties");
+          if (!is_number(token, property.integer)) bad("'" + token.substr(0, 40) + "' is not a number of its type");
+        }
+      }
+      if (tokens >> token) bad("more values than its properties");
+    }
+  }
 }
 
 // The element after `e` in document order within `root`, without recursion.

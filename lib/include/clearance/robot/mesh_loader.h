@@ -56,6 +56,11 @@ constexpr int kMaxXmlDepth = 100;
 /// and every index list (`<p>`, `<vcount>`, `<v>`, `<h>`, `<ph>`) must hold plain
 /// non-negative integers below 2^31 (assimp 5.2 loops forever on "1e308").
 ///
+/// PLY: the header must use only PLY's keywords and types, and an ASCII
+/// body must hold, one element a line, exactly the numbers the header
+/// declares (integers for integer types, lists of at most 65,536 items):
+/// assimp 5.2 aborts the process or leaks on malformed lines.
+///
 /// Every mesh goes through assimp's aiProcess_ValidateDataStructure and
 /// aiProcess_FindInvalidData (which drops a mesh whose positions are all
 /// equal or not finite), and face indices are checked again here.
@@ -65,7 +70,8 @@ constexpr int kMaxXmlDepth = 100;
 ///         kMaxMeshFileBytes; unreadable (with assimp's message) or failing
 ///         assimp's validation; COLLADA that is malformed XML, nested deeper
 ///         than kMaxXmlDepth, with a unit meter that is zero, negative or not
-///         finite, or an index that is not a plain integer below 2^31; a face
+///         finite, or an index that is not a plain integer below 2^31; a PLY
+///         header or ASCII body that is malformed (naming the line); a face
 ///         index out of range, a non-finite vertex, a scaled vertex beyond
 ///         ±kMaxCoordinate or a bounding box whose diagonal exceeds
 ///         kMaxShapeSize (shapes.h: the fitted primitives must be valid
