@@ -254,14 +254,28 @@ void check(const clearance::Shape& a, const clearance::Shape& b) {
     if (!(std::abs(s.distance - r.distance) <= (subnormal ? 1e-6 * scale : tol))) {
       fail("the swapped call's distance is " + std::to_string(s.distance));
     }
-    // Along features parallel to within a small angle (faces or edges
-    // tilted by 1e-9 rad, say) the distance pins a witness down only to
-    // about sqrt(eps * scale * distance): a witness moved by that changes the
-    // length by rounding. The two calls' normals may then differ by about
-    // sqrt(eps * scale / distance) (kernels_fuzzer: 1.9e-9 at distance 1 for
-    // a cube tilted by 1.9e-9 rad against a square's edge, both pairs of
-    // length 1 to 1e-18).
-    const double conditioning = 4.0 * std::sqrt(1e-15 * scale / r.distance);
+    // The swapped call's answer is held to the same contract as the first
+    // (unit normal, the invariant, witnesses on their surfaces); then its
+    // normal may differ from -n by as much as two valid closest pairs can:
+    // a pair with ends within witness_tol of the surfaces and length within
+    // tol of the distance d leans from the true normal by at most
+    // sqrt(2 (tol + 2 witness_tol) / d) (its projection on the normal is at
+    // least d - 2 witness_tol). Near-parallel features reach it: boxes
+    // tilted by 6e-7 rad gave normals 6e-7 apart, each pair valid to 4e-14
+    // m (kernels_fuzzer); a cube tilted by 1.9e-9 rad against a square's
+    // edge, 1.9e-9.
+    if (!subnormal) {
+      if (!(std::abs(s.n_AB_W.norm() - 1.0) <= 1e-12)) fail("the swapped call's normal is not unit");
+      if (!((s.p_WB - s.p_WA - s.distance * s.n_AB_W).norm() <= tol)) fail("the swapped call breaks the invariant");
+      using clearance::validation::reference_point_signed_distance;
+      const long double swapped_a = reference_point_signed_distance(b, s.p_WA.cast<long double>());
+      const long double swapped_b = reference_point_signed_distance(a, s.p_WB.cast<long double>());
+      if (!(std::abs(swapped_a) <= witness_tol) || !(std::abs(swapped_b) <= witness_tol)) {
+        fail("the swapped call's witnesses are " + std::to_string(static_cast<double>(swapped_a)) + " and " +
+             std::to_string(static_cast<double>(swapped_b)) + " m off their surfaces");
+      }
+    }
+    const double conditioning = 2.0 * std::sqrt(2.0 * (tol + 2.0 * witness_tol) / r.distance);
     if (!subnormal && r.distance > 1e-6 * scale &&
         !((s.n_AB_W + r.n_AB_W).norm() <= 4.0 * witness_tol / r.distance + conditioning + 1e-12)) {
       fail("the swapped call's normal is not negated");
