@@ -260,7 +260,7 @@ void check(const clearance::Shape& a, const clearance::Shape& b) {
     // a pair with ends within witness_tol of the surfaces and length within
     // tol of the distance d leans from the true normal by at most
     // sqrt(2 (tol + 2 witness_tol) / d) (its projection on the normal is at
-    // least d - 2 witness_tol). Near-parallel features come close to it:
+    // least d - 2 witness_tol). Near-parallel features spread normals so:
     // boxes tilted by 6e-7 rad gave normals 6e-7 apart with both calls'
     // answers valid (kernels_fuzzer); a cube tilted by 1.9e-9 rad against a
     // square's edge, 1.9e-9.
