@@ -702,5 +702,26 @@ TEST(BoxBox, ParallelSeparatedFacesWitnessIsOverlapCentre) {
   }
 }
 
+// A cube's corner at the origin touching a degenerate box (a 2e4 m segment
+// through the origin along (0, 0.6, -0.8)): the segment meets the cube at
+// the corner only, so both argument orders must put both witnesses there.
+// The segment as the reference face clipped the cube's face to nothing by
+// rounding and took the clamped centre, 2.61 m off the cube
+// (kernels_fuzzer).
+TEST(BoxBox, CubeCornerTouchingASegment) {
+  Eigen::Isometry3d X_WA = Eigen::Isometry3d::Identity();
+  X_WA.translation() = Eigen::Vector3d::Constant(-21.75);
+  const Box cube(X_WA, Eigen::Vector3d::Constant(21.75));
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  X_WB.linear() << 1, 0, 0, 0, 0.6, 0.8, 0, -0.8, 0.6;
+  const Box segment(X_WB, Eigen::Vector3d(0, 1e4, 0));
+  for (const bool swap : {false, true}) {
+    const SignedDistanceResult r = swap ? signed_distance(segment, cube) : signed_distance(cube, segment);
+    EXPECT_NEAR(r.distance, 0.0, 1e-12) << swap;
+    EXPECT_LE(r.p_WA.norm(), 1e-9) << swap;
+    EXPECT_LE(r.p_WB.norm(), 1e-9) << swap;
+  }
+}
+
 }  // namespace
 }  // namespace clearance

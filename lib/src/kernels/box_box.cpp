@@ -230,6 +230,34 @@ bool clip_quad_centroid(const Vector2d (&quad)[4], const Vector2d& lo, const Vec
   return true;
 }
 
+// The point of the rectangle [lo, hi] nearest the convex quad, for a quad
+// that misses it (or touches it only up to rounding): two disjoint convex
+// polygons are closest at a vertex of one of them, so the candidates are the
+// quad's vertices clamped to the rectangle and the rectangle's corners.
+Vector2d rectangle_point_nearest_quad(const Vector2d (&quad)[4], const Vector2d& lo, const Vector2d& hi) noexcept {
+  double best = std::numeric_limits<double>::infinity();
+  Vector2d out = lo;
+  for (const Vector2d& x : quad) {
+    const Vector2d clamped = x.cwiseMax(lo).cwiseMin(hi);
+    const double d2 = (x - clamped).squaredNorm();
+    if (d2 < best) {
+      best = d2;
+      out = clamped;
+    }
+  }
+  const Vector2d corners[4] = {lo, hi, Vector2d(lo.x(), hi.y()), Vector2d(hi.x(), lo.y())};
+  for (const Vector2d& corner : corners) {
+    for (int k = 0; k < 4; ++k) {
+      const double d2 = (corner - closest_on_segment(corner, quad[k], quad[(k + 1) % 4])).squaredNorm();
+      if (d2 < best) {
+        best = d2;
+        out = corner;
+      }
+    }
+  }
+  return out;
+}
+
 // Contact point, in the reference box's frame, on the reference face with
 // outward normal m = sign · e_axis, once the incident box (centre p_ri and
 // rotation R_ri in the reference frame, half extents h_inc) has been moved
@@ -276,7 +304,11 @@ Vector3d face_contact(const Vector3d& h_ref, int axis, double sign, const Matrix
                               c - free_dirs[0] - free_dirs[1], c + free_dirs[0] - free_dirs[1]};
     Vector2d centroid;
     over_face = clip_quad_centroid(quad, lo, hi, &centroid);
-    if (over_face) q = centroid;
+    // An empty clip (a touch lost to rounding, e.g. a corner of the quad on
+    // a degenerate face's edge): the nearest point, not the clamped centre
+    // (kernels_fuzzer: a box's corner touching a 1e4 m segment got a
+    // witness 2.61 m off the box).
+    q = over_face ? centroid : rectangle_point_nearest_quad(quad, lo, hi);
   }
   if (info != nullptr) {
     info->feature = free_count;
