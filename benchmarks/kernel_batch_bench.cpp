@@ -85,6 +85,47 @@ void finish(benchmark::State& st, std::size_t pairs, std::size_t dropped) {
   st.counters["dropped"] = static_cast<double>(dropped);
 }
 
+// Times fill(out) filling n distances per iteration.
+template <class Fill>
+void time_fill(benchmark::State& st, std::size_t n, std::size_t dropped, Fill&& fill) {
+  std::vector<double> out(n);
+  for (auto _ : st) {
+    fill(out.data());
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  finish(st, n, dropped);
+}
+
+// The three engines of one row on the pool build() returns (its pairs in
+// p->fcl, p->dropped; built on first use, shared by the three): batch(p,
+// out) for ours, scalar(p, i) per pair for the scalar loop, FCL's unsigned
+// distance per pair.
+template <class Build, class Batch, class Scalar>
+void register_engines(const std::string& prefix, Build build, Batch batch, Scalar scalar) {
+  auto pool = std::make_shared<decltype(build())>();
+  const auto get = [pool, build] {
+    if (!*pool) *pool = build();
+    return *pool;
+  };
+  benchmark::RegisterBenchmark((prefix + "clearance").c_str(), [get, batch](benchmark::State& st) {
+    const auto p = get();
+    time_fill(st, p->fcl.size(), p->dropped, [&](double* out) { batch(*p, out); });
+  });
+  benchmark::RegisterBenchmark((prefix + "clearance_scalar").c_str(), [get, scalar](benchmark::State& st) {
+    const auto p = get();
+    time_fill(st, p->fcl.size(), p->dropped, [&](double* out) {
+      for (std::size_t i = 0; i < p->fcl.size(); ++i) out[i] = scalar(*p, i);
+    });
+  });
+  benchmark::RegisterBenchmark((prefix + "fcl").c_str(), [get](benchmark::State& st) {
+    const auto p = get();
+    time_fill(st, p->fcl.size(), p->dropped, [&](double* out) {
+      for (std::size_t i = 0; i < p->fcl.size(); ++i) out[i] = p->fcl[i].distance(Solver::kIndep, false).distance;
+    });
+  });
+}
+
 // One shape against many: the pool of (single, element_i) pairs FCL answers.
 template <class A, class B, class Columns>
 struct OneToMany {
@@ -114,46 +155,13 @@ std::shared_ptr<OneToMany<A, B, Columns>> one_to_many(PairType type, bool swap, 
 
 template <class A, class B, class Columns>
 void register_one_to_many(PairType type, bool swap, const std::string& name) {
+  using Pool = OneToMany<A, B, Columns>;
   for (const std::size_t count : kCounts) {
-    // Built on first use, shared by the three engines of one count.
-    auto pool = std::make_shared<std::shared_ptr<OneToMany<A, B, Columns>>>();
-    const auto get = [pool, type, swap, count] {
-      if (!*pool) *pool = one_to_many<A, B, Columns>(type, swap, count);
-      return *pool;
-    };
-    const std::string prefix = "Batch/" + name + "/" + std::to_string(count) + "/";
-    benchmark::RegisterBenchmark((prefix + "clearance").c_str(), [get](benchmark::State& st) {
-      const auto p = get();
-      std::vector<double> out(p->elements.size());
-      for (auto _ : st) {
-        batch_distances(p->single, p->columns, 0, p->columns.size(), out.data());
-        benchmark::DoNotOptimize(out.data());
-        benchmark::ClobberMemory();
-      }
-      finish(st, p->elements.size(), p->dropped);
-    });
-    benchmark::RegisterBenchmark((prefix + "clearance_scalar").c_str(), [get](benchmark::State& st) {
-      const auto p = get();
-      std::vector<double> out(p->elements.size());
-      for (auto _ : st) {
-        for (std::size_t i = 0; i < p->elements.size(); ++i) {
-          out[i] = signed_distance(p->single, p->elements[i]).distance;
-        }
-        benchmark::DoNotOptimize(out.data());
-        benchmark::ClobberMemory();
-      }
-      finish(st, p->elements.size(), p->dropped);
-    });
-    benchmark::RegisterBenchmark((prefix + "fcl").c_str(), [get](benchmark::State& st) {
-      const auto p = get();
-      std::vector<double> out(p->fcl.size());
-      for (auto _ : st) {
-        for (std::size_t i = 0; i < p->fcl.size(); ++i) out[i] = p->fcl[i].distance(Solver::kIndep, false).distance;
-        benchmark::DoNotOptimize(out.data());
-        benchmark::ClobberMemory();
-      }
-      finish(st, p->fcl.size(), p->dropped);
-    });
+    register_engines(
+        "Batch/" + name + "/" + std::to_string(count) + "/",
+        [type, swap, count] { return one_to_many<A, B, Columns>(type, swap, count); },
+        [](const Pool& p, double* out) { batch_distances(p.single, p.columns, 0, p.columns.size(), out); },
+        [](const Pool& p, std::size_t i) { return signed_distance(p.single, p.elements[i]).distance; });
   }
 }
 
@@ -181,44 +189,12 @@ std::shared_ptr<CapsulePairs> capsule_pairs(std::size_t count) {
 
 void register_capsule_pairs() {
   for (const std::size_t count : kCounts) {
-    auto pool = std::make_shared<std::shared_ptr<CapsulePairs>>();
-    const auto get = [pool, count] {
-      if (!*pool) *pool = capsule_pairs(count);
-      return *pool;
-    };
-    const std::string prefix = "Batch/capsule-capsule-pairs/" + std::to_string(count) + "/";
-    benchmark::RegisterBenchmark((prefix + "clearance").c_str(), [get](benchmark::State& st) {
-      const auto p = get();
-      std::vector<double> out(p->typed.size());
-      for (auto _ : st) {
-        batch_pair_distances(p->a, p->b, p->typed.size(), out.data());
-        benchmark::DoNotOptimize(out.data());
-        benchmark::ClobberMemory();
-      }
-      finish(st, p->typed.size(), p->dropped);
-    });
-    benchmark::RegisterBenchmark((prefix + "clearance_scalar").c_str(), [get](benchmark::State& st) {
-      const auto p = get();
-      std::vector<double> out(p->typed.size());
-      for (auto _ : st) {
-        for (std::size_t i = 0; i < p->typed.size(); ++i) {
-          out[i] = signed_distance(p->typed[i].first, p->typed[i].second).distance;
-        }
-        benchmark::DoNotOptimize(out.data());
-        benchmark::ClobberMemory();
-      }
-      finish(st, p->typed.size(), p->dropped);
-    });
-    benchmark::RegisterBenchmark((prefix + "fcl").c_str(), [get](benchmark::State& st) {
-      const auto p = get();
-      std::vector<double> out(p->fcl.size());
-      for (auto _ : st) {
-        for (std::size_t i = 0; i < p->fcl.size(); ++i) out[i] = p->fcl[i].distance(Solver::kIndep, false).distance;
-        benchmark::DoNotOptimize(out.data());
-        benchmark::ClobberMemory();
-      }
-      finish(st, p->fcl.size(), p->dropped);
-    });
+    register_engines(
+        "Batch/capsule-capsule-pairs/" + std::to_string(count) + "/", [count] { return capsule_pairs(count); },
+        [](const CapsulePairs& p, double* out) { batch_pair_distances(p.a, p.b, p.typed.size(), out); },
+        [](const CapsulePairs& p, std::size_t i) {
+          return signed_distance(p.typed[i].first, p.typed[i].second).distance;
+        });
   }
 }
 

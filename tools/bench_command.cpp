@@ -148,9 +148,7 @@ Parsed parse_benchmarks(const json& raw) {
   }
   for (auto& [name, s] : by_name) {
     // Kernel/<pair>/<state>/<engine>
-    std::vector<std::string> parts;
-    std::stringstream ss(name);
-    for (std::string p; std::getline(ss, p, '/');) parts.push_back(p);
+    const std::vector<std::string> parts = name_parts(name);
     if (parts.size() != 4 || parts[0] != "Kernel") continue;
     EngineResult r;
     r.cpu_ns = median(s.cpu);
@@ -371,17 +369,12 @@ struct LargeRobotReport {
 std::optional<LargeRobotReport> large_robot_report(const json& raw) {
   std::map<int, std::map<std::string, std::vector<double>>> us;  // obstacles -> engine -> samples
   std::map<int, double> pairs;
-  for (const auto& b : raw.at("benchmarks")) {
-    if (b.value("run_type", "iteration") != "iteration" || b.value("error_occurred", false)) continue;
-    const std::string name = b.value("run_name", b.value("name", ""));
-    std::vector<std::string> parts;
-    std::stringstream ss(name);
-    for (std::string p; std::getline(ss, p, '/');) parts.push_back(p);
-    if (parts.size() != 3 || parts[0] != "LargeRobotLoop") continue;
+  for_each_iteration(raw, [&](const json& b, const std::vector<std::string>& parts) {
+    if (parts.size() != 3 || parts[0] != "LargeRobotLoop") return;
     const int obstacles = std::stoi(parts[2]);
-    us[obstacles][parts[1]].push_back(to_ns(b.at("cpu_time").get<double>(), b.value("time_unit", "ns")) / 1e3);
+    us[obstacles][parts[1]].push_back(cpu_ns(b) / 1e3);
     if (b.contains("robot_pairs")) pairs[obstacles] = b["robot_pairs"].get<double>();
-  }
+  });
   if (us.empty()) return std::nullopt;
   LargeRobotReport r;
   std::ostringstream md;
@@ -414,18 +407,11 @@ std::optional<LargeRobotReport> large_robot_report(const json& raw) {
 /// ran.
 std::optional<LargeRobotReport> batch_report(const json& raw) {
   std::map<std::string, std::map<long, std::map<std::string, std::vector<double>>>> ns;  // pair -> count -> engine
-  for (const auto& b : raw.at("benchmarks")) {
-    if (b.value("run_type", "iteration") != "iteration" || b.value("error_occurred", false)) continue;
-    const std::string name = b.value("run_name", b.value("name", ""));
-    std::vector<std::string> parts;
-    std::stringstream ss(name);
-    for (std::string p; std::getline(ss, p, '/');) parts.push_back(p);
-    if (parts.size() != 4 || parts[0] != "Batch") continue;
+  for_each_iteration(raw, [&](const json& b, const std::vector<std::string>& parts) {
     const double pairs = counter(b, "pairs");
-    if (!(pairs > 0)) continue;
-    ns[parts[1]][std::stol(parts[2])][parts[3]].push_back(
-        to_ns(b.at("cpu_time").get<double>(), b.value("time_unit", "ns")) / pairs);
-  }
+    if (parts.size() != 4 || parts[0] != "Batch" || !(pairs > 0)) return;
+    ns[parts[1]][std::stol(parts[2])][parts[3]].push_back(cpu_ns(b) / pairs);
+  });
   if (ns.empty()) return std::nullopt;
   const std::map<std::string, double> goals = {
       {"sphere-sphere", 1.0}, {"sphere-capsule", 1.0}, {"capsule-capsule", 2.0}, {"capsule-capsule-pairs", 2.0}};
@@ -472,19 +458,14 @@ std::optional<LargeRobotReport> batch_report(const json& raw) {
 std::optional<LargeRobotReport> perception_report(const json& raw) {
   // kind -> size -> engine -> samples
   std::map<std::string, std::map<long, std::map<std::string, std::vector<double>>>> us;
-  for (const auto& b : raw.at("benchmarks")) {
-    if (b.value("run_type", "iteration") != "iteration" || b.value("error_occurred", false)) continue;
-    const std::string name = b.value("run_name", b.value("name", ""));
-    std::vector<std::string> parts;
-    std::stringstream ss(name);
-    for (std::string p; std::getline(ss, p, '/');) parts.push_back(p);
-    const double t = to_ns(b.at("cpu_time").get<double>(), b.value("time_unit", "ns")) / 1e3;
+  for_each_iteration(raw, [&](const json& b, const std::vector<std::string>& parts) {
+    const double t = cpu_ns(b) / 1e3;
     if (parts.size() == 3 && (parts[0] == "PointCloud" || parts[0] == "Octomap")) {
       us[parts[0]][std::stol(parts[2])][parts[1]].push_back(t);
     } else if (parts.size() == 2 && parts[0] == "OctomapBuild") {
       us[parts[0]][std::stol(parts[1])]["clearance"].push_back(t);
     }
-  }
+  });
   if (us.empty()) return std::nullopt;
   LargeRobotReport r;
   std::ostringstream md;

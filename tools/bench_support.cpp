@@ -34,6 +34,13 @@ double to_ns(double t, const std::string& unit) {
   throw std::runtime_error("a benchmark reported an unknown time unit '" + unit + "'");
 }
 
+std::vector<std::string> name_parts(const std::string& name) {
+  std::vector<std::string> parts;
+  std::stringstream ss(name);
+  for (std::string p; std::getline(ss, p, '/');) parts.push_back(p);
+  return parts;
+}
+
 void write_file(const std::string& path, const std::string& text) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write " + path);

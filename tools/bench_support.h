@@ -14,6 +14,26 @@ double median(std::vector<double> v);
 /// A Google Benchmark time in `unit` ("ns", "us", "ms", "s") in nanoseconds.
 /// @throws std::runtime_error for another unit.
 double to_ns(double t, const std::string& unit);
+/// The parts of a benchmark name between '/' ("Batch/sphere-sphere/16/fcl"
+/// gives 4).
+std::vector<std::string> name_parts(const std::string& name);
+
+/// Calls f(row, parts) for each iteration row of a Google Benchmark JSON
+/// (`benchmarks`) that did not fail, parts = name_parts of its run name;
+/// aggregate rows are skipped (reports take their own medians).
+template <class F>
+void for_each_iteration(const nlohmann::json& raw, F&& f) {
+  for (const auto& b : raw.at("benchmarks")) {
+    if (b.value("run_type", "iteration") != "iteration" || b.value("error_occurred", false)) continue;
+    f(b, name_parts(b.value("run_name", b.value("name", ""))));
+  }
+}
+
+/// A row's CPU time per iteration in nanoseconds.
+inline double cpu_ns(const nlohmann::json& row) {
+  return to_ns(row.at("cpu_time").get<double>(), row.value("time_unit", "ns"));
+}
+
 /// @throws std::runtime_error naming the path.
 void write_file(const std::string& path, const std::string& text);
 /// `name` in the folder of the running executable.

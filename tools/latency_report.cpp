@@ -46,18 +46,13 @@ std::optional<LatencyReport> latency_report(const json& raw, const std::string& 
   // loop name ("clearance", "null") -> counter -> one value per repetition.
   std::map<std::string, std::map<std::string, std::vector<double>>> samples;
   std::string obstacles;
-  for (const auto& b : raw.at("benchmarks")) {
-    if (b.value("run_type", "iteration") != "iteration" || b.value("error_occurred", false)) continue;
-    const std::string name = b.value("run_name", b.value("name", ""));
-    std::vector<std::string> parts;
-    std::stringstream ss(name);
-    for (std::string p; std::getline(ss, p, '/');) parts.push_back(p);
-    if (parts.size() != 3 || parts[0] != "MonitorLatency") continue;
+  for_each_iteration(raw, [&](const json& b, const std::vector<std::string>& parts) {
+    if (parts.size() != 3 || parts[0] != "MonitorLatency") return;
     obstacles = parts[2];
     for (const char* c : kCounters) {
       if (b.contains(c) && b[c].is_number()) samples[parts[1]][c].push_back(b[c].get<double>());
     }
-  }
+  });
   if (samples.empty()) return std::nullopt;
 
   auto value = [&](const std::string& loop, const char* c) -> double {

@@ -53,11 +53,9 @@ json number_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr
 
 MonitorReport monitor_report(const json& raw, const std::string& plot_file) {
   std::map<std::string, std::vector<double>> cpu_us;  // run name -> CPU time per iteration
-  for (const auto& b : raw.at("benchmarks")) {
-    if (b.value("run_type", "iteration") != "iteration" || b.value("error_occurred", false)) continue;
-    cpu_us[b.value("run_name", b.value("name", ""))].push_back(
-        to_ns(b.at("cpu_time").get<double>(), b.value("time_unit", "ns")) * 1e-3);
-  }
+  for_each_iteration(raw, [&](const json& b, const std::vector<std::string>&) {
+    cpu_us[b.value("run_name", b.value("name", ""))].push_back(cpu_ns(b) * 1e-3);
+  });
   auto time_us = [&](const std::string& name) {
     const auto it = cpu_us.find(name);
     return it == cpu_us.end() ? NAN : median(it->second);

@@ -222,9 +222,12 @@ TEST(Batch, BoxGaps) {
       }
       const double limit2 = 0.25 * trial * 0.1;
       const std::size_t count = batch_gaps_below(box, columns, begin, end, limit2, out.data(), candidates.data());
+      // The plain filter on gap_squared; random boxes leave no gap within
+      // rounding of a limit (disjoint boxes' gaps are continuous, touching
+      // ones exactly 0 on both sides).
       std::vector<std::uint16_t> expected;
       for (std::size_t i = begin; i < end; ++i) {
-        if (out[i - begin] < limit2) expected.push_back(static_cast<std::uint16_t>(i - begin));
+        if (gap_squared(box, boxes[i]) < limit2) expected.push_back(static_cast<std::uint16_t>(i - begin));
       }
       ASSERT_EQ(std::vector<std::uint16_t>(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(count)),
                 expected)

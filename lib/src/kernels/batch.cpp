@@ -27,10 +27,6 @@
 
 namespace clearance::batch_detail {
 
-/// Padding entries sit this far away (m): farther than any valid shape
-/// (kMaxCoordinate = 1e5 m), small enough that squares stay finite.
-constexpr double kFar = 1e30;
-
 /// Raw inputs of one vector loop. A shape "broadcast" has one value per
 /// field; a batch has a column per field, indexed from `begin`.
 struct SphereSoA {
@@ -534,18 +530,6 @@ const Table& table() {
   return *t;
 }
 
-/// Grows a column to hold entry i, filling new slots with `fill`, in blocks of
-/// kBatchPadding so a vector read from any index below size() stays inside.
-void ensure_slot(std::vector<double>& column, std::size_t i, double fill) {
-  if (i < column.size()) return;
-  const std::size_t padded = (i / kBatchPadding + 1) * kBatchPadding;
-  column.resize(padded + kBatchPadding, fill);
-}
-
-void reserve_column(std::vector<double>& column, std::size_t n) {
-  column.reserve((n / kBatchPadding + 2) * kBatchPadding);
-}
-
 bd::SphereSoA soa(const SphereColumns& s) { return {s.x(), s.y(), s.z(), s.radius()}; }
 bd::CapsuleSoA soa(const CapsuleColumns& c) {
   bd::CapsuleSoA out{};
@@ -563,13 +547,6 @@ bd::BoxValues values(const Box& box) {
   return out;
 }
 
-Sphere unchecked_sphere(const Eigen::Vector3d& c, double r) {
-  Sphere s;
-  s.p_WC = c;
-  s.radius = r;
-  return s;
-}
-
 template <class A, class B>
 BatchClosest closest_of(const A& a, const B& b, std::size_t begin, std::size_t end, std::size_t winner) {
   BatchClosest out;
@@ -584,61 +561,31 @@ BatchClosest closest_of(const A& a, const B& b, std::size_t begin, std::size_t e
 
 }  // namespace
 
-void SphereColumns::reserve(std::size_t n) {
-  for (auto* column : {&x_, &y_, &z_, &radius_}) reserve_column(*column, n);
-}
-
-void SphereColumns::push_back(const Sphere& s) {
-  ensure_slot(x_, size_, bd::kFar);
-  ensure_slot(y_, size_, bd::kFar);
-  ensure_slot(z_, size_, bd::kFar);
-  ensure_slot(radius_, size_, 0.0);
-  ++size_;
-  set(size_ - 1, s);
-}
-
-void SphereColumns::swap(SphereColumns& other) noexcept {
-  x_.swap(other.x_);
-  y_.swap(other.y_);
-  z_.swap(other.z_);
-  radius_.swap(other.radius_);
-  std::swap(size_, other.size_);
-}
-
 void SphereColumns::set(std::size_t i, const Sphere& s) noexcept {
-  x_[i] = s.p_WC.x();
-  y_[i] = s.p_WC.y();
-  z_[i] = s.p_WC.z();
-  radius_[i] = s.radius;
+  for (int k = 0; k < 3; ++k) at(k, i) = s.p_WC[k];
+  at(3, i) = s.radius;
 }
 
 Sphere SphereColumns::operator[](std::size_t i) const noexcept {
-  return unchecked_sphere(Eigen::Vector3d(x_[i], y_[i], z_[i]), radius_[i]);
-}
-
-void CapsuleColumns::reserve(std::size_t n) {
-  for (auto& column : columns_) reserve_column(column, n);
-}
-
-void CapsuleColumns::push_back(const Capsule& c) {
-  for (int k = 0; k < 7; ++k) ensure_slot(columns_[k], size_, k < 6 ? bd::kFar : 0.0);
-  ++size_;
-  set(size_ - 1, c);
+  Sphere s;
+  s.p_WC = Eigen::Vector3d(at(0, i), at(1, i), at(2, i));
+  s.radius = at(3, i);
+  return s;
 }
 
 void CapsuleColumns::set(std::size_t i, const Capsule& c) noexcept {
   for (int k = 0; k < 3; ++k) {
-    columns_[k][i] = c.p_WP[k];
-    columns_[3 + k][i] = c.p_WQ[k];
+    at(k, i) = c.p_WP[k];
+    at(3 + k, i) = c.p_WQ[k];
   }
-  columns_[6][i] = c.radius;
+  at(6, i) = c.radius;
 }
 
 Capsule CapsuleColumns::operator[](std::size_t i) const noexcept {
   Capsule c;
-  c.p_WP = Eigen::Vector3d(columns_[0][i], columns_[1][i], columns_[2][i]);
-  c.p_WQ = Eigen::Vector3d(columns_[3][i], columns_[4][i], columns_[5][i]);
-  c.radius = columns_[6][i];
+  c.p_WP = Eigen::Vector3d(at(0, i), at(1, i), at(2, i));
+  c.p_WQ = Eigen::Vector3d(at(3, i), at(4, i), at(5, i));
+  c.radius = at(6, i);
   return c;
 }
 
@@ -681,20 +628,10 @@ BatchClosest batch_closest(const Capsule& a, const CapsuleColumns& b, std::size_
   return closest_of(a, b, begin, end, table().capsule_capsule_min(a, soa(b), begin, end));
 }
 
-void AabbColumns::reserve(std::size_t n) {
-  for (auto& column : columns_) reserve_column(column, n);
-}
-
-void AabbColumns::push_back(const Aabb& box) {
-  for (auto& column : columns_) ensure_slot(column, size_, 0.0);
-  ++size_;
-  set(size_ - 1, box);
-}
-
 void AabbColumns::set(std::size_t i, const Aabb& box) noexcept {
   for (int k = 0; k < 3; ++k) {
-    columns_[k][i] = box.lower[k];
-    columns_[3 + k][i] = box.upper[k];
+    at(k, i) = box.lower[k];
+    at(3 + k, i) = box.upper[k];
   }
 }
 

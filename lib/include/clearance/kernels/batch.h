@@ -7,8 +7,7 @@
 // reaches users or FCL, and no Highway library is needed at run time.
 //
 // The primitives live in columns (structure of arrays) padded to
-// kBatchPadding with far-away entries, so the vector loops read whole
-// vectors. Lengths in metres, world frame W.
+// kBatchPadding, so the vector loops read whole vectors. Lengths in metres, world frame W.
 //
 // Distances are the scalar kernels' formulas evaluated lane by lane (the same
 // branches as masks), so they agree with signed_distance() to rounding: a
@@ -19,6 +18,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "clearance/geometry/aabb.h"
@@ -31,67 +31,75 @@ namespace clearance {
 /// vector, AVX-512, holds 8 doubles).
 inline constexpr std::size_t kBatchPadding = 8;
 
-/// Spheres as columns: centres x, y, z and radius.
-class SphereColumns {
+/// N columns of doubles, one entry per primitive, each padded to a multiple
+/// of kBatchPadding plus one more block, so a vector read from any index
+/// below size() stays inside. Padding and stale entries past size() are
+/// finite and never reach an answer (the loops mask or drop those lanes).
+template <int N>
+class ColumnStore {
  public:
-  SphereColumns() = default;
-  /// Room for n spheres: push_back allocates nothing until size() exceeds n.
-  void reserve(std::size_t n);
-  /// Drops every sphere; keeps the storage.
+  /// Room for n entries: appending allocates nothing until size() exceeds n.
+  void reserve(std::size_t n) {
+    for (auto& column : columns_) column.reserve((n / kBatchPadding + 2) * kBatchPadding);
+  }
+  /// Drops every entry; keeps the storage.
   void clear() noexcept { size_ = 0; }
+  std::size_t size() const noexcept { return size_; }
+  /// Column k of N (see each container for their order).
+  const double* column(int k) const noexcept { return columns_[k].data(); }
+  void swap(ColumnStore& other) noexcept {
+    for (int k = 0; k < N; ++k) columns_[k].swap(other.columns_[k]);
+    std::swap(size_, other.size_);
+  }
+
+ protected:
+  /// A new entry at the end (its values unset); returns its index. Every
+  /// entry keeps at least kBatchPadding - 1 slots after it.
+  std::size_t append() {
+    if (size_ + kBatchPadding > columns_[0].size()) {
+      for (auto& column : columns_) column.resize((size_ / kBatchPadding + 2) * kBatchPadding, 0.0);
+    }
+    return size_++;
+  }
+  double& at(int k, std::size_t i) noexcept { return columns_[k][i]; }
+  double at(int k, std::size_t i) const noexcept { return columns_[k][i]; }
+
+ private:
+  std::vector<double> columns_[N];
+  std::size_t size_ = 0;
+};
+
+/// Spheres as columns: centres x, y, z and radius.
+class SphereColumns : public ColumnStore<4> {
+ public:
   /// Appends s (assumed valid, see Sphere's constructor).
-  void push_back(const Sphere& s);
+  void push_back(const Sphere& s) { set(append(), s); }
   /// Overwrites sphere i < size().
   void set(std::size_t i, const Sphere& s) noexcept;
   Sphere operator[](std::size_t i) const noexcept;
-  std::size_t size() const noexcept { return size_; }
-  void swap(SphereColumns& other) noexcept;
 
-  const double* x() const noexcept { return x_.data(); }
-  const double* y() const noexcept { return y_.data(); }
-  const double* z() const noexcept { return z_.data(); }
-  const double* radius() const noexcept { return radius_.data(); }
-
- private:
-  std::vector<double> x_, y_, z_, radius_;
-  std::size_t size_ = 0;
+  const double* x() const noexcept { return column(0); }
+  const double* y() const noexcept { return column(1); }
+  const double* z() const noexcept { return column(2); }
+  const double* radius() const noexcept { return column(3); }
 };
 
-/// Capsules as columns: core endpoints P and Q and radius.
-class CapsuleColumns {
+/// Capsules as columns: core endpoints P and Q and radius; column k of 7:
+/// P x, y, z, Q x, y, z, radius.
+class CapsuleColumns : public ColumnStore<7> {
  public:
-  CapsuleColumns() = default;
-  void reserve(std::size_t n);
-  void clear() noexcept { size_ = 0; }
-  void push_back(const Capsule& c);
+  void push_back(const Capsule& c) { set(append(), c); }
   void set(std::size_t i, const Capsule& c) noexcept;
   Capsule operator[](std::size_t i) const noexcept;
-  std::size_t size() const noexcept { return size_; }
-
-  /// Column k of 7: P x, y, z, Q x, y, z, radius.
-  const double* column(int k) const noexcept { return columns_[k].data(); }
-
- private:
-  std::vector<double> columns_[7];
-  std::size_t size_ = 0;
 };
 
-/// Axis-aligned boxes as columns: lower and upper corners (m).
-class AabbColumns {
+/// Axis-aligned boxes as columns (m); column k of 6: lower x, y, z, upper
+/// x, y, z.
+class AabbColumns : public ColumnStore<6> {
  public:
-  AabbColumns() = default;
-  void reserve(std::size_t n);
-  void clear() noexcept { size_ = 0; }
-  void push_back(const Aabb& box);
+  void push_back(const Aabb& box) { set(append(), box); }
   /// Overwrites box i < size().
   void set(std::size_t i, const Aabb& box) noexcept;
-  std::size_t size() const noexcept { return size_; }
-  /// Column k of 6: lower x, y, z, upper x, y, z.
-  const double* column(int k) const noexcept { return columns_[k].data(); }
-
- private:
-  std::vector<double> columns_[6];
-  std::size_t size_ = 0;
 };
 
 /// out[i - begin] = gap_squared(box, b[i]) (geometry/aabb.h) for i in
