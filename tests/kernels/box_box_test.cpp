@@ -723,5 +723,39 @@ TEST(BoxBox, CubeCornerTouchingASegment) {
   }
 }
 
+// kernels_fuzzer: a cube turned by 8.6e-9 rad with a corner at the origin,
+// against a segment box through the origin along (0, 0.8, 0.6). The best
+// axis is the segment's face along x; the cube's support along it, the
+// corner, projects 2.2e-7 m beside the segment, and the old witness
+// (that point's clamp onto the segment plus the depth along x) was 1.35e-7 m
+// outside the cube. By hand: the depth is the corner's height along x (the
+// cube's top slopes by 8.6e-9, so over the segment, 2.2e-7 m away, it is
+// lower only by ~2e-15 m), and the witnesses must sit on their boxes with
+// p_WB - p_WA = distance * n.
+TEST(BoxBox, TiltedCubeCornerBesideASegment) {
+  Matrix3d R;
+  R.col(0) << -8.6031894635133843e-09, -0.99999999999999989, -8.6031893894985171e-09;
+  R.col(1) << 8.6031893894985171e-09, -8.6031894635133843e-09, 0.99999999999999989;
+  R.col(2) << -0.99999999999999989, 8.6031893894985171e-09, 8.6031894635133843e-09;
+  const double h = 21.75;
+  const Box cube(Pose(R, Vector3d::Constant(-h)), Vector3d::Constant(h));
+  Matrix3d R_segment;
+  R_segment << 1, 0, 0, 0, 0.6, 0.8, 0, -0.8, 0.6;
+  const Box segment(Pose(R_segment, Vector3d::Zero()), Vector3d(0, 0, 1e4));
+  const long double corner_x = -static_cast<long double>(h) + static_cast<long double>(h) *
+                                   (std::abs(static_cast<long double>(R(0, 0))) +
+                                    std::abs(static_cast<long double>(R(0, 1))) +
+                                    std::abs(static_cast<long double>(R(0, 2))));
+  const double scale = SceneScale(cube, segment);
+  for (const bool swap : {false, true}) {
+    const SignedDistanceResult r = swap ? signed_distance(segment, cube) : signed_distance(cube, segment);
+    EXPECT_NEAR(r.distance, -static_cast<double>(corner_x), 1e-13 * scale) << swap;
+    EXPECT_NEAR(SignedDistanceToSurface(r.p_WA, swap ? segment : cube), 0.0, WitnessTol(scale)) << swap;
+    EXPECT_NEAR(SignedDistanceToSurface(r.p_WB, swap ? cube : segment), 0.0, WitnessTol(scale)) << swap;
+    EXPECT_LE((r.p_WB - r.p_WA - r.distance * r.n_AB_W).norm(), 1e-12 * scale)
+        << swap << " " << r.p_WA.transpose() << " / " << r.p_WB.transpose() << " / " << r.n_AB_W.transpose();
+  }
+}
+
 }  // namespace
 }  // namespace clearance

@@ -321,6 +321,107 @@ Vector3d face_contact(const Vector3d& h_ref, int axis, double sign, const Matrix
   return out;
 }
 
+// How deep the incident box, grown by `slack` on every side, reaches (along
+// −m, m = sign · e_axis the reference face's outward normal) on the line
+// through the reference-face point x along m, all in the reference frame:
+// the largest λ with x − λ m in it; false when the line misses it. The
+// slack keeps a line through an edge of a face nearly parallel to m inside:
+// there λ's rounding is the position's over that face's tilt (kernels_fuzzer:
+// 1e-15 m over 8.6e-9 gave 0 in one argument order, 3.7e-7 m in the other).
+bool incident_depth_below(const Vector3d& x, int axis, double sign, const Matrix3d& R_ri, const Vector3d& p_ri,
+                          const Vector3d& h_inc, double slack, double* depth) noexcept {
+  const Vector3d y0 = R_ri.transpose() * (x - p_ri);
+  const Vector3d dir = -sign * R_ri.row(axis).transpose();  // −m on the incident axes
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 3; ++k) {
+    if (dir[k] != 0.0) {
+      double s0 = (-h_inc[k] - slack - y0[k]) / dir[k];
+      double s1 = (h_inc[k] + slack - y0[k]) / dir[k];
+      if (s0 > s1) std::swap(s0, s1);
+      lo = std::max(lo, s0);
+      hi = std::min(hi, s1);
+    } else if (std::abs(y0[k]) > h_inc[k] + slack) {
+      return false;
+    }
+  }
+  *depth = hi;
+  return lo <= hi;
+}
+
+// Contact of a face whose incident support set projects outside it: the
+// witness pair is where the incident box reaches deepest over the face
+// rectangle, not the support (whose height there is not reached: x − depth ·
+// m beside the face leaves the incident box; kernels_fuzzer: a cube's corner
+// beside a segment box, the cube tilted by 8.6e-9 rad, got a witness 1.35e-7
+// m off the cube). The incident box's depth over the face plane is concave
+// and piecewise linear, so its maximum over the rectangle is at a corner of
+// the rectangle, a crossing of a side with an incident edge's projection, or
+// an incident vertex over the face. That maximum is the depth along m to
+// within the axis tie (kAxisTieTolerance: this face beat the true minimum by
+// no more); the incident box is grown by kSupportTieHeight of the scale
+// (see incident_depth_below), so the incident point is off it by at most
+// that, and the depth high by about as much. Writes the face point and the incident point (reference frame);
+// false if no candidate's line meets the incident box (rounding only).
+bool deepest_incident_over_face(const Vector3d& h_ref, int axis, double sign, const Matrix3d& R_ri,
+                                const Vector3d& p_ri, const Vector3d& h_inc, Vector3d* face_point,
+                                Vector3d* incident_point) noexcept {
+  const int u = next(axis);
+  const int v = prev(axis);
+  const Vector2d hi(h_ref[u], h_ref[v]);
+  const Vector2d lo = -hi;
+  const double slack = kSupportTieHeight * (h_ref.sum() + h_inc.sum() + p_ri.cwiseAbs().sum());
+  Vector2d vertices[8];
+  for (int s = 0; s < 8; ++s) {
+    Vector3d x = p_ri;
+    for (int k = 0; k < 3; ++k) x += R_ri.col(k) * (((s >> k) & 1) != 0 ? h_inc[k] : -h_inc[k]);
+    vertices[s] = Vector2d(x[u], x[v]);
+  }
+  double best = -std::numeric_limits<double>::infinity();
+  Vector2d best_q = Vector2d::Zero();
+  const auto consider = [&](const Vector2d& q) {
+    Vector3d x;
+    x[axis] = sign * h_ref[axis];
+    x[u] = q.x();
+    x[v] = q.y();
+    double depth = 0.0;
+    if (incident_depth_below(x, axis, sign, R_ri, p_ri, h_inc, slack, &depth) && depth > best) {
+      best = depth;
+      best_q = q;
+    }
+  };
+  consider(lo);
+  consider(hi);
+  consider(Vector2d(lo.x(), hi.y()));
+  consider(Vector2d(hi.x(), lo.y()));
+  for (int s = 0; s < 8; ++s) {
+    if ((vertices[s].array() >= lo.array()).all() && (vertices[s].array() <= hi.array()).all()) {
+      consider(vertices[s]);
+    }
+    for (int k = 0; k < 3; ++k) {
+      if (((s >> k) & 1) != 0) continue;  // each edge once, from its lower end
+      const Vector2d& p0 = vertices[s];
+      const Vector2d& p1 = vertices[s | (1 << k)];
+      for (int side = 0; side < 4; ++side) {
+        const int c = side / 2;  // the side's fixed coordinate
+        const double bound = (side % 2) != 0 ? hi[c] : lo[c];
+        if (p0[c] == p1[c] || (p0[c] - bound) * (p1[c] - bound) > 0.0) continue;
+        const double f = (bound - p0[c]) / (p1[c] - p0[c]);
+        Vector2d q = p0 + f * (p1 - p0);
+        q[c] = bound;
+        if (q[1 - c] >= lo[1 - c] && q[1 - c] <= hi[1 - c]) consider(q);
+      }
+    }
+  }
+  if (!(best > -std::numeric_limits<double>::infinity())) return false;
+  face_point->operator[](axis) = sign * h_ref[axis];
+  face_point->operator[](u) = best_q.x();
+  face_point->operator[](v) = best_q.y();
+  *incident_point = *face_point;
+  (*incident_point)[axis] -= sign * best;
+  return true;
+}
+
 // Edge cross axis u = e_i × c_j (c_j = column j of R, B's axis in A's
 // frame): its components are 0, −R(i2, j), R(i1, j), entries of R, so there
 // is no cancellation. u · c_j = 0 exactly and u · c_k for the other two k is
@@ -916,16 +1017,27 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
     switch (best.kind) {
       case AxisKind::kFaceA: {
         const double sign = n_A[best.i];
-        q_A = face_contact(a, best.i, sign, R, t, b);
-        q_B = q_A - depth * n_A;
+        FaceContactInfo info;
+        q_A = face_contact(a, best.i, sign, R, t, b, &info);
+        if (info.over_face || !deepest_incident_over_face(a, best.i, sign, R, t, b, &q_A, &q_B)) {
+          q_B = q_A - depth * n_A;
+        }
         break;
       }
       case AxisKind::kFaceB: {
         // Reference B: its face toward A has outward normal −n.
         const double sign = -sign_of(t_B[best.j]);
-        const Vector3d q_ref = face_contact(b, best.j, sign, R.transpose(), -t_B, a);
-        q_B = t + R * q_ref;
-        q_A = q_B + depth * n_A;
+        FaceContactInfo info;
+        const Matrix3d R_BA = R.transpose();
+        Vector3d q_ref = face_contact(b, best.j, sign, R_BA, -t_B, a, &info);
+        Vector3d incident;
+        if (!info.over_face && deepest_incident_over_face(b, best.j, sign, R_BA, -t_B, a, &q_ref, &incident)) {
+          q_B = t + R * q_ref;
+          q_A = t + R * incident;
+        } else {
+          q_B = t + R * q_ref;
+          q_A = q_B + depth * n_A;
+        }
         break;
       }
       case AxisKind::kEdge: {
