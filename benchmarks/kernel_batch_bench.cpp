@@ -3,7 +3,8 @@
 //
 // Rows Batch/<pair>/<count>/<engine>:
 //   pair   = sphere-sphere, sphere-capsule (one capsule, many spheres),
-//            sphere-box (one box, many spheres), capsule-capsule: one shape
+//            sphere-box (one box, many spheres), capsule-capsule,
+//            capsule-box (one capsule, many oriented boxes): one shape
 //            against `count` primitives (batch_distances), or
 //            capsule-capsule-pairs: `count` independent pairs
 //            (batch_pair_distances);
@@ -13,6 +14,8 @@
 //            clearance_scalar  signed_distance() per pair, distance kept;
 //            fcl               FclPair::distance(kIndep, unsigned) per pair.
 // items_per_second counts pairs, so ns per pair = 1e9 / items_per_second.
+// The batch rows' counter scalar_lanes is the fraction of pairs the batch
+// handed to the scalar kernel (capsule-box cores meeting their box).
 // The pairs are the validation generator's (seed kBatchSeed): the single
 // shape is pair 0's, the batch is the other side of pairs 0 .. count-1.
 // Pairs on which FCL crashes or stalls in a child process (evaluate_with_fcl)
@@ -110,7 +113,10 @@ void register_engines(const std::string& prefix, Build build, Batch batch, Scala
   };
   benchmark::RegisterBenchmark((prefix + "clearance").c_str(), [get, batch](benchmark::State& st) {
     const auto p = get();
+    const std::uint64_t handed = batch_scalar_lanes();
     time_fill(st, p->fcl.size(), p->dropped, [&](double* out) { batch(*p, out); });
+    const double lanes = static_cast<double>(st.iterations()) * static_cast<double>(p->fcl.size());
+    st.counters["scalar_lanes"] = lanes > 0 ? static_cast<double>(batch_scalar_lanes() - handed) / lanes : 0.0;
   });
   benchmark::RegisterBenchmark((prefix + "clearance_scalar").c_str(), [get, scalar](benchmark::State& st) {
     const auto p = get();
@@ -205,6 +211,7 @@ void register_batch_benchmarks() {
   register_one_to_many<Capsule, Sphere, SphereColumns>(PairType::kSphereCapsule, true, "sphere-capsule");
   register_one_to_many<Box, Sphere, SphereColumns>(PairType::kSphereBox, true, "sphere-box");
   register_one_to_many<Capsule, Capsule, CapsuleColumns>(PairType::kCapsuleCapsule, false, "capsule-capsule");
+  register_one_to_many<Capsule, Box, BoxColumns>(PairType::kCapsuleBox, false, "capsule-box");
   register_capsule_pairs();
   benchmark::AddCustomContext("batch_target", batch_target_name());
 }

@@ -413,8 +413,11 @@ std::optional<LargeRobotReport> batch_report(const json& raw) {
     ns[parts[1]][std::stol(parts[2])][parts[3]].push_back(cpu_ns(b) / pairs);
   });
   if (ns.empty()) return std::nullopt;
-  const std::map<std::string, double> goals = {
-      {"sphere-sphere", 1.0}, {"sphere-capsule", 1.0}, {"capsule-capsule", 2.0}, {"capsule-capsule-pairs", 2.0}};
+  const std::map<std::string, double> goals = {{"sphere-sphere", 1.0},
+                                               {"sphere-capsule", 1.0},
+                                               {"capsule-capsule", 2.0},
+                                               {"capsule-capsule-pairs", 2.0},
+                                               {"capsule-box", 6.0}};
   const std::string target =
       raw.contains("context") ? raw["context"].value("batch_target", std::string("?")) : std::string("?");
   LargeRobotReport r;
@@ -432,10 +435,10 @@ std::optional<LargeRobotReport> batch_report(const json& raw) {
       const double batch = med("clearance"), scalar = med("clearance_scalar"), fcl = med("fcl");
       const bool has_goal = goals.count(pair) > 0 && count == counts.rbegin()->first;
       const double goal = has_goal ? goals.at(pair) : NAN;
-      md << "| " << pair << " | " << count << " | " << fmt(batch, 2) << " | " << fmt(scalar, 2) << " | "
-         << fmt(fcl, 1) << " | " << fmt(scalar / batch, 1) << " | " << fmt(fcl / batch, 0) << " | "
-         << (has_goal ? "<= " + fmt(goal, 0) : "") << " | "
-         << (has_goal ? (batch <= goal ? "yes" : "no") : "") << " |\n";
+      md << "| " << pair << " | " << count << " | " << fmt(batch, 2) << " | " << fmt(scalar, 2) << " | " << fmt(fcl, 1)
+         << " | " << fmt(scalar / batch, 1) << " | " << fmt(fcl / batch, 0) << " | "
+         << (has_goal ? "<= " + fmt(goal, 0) : "") << " | " << (has_goal ? (batch <= goal ? "yes" : "no") : "")
+         << " |\n";
       rows.push_back({{"pair", pair},
                       {"count", count},
                       {"clearance_ns_per_pair", number_or_null(batch)},
@@ -482,7 +485,8 @@ std::optional<LargeRobotReport> perception_report(const json& raw) {
       const double ours = engines.count("clearance") ? median(engines.at("clearance")) : NAN;
       const double fcl = engines.count("fcl") ? median(engines.at("fcl")) : NAN;
       std::string goal;
-      if (std::string(kind) == "PointCloud" && size == 100000) goal = ours <= 20.0 ? "<= 20 µs: met" : "<= 20 µs: not met";
+      if (std::string(kind) == "PointCloud" && size == 100000)
+        goal = ours <= 20.0 ? "<= 20 µs: met" : "<= 20 µs: not met";
       if (std::string(kind) == "Octomap") goal = fcl / ours >= 50.0 ? ">= 50x: met" : ">= 50x: not met";
       md << "| " << (std::string(kind) == "PointCloud" ? "points" : "OctoMap leaves") << " | " << size << " | "
          << fmt(ours, 1) << " | " << fmt(fcl, 1) << " | " << fmt(fcl / ours, 1) << " | " << goal << " |\n";
@@ -681,8 +685,8 @@ int run(const BenchArgs& args) {
   if (latency && !plot_latency(args)) status = 1;
   const fs::path perception_png = fs::path(args.plots_dir) / "perception_loop.png";
   if (monitor_run && monitor_run->perception) {
-    if (const auto failure = run_program(
-            {args.python, script.string(), "--perception", args.json_path, perception_png.string()})) {
+    if (const auto failure =
+            run_program({args.python, script.string(), "--perception", args.json_path, perception_png.string()})) {
       std::cerr << "clearance bench: perception plot failed: " << *failure << "\n";
       status = 1;
     } else {
@@ -718,15 +722,17 @@ void add_bench_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--plots", args->plots_dir, "Folder for the PNG bar charts (created)")->required();
   cmd->add_option("--min-time", args->min_time_s, "Minimum seconds per case and repetition (kernel_bench default 0.5)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--filter", args->filter, "Regex on case names Kernel/<pair>/<state>/<engine> and Batch/<pair>/<count>/<engine>");
+  cmd->add_option("--filter", args->filter,
+                  "Regex on case names Kernel/<pair>/<state>/<engine> and Batch/<pair>/<count>/<engine>");
   cmd->add_option("--repetitions", args->repetitions, "Repetitions per case; medians are reported")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--kernel-bench", args->kernel_bench, "kernel_bench executable (default: next to clearance)");
   cmd->add_option("--monitor-bench", args->monitor_bench, "monitor_bench executable (default: next to clearance)");
-  cmd->add_option("--monitor-filter", args->monitor_filter,
-                  "Regex on monitor case names Seed/<operation>/<engine>, MonitorLoop/<engine>/<obstacles>, "
-                  "LargeRobotLoop/<engine>/<obstacles>, MonitorLatency/<loop>/<obstacles>, PointCloud/<engine>/<points>, "
-                  "Octomap/<engine>/<leaves>, OctomapBuild/<leaves>");
+  cmd->add_option(
+      "--monitor-filter", args->monitor_filter,
+      "Regex on monitor case names Seed/<operation>/<engine>, MonitorLoop/<engine>/<obstacles>, "
+      "LargeRobotLoop/<engine>/<obstacles>, MonitorLatency/<loop>/<obstacles>, PointCloud/<engine>/<points>, "
+      "Octomap/<engine>/<leaves>, OctomapBuild/<leaves>");
   cmd->add_flag("--skip-monitor", args->skip_monitor, "Time the kernels only");
   cmd->add_option("--python", args->python, "Python with matplotlib for the charts");
   cmd->add_flag("--check-goals", args->check_goals, "Exit with status 3 when a speed goal is not met");

@@ -3,10 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <new>
+#include <variant>
 #include <vector>
 
+#include "clearance/kernels/batch.h"
 #include "clearance/kernels/signed_distance.h"
 #include "clearance/validation/generators.h"
 #include "support/allocation_counter.h"
@@ -34,6 +38,36 @@ TEST(Kernels, AllocateNothing) {
   EXPECT_EQ(g_allocations.load(), 0);
   EXPECT_TRUE(std::isfinite(sum));
   EXPECT_GT(overlapping, 0);
+}
+
+// The batched capsule-box kernel, the lanes it hands to the scalar kernel
+// (penetrating pairs) included, on every instruction set.
+TEST(Kernels, BatchCapsuleBoxesAllocateNothing) {
+  std::vector<Capsule> capsules;
+  BoxColumns boxes;
+  boxes.reserve(500);
+  for (std::uint64_t i = 0; i < 500; ++i) {
+    const validation::GeneratedPair p = validation::generate_pair(validation::PairType::kCapsuleBox, 5, i);
+    capsules.push_back(std::get<Capsule>(p.a));
+    boxes.push_back(std::get<Box>(p.b));
+  }
+  std::vector<double> out(boxes.size());
+  for (const char* target : batch_targets()) {
+    ASSERT_TRUE(force_batch_target(target));
+    const std::uint64_t handed = batch_scalar_lanes();
+    double sum = 0.0;
+    g_allocations = 0;
+    g_counting = true;
+    for (std::size_t i = 0; i < 20; ++i) {
+      batch_distances(capsules[i], boxes, 0, boxes.size(), out.data());
+      sum += out[i] + batch_closest(capsules[i], boxes, i, boxes.size()).result.distance;
+    }
+    g_counting = false;
+    EXPECT_EQ(g_allocations.load(), 0) << target;
+    EXPECT_TRUE(std::isfinite(sum)) << target;
+    EXPECT_GT(batch_scalar_lanes(), handed) << target << ": no lane took the scalar path";
+  }
+  ASSERT_TRUE(force_batch_target(nullptr));
 }
 
 }  // namespace

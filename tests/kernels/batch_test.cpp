@@ -18,6 +18,9 @@
 
 #include "clearance/kernels/signed_distance.h"
 #include "clearance/validation/generators.h"
+#include "clearance/validation/reference.h"
+#include "support/named_case.h"
+#include "support/random_motion.h"
 
 namespace clearance {
 namespace {
@@ -38,8 +41,8 @@ double scale_of(const Shape& a, const Shape& b) {
     if constexpr (std::is_same_v<T, Sphere>) {
       scale += s.p_WC.cwiseAbs().maxCoeff() + s.radius;
     } else if constexpr (std::is_same_v<T, Capsule>) {
-      scale += std::max(s.p_WP.cwiseAbs().maxCoeff(), s.p_WQ.cwiseAbs().maxCoeff()) + (s.p_WQ - s.p_WP).norm() +
-               s.radius;
+      scale +=
+          std::max(s.p_WP.cwiseAbs().maxCoeff(), s.p_WQ.cwiseAbs().maxCoeff()) + (s.p_WQ - s.p_WP).norm() + s.radius;
     } else if constexpr (std::is_same_v<T, Box>) {
       scale += s.X_WB.translation().cwiseAbs().maxCoeff() + s.half_extents.norm();
     }
@@ -50,9 +53,8 @@ double scale_of(const Shape& a, const Shape& b) {
 }
 
 bool same(const Sphere& a, const Sphere& b) { return a.p_WC == b.p_WC && a.radius == b.radius; }
-bool same(const Capsule& a, const Capsule& b) {
-  return a.p_WP == b.p_WP && a.p_WQ == b.p_WQ && a.radius == b.radius;
-}
+bool same(const Capsule& a, const Capsule& b) { return a.p_WP == b.p_WP && a.p_WQ == b.p_WQ && a.radius == b.radius; }
+bool same(const Box& a, const Box& b) { return a.X_WB.matrix() == b.X_WB.matrix() && a.half_extents == b.half_extents; }
 
 // Every target this CPU runs, forced in turn; restores the default after.
 template <class Body>
@@ -117,8 +119,8 @@ void check_one_to_many(PairType type, bool swap) {
       batch_distances(c.singles[i], columns, i, i + 1, &batch);
       const double scalar = signed_distance(c.singles[i], c.elements[i]).distance;
       worst = std::max(worst, std::abs(batch - scalar) / c.scales[i]);
-      ASSERT_LE(std::abs(batch - scalar), kRelative * c.scales[i]) << "pair " << i << ": batch " << batch
-                                                                    << ", scalar " << scalar;
+      ASSERT_LE(std::abs(batch - scalar), kRelative * c.scales[i])
+          << "pair " << i << ": batch " << batch << ", scalar " << scalar;
     }
     std::vector<double> all(kPairs, NAN);
     const A& single = c.singles[0];
@@ -157,16 +159,140 @@ void check_one_to_many(PairType type, bool swap) {
     const BatchClosest empty = batch_closest(c.singles[0], columns, 7, 7);
     EXPECT_EQ(empty.index, static_cast<std::size_t>(-1));
     EXPECT_EQ(empty.result.distance, INFINITY);
-    std::printf("%s on %s: worst |batch - scalar| / scale %.3g over %zu pairs\n",
-                validation::pair_type_name(type), batch_target_name(), worst, kPairs);
+    std::printf("%s on %s: worst |batch - scalar| / scale %.3g over %zu pairs\n", validation::pair_type_name(type),
+                batch_target_name(), worst, kPairs);
   });
 }
 
 TEST(Batch, SphereSpheres) { check_one_to_many<Sphere, Sphere, SphereColumns>(PairType::kSphereSphere, false); }
 TEST(Batch, CapsuleSpheres) { check_one_to_many<Capsule, Sphere, SphereColumns>(PairType::kSphereCapsule, true); }
 TEST(Batch, BoxSpheres) { check_one_to_many<Box, Sphere, SphereColumns>(PairType::kSphereBox, true); }
-TEST(Batch, CapsuleCapsules) {
-  check_one_to_many<Capsule, Capsule, CapsuleColumns>(PairType::kCapsuleCapsule, false);
+TEST(Batch, CapsuleCapsules) { check_one_to_many<Capsule, Capsule, CapsuleColumns>(PairType::kCapsuleCapsule, false); }
+
+TEST(Batch, CapsuleBoxes) { check_one_to_many<Capsule, Box, BoxColumns>(PairType::kCapsuleBox, false); }
+
+// The generated capsule-box pairs against the exact long-double reference
+// (an oracle independent of both kernels), and which path answered: the
+// vector code every core clearly apart from its box, the scalar kernel every
+// core clearly inside (so the first check is not the scalar kernel's alone).
+TEST(Batch, CapsuleBoxesAgainstTheReference) {
+  const Cases<Capsule, Box> c = cases_of<Capsule, Box>(PairType::kCapsuleBox, false);
+  const BoxColumns columns = columns_of<BoxColumns>(c.elements);
+  std::vector<double> exact(kPairs), core(kPairs);
+  std::vector<std::string> families(kPairs);
+  for (std::size_t i = 0; i < kPairs; ++i) {
+    const long double d = validation::reference_signed_distance(c.singles[i], c.elements[i]).distance;
+    exact[i] = static_cast<double>(d);
+    core[i] = static_cast<double>(d + c.singles[i].radius);  // signed core distance
+    families[i] = generate_pair(PairType::kCapsuleBox, kSeed, i).family;
+  }
+  for_each_target([&] {
+    std::size_t by_vector = 0, by_scalar = 0;
+    double worst = 0.0;
+    for (std::size_t i = 0; i < kPairs; ++i) {
+      const std::uint64_t before = batch_scalar_lanes();
+      double batch = NAN;
+      batch_distances(c.singles[i], columns, i, i + 1, &batch);
+      const std::uint64_t handed = batch_scalar_lanes() - before;
+      ASSERT_LE(handed, 1u) << "pair " << i << ": padding lanes handed to the scalar kernel";
+      const double scale = c.scales[i];
+      worst = std::max(worst, std::abs(batch - exact[i]) / scale);
+      ASSERT_LE(std::abs(batch - exact[i]), kRelative * scale)
+          << "pair " << i << " (" << families[i] << "): batch " << batch << ", exact " << exact[i];
+      if (core[i] > 1e-9 * scale) {
+        ASSERT_EQ(handed, 0u) << "pair " << i << " (" << families[i] << "): core " << core[i] << " apart";
+        ++by_vector;
+      } else if (core[i] < -1e-9 * scale) {
+        ASSERT_EQ(handed, 1u) << "pair " << i << " (" << families[i] << "): core " << core[i] << " inside";
+        ++by_scalar;
+      }
+    }
+    // The generator's mix: about half the random pairs overlap.
+    EXPECT_GT(by_vector, kPairs / 5);
+    EXPECT_GT(by_scalar, kPairs / 10);
+    std::printf("capsule-box on %s: worst |batch - exact| / scale %.3g; %zu cores apart, %zu inside\n",
+                batch_target_name(), worst, by_vector, by_scalar);
+  });
+}
+
+// Hand-derived capsule-box configurations (box half extents (1, 2, 3) at the
+// origin unless named otherwise), each moved by random rigid motions; the
+// batch holds the case's box in every other slot (every lane position, and
+// lanes the scalar kernel finishes next to lanes it does not) between boxes
+// far away.
+TEST(Batch, CapsuleBoxNamedCases) {
+  using Eigen::Vector3d;
+  using testing::axis_box;
+  const Box box = axis_box(Vector3d::Zero(), Vector3d(1, 2, 3));
+  const auto capsule = [](const Vector3d& p, const Vector3d& q, double r) { return Capsule(p, q, r); };
+  struct Case {
+    const char* name;
+    Capsule a;
+    Box b;
+    double distance;
+  };
+  const std::vector<Case> cases = {
+      {"parallel-above-face", capsule({-0.5, 0.5, 4}, {0.5, -0.5, 4}, 0.25), box, 0.75},
+      {"nearly-parallel-above-face", capsule({-0.5, 0, 4}, {0.5, 0, 4 + 1e-9}, 0.25), box, 0.75},
+      // Beside the edge x = 1, y = 2 over its whole length.
+      {"parallel-to-edge", capsule({2, 3, -1}, {2, 3, 1}, 0.5), box, std::sqrt(2.0) - 0.5},
+      {"parallel-to-edge-past-corner", capsule({2, 3, 4}, {2, 3, 6}, 0.5), box, std::sqrt(3.0) - 0.5},
+      {"endpoint-off-corner", capsule({2, 3, 4}, {5, 6, 7}, 0.1), box, std::sqrt(3.0) - 0.1},
+      // (4 − 3t, 1 + 3t, 0): f = (3 − 3t)² + (3t − 1)² on [1/3, 1], least 2 at t = 2/3.
+      {"across-edge", capsule({4, 1, 0}, {1, 4, 0}, 0.2), box, std::sqrt(2.0) - 0.2},
+      {"far-long-core", capsule({-100, 50, 40}, {100, 50, 40}, 1.0), box, std::sqrt(48.0 * 48 + 37 * 37) - 1.0},
+      {"touching-face", capsule({-0.5, 0, 3.25}, {0.5, 0, 3.25}, 0.25), box, 0.0},
+      {"core-on-face", capsule({-0.5, 0, 3}, {0.5, 0, 3}, 0.0), box, 0.0},
+      // Through the edge y = 2, z = 3 at x = 0: depth exactly r.
+      {"core-through-edge", capsule({0, 1, 4}, {0, 3, 2}, 0.3), box, -0.3},
+      // Shortest sideways move min(h_y, h_z) (capsule_box.h).
+      {"axis-through-centre", capsule({-5, 0, 0}, {5, 0, 0}, 0.5), box, -2.5},
+      // P 0.5 under the top face: the box moves down by 0.5.
+      {"endpoint-inside", capsule({0, 0, 2.5}, {0, 0, 10}, 0.1), box, -0.6},
+      {"zero-length-core-outside", capsule({3, 0, 0}, {3, 0, 0}, 1.0), box, 1.0},
+      {"zero-length-core-inside", capsule({0.5, 0, 0}, {0.5, 0, 0}, 0.25), box, -0.75},
+      {"point-box", capsule({1, -1, 0}, {1, 1, 0}, 0.5), axis_box(Vector3d::Zero(), Vector3d::Zero()), 0.5},
+      {"segment-box", capsule({0, 1, -1}, {0, 1, 1}, 0.1), axis_box(Vector3d::Zero(), Vector3d(2, 0, 0)), 0.9},
+      {"rectangle-box-parallel", capsule({-0.5, 0, 2}, {0.5, 0, 2}, 0.5), axis_box(Vector3d::Zero(), Vector3d(1, 1, 0)),
+       1.5},
+      // Through the unit square's centre: the box moves by 1 sideways or along z.
+      {"rectangle-box-crossing", capsule({0, 0, -1}, {0, 0, 1}, 0.1), axis_box(Vector3d::Zero(), Vector3d(1, 1, 0)),
+       -1.1},
+  };
+  const Box far = axis_box(Vector3d(1000, 0, 0), Vector3d(1, 1, 1));
+  constexpr std::size_t kSlots = 2 * kBatchPadding + 3;
+  std::mt19937_64 rng(kSeed);
+  for_each_target([&] {
+    for (const Case& c : cases) {
+      SCOPED_TRACE(c.name);
+      for (int m = 0; m <= 10; ++m) {
+        const Eigen::Isometry3d X = m == 0 ? Eigen::Isometry3d::Identity() : testing::random_isometry(rng, 3.0);
+        const Capsule a = std::get<Capsule>(testing::transformed(c.a, X));
+        const Box b = std::get<Box>(testing::transformed(c.b, X));
+        const Box f = std::get<Box>(testing::transformed(far, X));
+        BoxColumns columns;
+        for (std::size_t k = 0; k < kSlots; ++k) columns.push_back(k % 2 == 0 ? b : f);
+        const double tol = kRelative * scale_of(a, b);
+        const double far_distance = signed_distance(a, f).distance;
+        double out[kSlots];
+        for (const std::size_t begin : {std::size_t{0}, std::size_t{1}, std::size_t{3}}) {
+          batch_distances(a, columns, begin, kSlots, out);
+          for (std::size_t k = begin; k < kSlots; ++k) {
+            const double expected = k % 2 == 0 ? c.distance : far_distance;
+            ASSERT_NEAR(out[k - begin], expected, k % 2 == 0 ? tol : kRelative * 1000.0)
+                << "motion " << m << ", slot " << k << " from " << begin;
+          }
+        }
+        const BatchClosest closest = batch_closest(a, columns, 1, kSlots);
+        EXPECT_EQ(closest.index % 2, 0u) << "motion " << m;
+        EXPECT_NEAR(closest.result.distance, c.distance, tol) << "motion " << m;
+        const SignedDistanceResult scalar = signed_distance(a, b);
+        EXPECT_EQ(closest.result.distance, scalar.distance);
+        EXPECT_EQ(closest.result.p_WA, scalar.p_WA);
+        EXPECT_EQ(closest.result.n_AB_W, scalar.n_AB_W);
+      }
+    }
+  });
 }
 
 TEST(Batch, PairDistances) {
@@ -213,7 +339,8 @@ TEST(Batch, BoxGaps) {
     std::vector<std::uint16_t> candidates(boxes.size());
     for (int trial = 0; trial < 20; ++trial) {
       const Aabb box = random_box();
-      const std::size_t begin = static_cast<std::size_t>(trial) * 7, end = boxes.size() - static_cast<std::size_t>(trial);
+      const std::size_t begin = static_cast<std::size_t>(trial) * 7,
+                        end = boxes.size() - static_cast<std::size_t>(trial);
       batch_gap_squared(box, columns, begin, end, out.data());
       // Equal to rounding (the sum's order and fused multiply-adds differ).
       for (std::size_t i = begin; i < end; ++i) {

@@ -43,6 +43,15 @@ struct BoxValues {
   double t[3];  // p_WB
   double h[3];  // half extents
 };
+struct BoxSoA {
+  const double* c[15];  // BoxColumns' columns
+};
+
+/// values[j] = signed_distance(a, b[i + j]).distance for each set bit j of
+/// `lanes`: the capsule-box lanes the vector code leaves to the scalar kernel
+/// (compiled once, at the default target, like the kernel itself).
+void finish_capsule_box_lanes(const Capsule& a, const BoxSoA& b, std::size_t i, std::uint64_t lanes,
+                              double* values) noexcept;
 
 }  // namespace clearance::batch_detail
 
@@ -162,6 +171,111 @@ HWY_INLINE V BoxPointSigned(const bd::BoxValues& box, const V3& x) {
   const V largest = hn::Max(hn::Max(excess[0], excess[1]), excess[2]);
   return hn::IfThenElse(hn::Gt(largest, zero), outside, largest);
 }
+
+// x − clamp(x, −h, h): the part of one box-frame coordinate outside the box.
+HWY_INLINE V Excess(const V& x, const V& minus_h, const V& h) { return hn::Sub(x, hn::Min(hn::Max(x, minus_h), h)); }
+
+// |d_k| at or below this: the core is taken as parallel to slab k, whose
+// kinks are skipped (over t in [0, 1] x_k moves by under 1e-200 m: no kink to
+// miss), so no lane divides by (nearly) zero and the kinks kept stay finite
+// for coordinates below 1e100 m.
+constexpr double kSlabParallel = 1e-200;
+
+// Capsule against oriented boxes; the method and its error are stated at
+// batch_distances(Capsule, BoxColumns) in batch.h.
+struct CapsuleBoxes {
+  const Capsule* a;  // for the lanes finished by the scalar kernel
+  V3 p_WP, d_W;      // core start and Q − P
+  V r;
+  V extent;  // max(|P|, |Q|) (Euclidean)
+  bd::BoxSoA b;
+  std::size_t end;  // lanes at or past end are padding: never handed on
+
+  HWY_INLINE V operator()(std::size_t i) const {
+    const D d;
+    const V zero = hn::Zero(d);
+    const V one = hn::Set(d, 1.0);
+    // The core in the box frame: p = R^T (P − o), d = R^T (Q − P) (column k
+    // of R dotted with a vector gives coordinate k).
+    const V3 o = Load3(b.c[9], b.c[10], b.c[11], i);
+    const V3 rel_p = Sub3(p_WP, o);
+    V p[3], dir[3], h[3], minus_h[3];
+    for (int k = 0; k < 3; ++k) {
+      const V3 axis{hn::LoadU(d, b.c[k] + i), hn::LoadU(d, b.c[3 + k] + i), hn::LoadU(d, b.c[6 + k] + i)};
+      p[k] = hn::MulAdd(axis.z, rel_p.z, hn::MulAdd(axis.y, rel_p.y, hn::Mul(axis.x, rel_p.x)));
+      dir[k] = hn::MulAdd(axis.z, d_W.z, hn::MulAdd(axis.y, d_W.y, hn::Mul(axis.x, d_W.x)));
+      h[k] = hn::LoadU(d, b.c[12 + k] + i);
+      minus_h[k] = hn::Neg(h[k]);
+    }
+    // At least capsule_box.h's scale max(|p|, |q|, h, |p_WB|) (|p| <= |P| +
+    // |o|), and at most ~10 times it; cheaper than the scale itself.
+    const V scale = hn::Add(hn::Add(hn::Add(extent, hn::Add(h[0], h[1])), hn::Add(h[2], hn::Abs(o.x))),
+                            hn::Add(hn::Abs(o.y), hn::Abs(o.z)));
+    // The piece [t_lo, t_hi] of the whole line x(t), t real, holding its
+    // minimiser: the largest kink with f' < 0 and the smallest with f' >= 0
+    // (f' is non-decreasing on the line too); at a kink coordinate k sits on
+    // its bound and adds nothing to f'. Clamped to [0, 1] below, since the
+    // minimiser over [0, 1] of a convex f is the line's, clamped.
+    const V below = hn::Set(d, -std::numeric_limits<double>::infinity());
+    const V above = hn::Set(d, std::numeric_limits<double>::infinity());
+    V lo[6], hi[6];
+    for (int k = 0; k < 3; ++k) {
+      const int j = (k + 1) % 3;
+      const int l = (k + 2) % 3;
+      // For d_k = 0 (divisor 1) c is no kink, but still a point where the
+      // slope is right (coordinate k adds d_k (x_k − clamp_k) = 0): harmless.
+      const V inverse = hn::Div(one, hn::IfThenElse(hn::Gt(hn::Abs(dir[k]), hn::Set(d, kSlabParallel)), dir[k], one));
+      for (int side = 0; side < 2; ++side) {
+        const V c = hn::Mul(hn::Sub(side == 0 ? h[k] : minus_h[k], p[k]), inverse);
+        const V slope = hn::MulAdd(dir[l], Excess(hn::MulAdd(c, dir[l], p[l]), minus_h[l], h[l]),
+                                   hn::Mul(dir[j], Excess(hn::MulAdd(c, dir[j], p[j]), minus_h[j], h[j])));
+        const M falling = hn::Lt(slope, zero);
+        lo[2 * k + side] = hn::IfThenElse(falling, c, below);
+        hi[2 * k + side] = hn::IfThenElse(falling, above, c);
+      }
+    }
+    // Reduced as trees: the chain of dependent steps stays short.
+    V t_lo = hn::Max(hn::Max(hn::Max(lo[0], lo[1]), hn::Max(lo[2], lo[3])), hn::Max(lo[4], lo[5]));
+    V t_hi = hn::Min(hn::Min(hn::Min(hi[0], hi[1]), hn::Min(hi[2], hi[3])), hn::Min(hi[4], hi[5]));
+    t_lo = hn::Min(hn::Max(t_lo, zero), one);
+    t_hi = hn::Min(hn::Max(t_hi, zero), one);
+    // On the piece coordinate k is free or clamped to a fixed bound b_k:
+    // f'/2 = Σ_clamped d_k (p_k + t d_k − b_k) = 0 at t = num / den (no
+    // clamped coordinate: f = 0 on the piece, any point does).
+    const V t_mid = hn::Mul(hn::Set(d, 0.5), hn::Add(t_lo, t_hi));
+    V num = zero;
+    V den = zero;
+    for (int k = 0; k < 3; ++k) {
+      const V x = hn::MulAdd(t_mid, dir[k], p[k]);
+      const V bound = hn::Min(hn::Max(x, minus_h[k]), h[k]);
+      const M clamped = hn::Ne(bound, x);
+      num = hn::Add(num, hn::IfThenElseZero(clamped, hn::Mul(dir[k], hn::Sub(bound, p[k]))));
+      den = hn::Add(den, hn::IfThenElseZero(clamped, hn::Mul(dir[k], dir[k])));
+    }
+    const V t_star = hn::Min(hn::Max(DivIfPositive(num, den, t_mid), t_lo), t_hi);
+    V squared = zero;
+    for (int k = 0; k < 3; ++k) {
+      const V e = Excess(hn::MulAdd(t_star, dir[k], p[k]), minus_h[k], h[k]);
+      squared = hn::MulAdd(e, e, squared);
+    }
+    const V core = hn::Sqrt(squared);
+    const V distance = hn::Sub(core, r);
+    const M to_scalar = hn::Le(core, hn::Mul(hn::Set(d, kCapsuleBoxScalarBelow), scale));
+    if (HWY_LIKELY(hn::AllFalse(d, to_scalar))) return distance;
+    // Rare: the core meets or nearly meets a box (collisions, or the padding
+    // past end, whose zero boxes are never handed on).
+    HWY_ALIGN double values[HWY_MAX_BYTES / sizeof(double)];
+    hn::Store(distance, d, values);
+    std::uint8_t bits[8] = {};
+    hn::StoreMaskBits(d, to_scalar, bits);
+    std::uint64_t lanes = 0;
+    std::memcpy(&lanes, bits, sizeof bits);
+    const std::size_t valid = end > i ? end - i : 0;
+    if (valid < 64) lanes &= (std::uint64_t{1} << valid) - 1;
+    if (lanes != 0) bd::finish_capsule_box_lanes(*a, b, i, lanes, values);
+    return hn::Load(d, values);
+  }
+};
 
 // ---- loops ----
 
@@ -312,6 +426,17 @@ CapsuleCapsules MakeLane(const Capsule& a, const bd::CapsuleSoA& b) {
           hn::Set(D(), a.radius), b};
 }
 
+CapsuleBoxes MakeCapsuleBoxes(const Capsule& a, const bd::BoxSoA& b, std::size_t end) {
+  const Eigen::Vector3d d_W = a.p_WQ - a.p_WP;
+  return {&a,
+          Broadcast3(a.p_WP.x(), a.p_WP.y(), a.p_WP.z()),
+          Broadcast3(d_W.x(), d_W.y(), d_W.z()),
+          hn::Set(D(), a.radius),
+          hn::Set(D(), std::max(a.p_WP.norm(), a.p_WQ.norm())),
+          b,
+          end};
+}
+
 // ---- per-target entry points (exported below) ----
 
 template <class A, class B>
@@ -323,12 +448,10 @@ std::size_t ArgMinT(const A& a, const B& b, std::size_t begin, std::size_t end) 
   return ArgMin(begin, end, MakeLane(a, b));
 }
 
-void SphereSphereDistances(const Sphere& a, const bd::SphereSoA& b, std::size_t begin, std::size_t end,
-                           double* out) {
+void SphereSphereDistances(const Sphere& a, const bd::SphereSoA& b, std::size_t begin, std::size_t end, double* out) {
   DistancesT(a, b, begin, end, out);
 }
-void CapsuleSphereDistances(const Capsule& a, const bd::SphereSoA& b, std::size_t begin, std::size_t end,
-                            double* out) {
+void CapsuleSphereDistances(const Capsule& a, const bd::SphereSoA& b, std::size_t begin, std::size_t end, double* out) {
   DistancesT(a, b, begin, end, out);
 }
 void BoxSphereDistances(const bd::BoxValues& a, const bd::SphereSoA& b, std::size_t begin, std::size_t end,
@@ -351,6 +474,12 @@ std::size_t BoxSphereArgMin(const bd::BoxValues& a, const bd::SphereSoA& b, std:
 std::size_t CapsuleCapsuleArgMin(const Capsule& a, const bd::CapsuleSoA& b, std::size_t begin, std::size_t end) {
   return ArgMinT(a, b, begin, end);
 }
+void CapsuleBoxDistances(const Capsule& a, const bd::BoxSoA& b, std::size_t begin, std::size_t end, double* out) {
+  ForEachVector(begin, end, out, MakeCapsuleBoxes(a, b, end));
+}
+std::size_t CapsuleBoxArgMin(const Capsule& a, const bd::BoxSoA& b, std::size_t begin, std::size_t end) {
+  return ArgMin(begin, end, MakeCapsuleBoxes(a, b, end));
+}
 void CapsuleCapsulePairDistances(const bd::CapsuleSoA& a, const bd::CapsuleSoA& b, std::size_t n, double* out) {
   ForEachVector(0, n, out, CapsuleCapsulePairs{a, b});
 }
@@ -370,8 +499,8 @@ BoxGaps MakeBoxGaps(const Aabb& box, const double* const* columns) {
 void GapSquared(const Aabb& box, const double* const* columns, std::size_t begin, std::size_t end, double* out) {
   ForEachVector(begin, end, out, MakeBoxGaps(box, columns));
 }
-std::size_t GapsBelow(const Aabb& box, const double* const* columns, std::size_t begin, std::size_t end,
-                      double limit2, double* HWY_RESTRICT gaps, std::uint16_t* HWY_RESTRICT candidates) {
+std::size_t GapsBelow(const Aabb& box, const double* const* columns, std::size_t begin, std::size_t end, double limit2,
+                      double* HWY_RESTRICT gaps, std::uint16_t* HWY_RESTRICT candidates) {
   const D d;
   const std::size_t N = hn::Lanes(d);
   const BoxGaps lane = MakeBoxGaps(box, columns);
@@ -431,18 +560,20 @@ struct Table {
   decltype(&portable::CapsuleSphereArgMin) capsule_sphere_min;
   decltype(&portable::BoxSphereArgMin) box_sphere_min;
   decltype(&portable::CapsuleCapsuleArgMin) capsule_capsule_min;
+  decltype(&portable::CapsuleBoxDistances) capsule_box;
+  decltype(&portable::CapsuleBoxArgMin) capsule_box_min;
   decltype(&portable::CapsuleCapsulePairDistances) capsule_capsule_pairs;
   decltype(&portable::CapsuleSpherePairDistances) capsule_sphere_pairs;
   decltype(&portable::GapSquared) gap_squared;
   decltype(&portable::GapsBelow) gaps_below;
 };
 
-#define CLEARANCE_BATCH_TABLE(NS, NAME, RUNS)                                                                  \
-  Table {                                                                                                      \
-    NAME, RUNS, &NS::SphereSphereDistances, &NS::CapsuleSphereDistances, &NS::BoxSphereDistances,             \
-        &NS::CapsuleCapsuleDistances, &NS::SphereSphereArgMin, &NS::CapsuleSphereArgMin, &NS::BoxSphereArgMin, \
-        &NS::CapsuleCapsuleArgMin, &NS::CapsuleCapsulePairDistances, &NS::CapsuleSpherePairDistances,         \
-        &NS::GapSquared, &NS::GapsBelow                                                                      \
+#define CLEARANCE_BATCH_TABLE(NS, NAME, RUNS)                                                                         \
+  Table {                                                                                                             \
+    NAME, RUNS, &NS::SphereSphereDistances, &NS::CapsuleSphereDistances, &NS::BoxSphereDistances,                     \
+        &NS::CapsuleCapsuleDistances, &NS::SphereSphereArgMin, &NS::CapsuleSphereArgMin, &NS::BoxSphereArgMin,        \
+        &NS::CapsuleCapsuleArgMin, &NS::CapsuleBoxDistances, &NS::CapsuleBoxArgMin, &NS::CapsuleCapsulePairDistances, \
+        &NS::CapsuleSpherePairDistances, &NS::GapSquared, &NS::GapsBelow                                              \
   }
 
 struct CpuFeatures {
@@ -471,7 +602,7 @@ CpuFeatures detect() {
   const bool ymm = (xcr0 & 0x6u) == 0x6u;
   const bool zmm = (xcr0 & 0xE6u) == 0xE6u;
   f.avx2 = f.sse4 && ymm && avx && fma && f16c && bit(b7, 3) && bit(b7, 5) && bit(b7, 8);  // BMI1, AVX2, BMI2
-  f.avx3 = f.avx2 && zmm && bit(b7, 16) && bit(b7, 17) && bit(b7, 30) && bit(b7, 31);    // F, DQ, BW, VL
+  f.avx3 = f.avx2 && zmm && bit(b7, 16) && bit(b7, 17) && bit(b7, 30) && bit(b7, 31);      // F, DQ, BW, VL
 #endif
   return f;
 }
@@ -536,6 +667,11 @@ bd::CapsuleSoA soa(const CapsuleColumns& c) {
   for (int k = 0; k < 7; ++k) out.c[k] = c.column(k);
   return out;
 }
+bd::BoxSoA soa(const BoxColumns& b) {
+  bd::BoxSoA out{};
+  for (int k = 0; k < 15; ++k) out.c[k] = b.column(k);
+  return out;
+}
 bd::BoxValues values(const Box& box) {
   bd::BoxValues out{};
   const Eigen::Matrix3d& R = box.X_WB.linear();
@@ -589,6 +725,45 @@ Capsule CapsuleColumns::operator[](std::size_t i) const noexcept {
   return c;
 }
 
+void BoxColumns::set(std::size_t i, const Box& box) noexcept {
+  const Eigen::Matrix3d& R = box.X_WB.linear();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) at(3 * r + c, i) = R(r, c);
+    at(9 + r, i) = box.X_WB.translation()[r];
+    at(12 + r, i) = box.half_extents[r];
+  }
+}
+
+Box BoxColumns::operator[](std::size_t i) const noexcept {
+  Box box;  // not the validating constructor: the values go back as stored
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) box.X_WB.matrix()(r, c) = at(3 * r + c, i);
+    box.X_WB.matrix()(r, 3) = at(9 + r, i);
+    box.half_extents[r] = at(12 + r, i);
+  }
+  return box;
+}
+
+// Per thread: no shared cache line written by concurrent batch calls.
+thread_local std::uint64_t t_scalar_lanes = 0;
+
+std::uint64_t batch_scalar_lanes() noexcept { return t_scalar_lanes; }
+
+void batch_detail::finish_capsule_box_lanes(const Capsule& a, const BoxSoA& b, std::size_t i, std::uint64_t lanes,
+                                            double* values) noexcept {
+  t_scalar_lanes += static_cast<std::uint64_t>(__builtin_popcountll(lanes));
+  for (; lanes != 0; lanes &= lanes - 1) {
+    const auto j = static_cast<std::size_t>(__builtin_ctzll(lanes));
+    Box box;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) box.X_WB.matrix()(r, c) = b.c[3 * r + c][i + j];
+      box.X_WB.matrix()(r, 3) = b.c[9 + r][i + j];
+      box.half_extents[r] = b.c[12 + r][i + j];
+    }
+    values[j] = signed_distance(a, box).distance;
+  }
+}
+
 void batch_distances(const Sphere& a, const SphereColumns& b, std::size_t begin, std::size_t end,
                      double* out) noexcept {
   table().sphere_sphere(a, soa(b), begin, end, out);
@@ -597,14 +772,17 @@ void batch_distances(const Capsule& a, const SphereColumns& b, std::size_t begin
                      double* out) noexcept {
   table().capsule_sphere(a, soa(b), begin, end, out);
 }
-void batch_distances(const Box& a, const SphereColumns& b, std::size_t begin, std::size_t end,
-                     double* out) noexcept {
+void batch_distances(const Box& a, const SphereColumns& b, std::size_t begin, std::size_t end, double* out) noexcept {
   const bd::BoxValues box = values(a);
   table().box_sphere(box, soa(b), begin, end, out);
 }
 void batch_distances(const Capsule& a, const CapsuleColumns& b, std::size_t begin, std::size_t end,
                      double* out) noexcept {
   table().capsule_capsule(a, soa(b), begin, end, out);
+}
+
+void batch_distances(const Capsule& a, const BoxColumns& b, std::size_t begin, std::size_t end, double* out) noexcept {
+  table().capsule_box(a, soa(b), begin, end, out);
 }
 
 void batch_pair_distances(const CapsuleColumns& a, const CapsuleColumns& b, std::size_t n, double* out) noexcept {
@@ -628,6 +806,10 @@ BatchClosest batch_closest(const Capsule& a, const CapsuleColumns& b, std::size_
   return closest_of(a, b, begin, end, table().capsule_capsule_min(a, soa(b), begin, end));
 }
 
+BatchClosest batch_closest(const Capsule& a, const BoxColumns& b, std::size_t begin, std::size_t end) noexcept {
+  return closest_of(a, b, begin, end, table().capsule_box_min(a, soa(b), begin, end));
+}
+
 void AabbColumns::set(std::size_t i, const Aabb& box) noexcept {
   for (int k = 0; k < 3; ++k) {
     at(k, i) = box.lower[k];
@@ -642,8 +824,8 @@ void batch_gap_squared(const Aabb& box, const AabbColumns& b, std::size_t begin,
   table().gap_squared(box, columns, begin, end, out);
 }
 
-std::size_t batch_gaps_below(const Aabb& box, const AabbColumns& b, std::size_t begin, std::size_t end,
-                             double limit2, double* gaps, std::uint16_t* candidates) noexcept {
+std::size_t batch_gaps_below(const Aabb& box, const AabbColumns& b, std::size_t begin, std::size_t end, double limit2,
+                             double* gaps, std::uint16_t* candidates) noexcept {
   const double* columns[6];
   for (int k = 0; k < 6; ++k) columns[k] = b.column(k);
   return table().gaps_below(box, columns, begin, end, limit2, gaps, candidates);

@@ -15,6 +15,12 @@
 // queries return the scalar kernel's full answer (witnesses, normal) for
 // the winner. Every function is noexcept, allocation-free and safe to call
 // concurrently on shared columns.
+//
+// Capsule–box is the exception: the scalar kernel's separating-axis search
+// and sorted kinks branch too much for lanes, so the batch minimises the
+// same convex function another way (see batch_distances(Capsule,
+// BoxColumns)) and hands the lanes where the core meets or nearly meets the
+// box to the scalar kernel itself.
 
 #include <cstddef>
 #include <cstdint>
@@ -93,6 +99,19 @@ class CapsuleColumns : public ColumnStore<7> {
   Capsule operator[](std::size_t i) const noexcept;
 };
 
+/// Oriented boxes as columns; column k of 15: R_WB row-major (R_WB(r, c)
+/// in column 3 r + c), p_WB x, y, z (9 to 11), half extents x, y, z (12
+/// to 14).
+class BoxColumns : public ColumnStore<15> {
+ public:
+  /// Appends box (assumed valid, see Box's constructor).
+  void push_back(const Box& box) { set(append(), box); }
+  /// Overwrites box i < size().
+  void set(std::size_t i, const Box& box) noexcept;
+  /// Box i as stored (bit for bit what set() was given).
+  Box operator[](std::size_t i) const noexcept;
+};
+
 /// Axis-aligned boxes as columns (m); column k of 6: lower x, y, z, upper
 /// x, y, z.
 class AabbColumns : public ColumnStore<6> {
@@ -104,8 +123,7 @@ class AabbColumns : public ColumnStore<6> {
 
 /// out[i - begin] = gap_squared(box, b[i]) (geometry/aabb.h) for i in
 /// [begin, end) (end <= b.size()).
-void batch_gap_squared(const Aabb& box, const AabbColumns& b, std::size_t begin, std::size_t end,
-                       double* out) noexcept;
+void batch_gap_squared(const Aabb& box, const AabbColumns& b, std::size_t begin, std::size_t end, double* out) noexcept;
 
 /// batch_gap_squared into gaps (which must hold end - begin rounded up to
 /// kBatchPadding: whole vectors are stored), and the offsets i - begin of
@@ -113,8 +131,8 @@ void batch_gap_squared(const Aabb& box, const AabbColumns& b, std::size_t begin,
 /// candidates (at most end - begin entries; end - begin <= 65536); returns
 /// how many. For pruning against a bound b > 0 pass b * b (the caller re-checks
 /// its exact rule on each candidate), +inf to list every box.
-std::size_t batch_gaps_below(const Aabb& box, const AabbColumns& b, std::size_t begin, std::size_t end,
-                             double limit2, double* gaps, std::uint16_t* candidates) noexcept;
+std::size_t batch_gaps_below(const Aabb& box, const AabbColumns& b, std::size_t begin, std::size_t end, double limit2,
+                             double* gaps, std::uint16_t* candidates) noexcept;
 
 /// The closest primitive of a batch: its index and the scalar kernel's
 /// answer for it (A the single shape, B the batch's primitive). An empty
@@ -126,14 +144,36 @@ struct BatchClosest {
 
 /// out[i - begin] = signed_distance(a, b[i]).distance for i in [begin, end)
 /// (end <= b.size()); out holds end - begin doubles.
-void batch_distances(const Sphere& a, const SphereColumns& b, std::size_t begin, std::size_t end,
-                     double* out) noexcept;
+void batch_distances(const Sphere& a, const SphereColumns& b, std::size_t begin, std::size_t end, double* out) noexcept;
 void batch_distances(const Capsule& a, const SphereColumns& b, std::size_t begin, std::size_t end,
                      double* out) noexcept;
-void batch_distances(const Box& a, const SphereColumns& b, std::size_t begin, std::size_t end,
-                     double* out) noexcept;
+void batch_distances(const Box& a, const SphereColumns& b, std::size_t begin, std::size_t end, double* out) noexcept;
 void batch_distances(const Capsule& a, const CapsuleColumns& b, std::size_t begin, std::size_t end,
                      double* out) noexcept;
+/// Capsule against oriented boxes. In box i's frame the core is
+/// x(t) = p + t d, t in [0, 1], and f(t) = Σ_k max(|x_k(t)| − h_k, 0)² its
+/// squared distance to the box: convex, C¹, f'/2 = Σ_k d_k (x_k − clamp_k)
+/// non-decreasing and linear between the kinks c where some x_k(c) = ±h_k.
+/// The lane finds the piece holding the minimiser without sorting: the
+/// largest kink in (0, 1) with f' < 0 and the smallest with f' >= 0 bound it
+/// (monotone f'), then solves the piece's linear equation, as the scalar
+/// kernel does; distance = sqrt(f(t*)) − r. Error: a t* off by δ moves the
+/// core distance by at most |d| δ, and the rounding of f' (a few ε · scale
+/// · |d| in the clamped coordinates, which also set the piece's slope) puts
+/// t* within a few ε · scale of the best value reachable: a few ε · scale
+/// in all, where scale = max(|p|, |q|, h, |p_WB|) as in capsule_box.h.
+/// Lanes whose core distance is at most kCapsuleBoxScalarBelow · scale
+/// (core meeting the box: a penetration needing the depth; or within the
+/// scalar kernel's touch tolerance, where it answers from separating axes)
+/// are finished by signed_distance(a, b[i]), so every lane keeps the scalar
+/// contract, degenerate boxes and cores included.
+void batch_distances(const Capsule& a, const BoxColumns& b, std::size_t begin, std::size_t end, double* out) noexcept;
+
+/// The core distance below which batch_distances(Capsule, BoxColumns)
+/// calls the scalar kernel, relative to the scale: above the scalar
+/// kernel's touch tolerance (1e-13) times sqrt(3) (its separating axes
+/// see at least 1/sqrt(3) of a gap), so above it both agree to rounding.
+inline constexpr double kCapsuleBoxScalarBelow = 1e-12;
 
 /// Many pairs at once: out[i] = signed_distance(a[i], b[i]).distance for
 /// i < n (n <= a.size(), b.size()).
@@ -146,6 +186,13 @@ BatchClosest batch_closest(const Sphere& a, const SphereColumns& b, std::size_t 
 BatchClosest batch_closest(const Capsule& a, const SphereColumns& b, std::size_t begin, std::size_t end) noexcept;
 BatchClosest batch_closest(const Box& a, const SphereColumns& b, std::size_t begin, std::size_t end) noexcept;
 BatchClosest batch_closest(const Capsule& a, const CapsuleColumns& b, std::size_t begin, std::size_t end) noexcept;
+BatchClosest batch_closest(const Capsule& a, const BoxColumns& b, std::size_t begin, std::size_t end) noexcept;
+
+/// How many capsule-box lanes the batch functions on this thread have
+/// handed to the scalar kernel (cores meeting, or within
+/// kCapsuleBoxScalarBelow of, their box) since the thread started: for
+/// tests and profiling (a count that grows with the boxes means collisions).
+std::uint64_t batch_scalar_lanes() noexcept;
 
 /// The instruction set the batch functions dispatch to ("AVX3", "AVX2",
 /// "SSE4", "SSSE3" or the portable "SCALAR"/"EMU128", Highway's names): the
