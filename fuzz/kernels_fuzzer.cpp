@@ -7,7 +7,9 @@
 // rotations are exact signed axis permutations, unit quaternions, or a
 // permutation tilted by a tiny angle (the aligned and nearly aligned contacts
 // that hid witness errors before); half-space normals are signed axes or any
-// direction. A record whose shape a constructor refuses is skipped.
+// direction. A record whose shape a constructor refuses is skipped; values
+// below kMinMagnitude are rounded to zero by the constructors (shapes.h),
+// and the contract below holds for every shape they accept.
 //
 // Checked for every pair, with scale = both shapes' sizes plus the 1-norms of
 // their positions (>= the box-box header's Σa + Σb + |t|₁), each violation an
@@ -54,11 +56,9 @@ constexpr double kRelativeTolerance = 1e-12;
 // Witnesses: box_box.h measures up to 2.4e-12 · scale in near-touching
 // aligned contacts; a factor of four above that.
 constexpr double kWitnessRelative = 1e-11;
-// Scales below this act as it (shapes.h: lengths ~1e-100 m act as zero).
-constexpr double kMinScale = 1e-80;
-// Non-zero values below this are outside the kernels' promised range
-// (shapes.h: their squares fall below the kernels' zero thresholds, 1e-200).
-constexpr double kSubnormalScale = 1e-100;
+// A scene of zeros only gets this scale (shapes.h: every non-zero value is
+// at least kMinMagnitude).
+constexpr double kMinScale = clearance::kMinMagnitude;
 
 Eigen::Matrix3d signed_permutation(std::uint8_t code) {
   static const int kPerms[6][3] = {{0, 1, 2}, {1, 2, 0}, {2, 0, 1}, {0, 2, 1}, {2, 1, 0}, {1, 0, 2}};
@@ -148,27 +148,6 @@ double scale_of(const clearance::Shape& shape) {
       shape);
 }
 
-/// True when the shape holds a non-zero length or coordinate below
-/// kSubnormalScale: differences and squares of such values are subnormal.
-bool has_subnormal_value(const clearance::Shape& shape) {
-  const auto tiny = [](double x) { return x != 0.0 && std::abs(x) < kSubnormalScale; };
-  const auto any_tiny = [&](const Eigen::Vector3d& v) { return tiny(v.x()) || tiny(v.y()) || tiny(v.z()); };
-  return std::visit(
-      [&](const auto& s) -> bool {
-        using T = std::decay_t<decltype(s)>;
-        if constexpr (std::is_same_v<T, clearance::Sphere>) {
-          return tiny(s.radius) || any_tiny(s.p_WC);
-        } else if constexpr (std::is_same_v<T, clearance::Capsule>) {
-          return tiny(s.radius) || any_tiny(s.p_WP) || any_tiny(s.p_WQ);
-        } else if constexpr (std::is_same_v<T, clearance::Box>) {
-          return any_tiny(s.half_extents) || any_tiny(s.X_WB.translation());
-        } else {
-          return tiny(s.offset);
-        }
-      },
-      shape);
-}
-
 std::string describe(const clearance::Shape& shape) {
   std::ostringstream out;
   out.precision(17);
@@ -204,20 +183,11 @@ void check(const clearance::Shape& a, const clearance::Shape& b) {
   if (!std::isfinite(r.distance) || !r.p_WA.allFinite() || !r.p_WB.allFinite() || !r.n_AB_W.allFinite()) {
     fail("non-finite result");
   }
-  // shapes.h: a query holding a non-zero length or coordinate below 1e-100
-  // m forms squares below the kernels' zero thresholds (or subnormal ones)
-  // and is outside the promised range: its
-  // distance is held to 1e-6 of the scale only, its normal and witnesses
-  // not at all (seen: normals of length 1.0008, 1.039 and 0.9992, a witness
-  // 0.0145 m off a capsule of radius 34 m whose core was 1e-161 m long, a
-  // capsule-capsule distance 2.9e-7 m off, at 6.5e-125 m a capsule witness
-  // 0.18 m off).
-  const bool subnormal = has_subnormal_value(a) || has_subnormal_value(b);
-  if (!subnormal && !(std::abs(r.n_AB_W.norm() - 1.0) <= 1e-12)) {
+  if (!(std::abs(r.n_AB_W.norm() - 1.0) <= 1e-12)) {
     fail("normal not unit");
   }
   const double invariant = (r.p_WB - r.p_WA - r.distance * r.n_AB_W).norm();
-  if (!subnormal && !(invariant <= tol)) {
+  if (!(invariant <= tol)) {
     fail("p_WB - p_WA - distance * n_AB_W is " + std::to_string(invariant) + " m");
   }
 
@@ -231,14 +201,14 @@ void check(const clearance::Shape& a, const clearance::Shape& b) {
   } catch (const std::invalid_argument& e) {
     fail(std::string("a shape its constructor accepted fails validate(): ") + e.what());
   }
-  if (!subnormal && !(std::abs(witness_a) <= witness_tol)) {
+  if (!(std::abs(witness_a) <= witness_tol)) {
     fail("p_WA is " + std::to_string(static_cast<double>(witness_a)) + " m off A");
   }
-  if (!subnormal && !(std::abs(witness_b) <= witness_tol)) {
+  if (!(std::abs(witness_b) <= witness_tol)) {
     fail("p_WB is " + std::to_string(static_cast<double>(witness_b)) + " m off B");
   }
   const double error = std::abs(r.distance - static_cast<double>(reference));
-  if (!(error <= (subnormal ? 1e-6 * scale : tol))) {
+  if (!(error <= tol)) {
     std::ostringstream text;
     text.precision(17);
     text << "off the exact reference (" << static_cast<double>(reference) << ") by " << error << " m";
@@ -251,7 +221,7 @@ void check(const clearance::Shape& a, const clearance::Shape& b) {
       fail("the swapped call is not the swapped result");
     }
   } else {
-    if (!(std::abs(s.distance - r.distance) <= (subnormal ? 1e-6 * scale : tol))) {
+    if (!(std::abs(s.distance - r.distance) <= tol)) {
       fail("the swapped call's distance is " + std::to_string(s.distance));
     }
     // The swapped call's answer is held to the same contract as the first
@@ -264,26 +234,24 @@ void check(const clearance::Shape& a, const clearance::Shape& b) {
     // boxes tilted by 6e-7 rad gave normals 6e-7 apart with both calls'
     // answers valid (kernels_fuzzer); a cube tilted by 1.9e-9 rad against a
     // square's edge, 1.9e-9.
-    if (!subnormal) {
-      if (!(std::abs(s.n_AB_W.norm() - 1.0) <= 1e-12)) fail("the swapped call's normal is not unit");
-      if (!((s.p_WB - s.p_WA - s.distance * s.n_AB_W).norm() <= tol)) fail("the swapped call breaks the invariant");
-      using clearance::validation::reference_point_signed_distance;
-      const long double swapped_a = reference_point_signed_distance(b, s.p_WA.cast<long double>());
-      const long double swapped_b = reference_point_signed_distance(a, s.p_WB.cast<long double>());
-      if (!(std::abs(swapped_a) <= witness_tol) || !(std::abs(swapped_b) <= witness_tol)) {
-        fail("the swapped call's witnesses are " + std::to_string(static_cast<double>(swapped_a)) + " and " +
-             std::to_string(static_cast<double>(swapped_b)) + " m off their surfaces");
-      }
+    if (!(std::abs(s.n_AB_W.norm() - 1.0) <= 1e-12)) fail("the swapped call's normal is not unit");
+    if (!((s.p_WB - s.p_WA - s.distance * s.n_AB_W).norm() <= tol)) fail("the swapped call breaks the invariant");
+    using clearance::validation::reference_point_signed_distance;
+    const long double swapped_a = reference_point_signed_distance(b, s.p_WA.cast<long double>());
+    const long double swapped_b = reference_point_signed_distance(a, s.p_WB.cast<long double>());
+    if (!(std::abs(swapped_a) <= witness_tol) || !(std::abs(swapped_b) <= witness_tol)) {
+      fail("the swapped call's witnesses are " + std::to_string(static_cast<double>(swapped_a)) + " and " +
+           std::to_string(static_cast<double>(swapped_b)) + " m off their surfaces");
     }
     const double conditioning = 2.0 * std::sqrt(2.0 * (tol + 2.0 * witness_tol) / r.distance);
-    if (!subnormal && r.distance > 1e-6 * scale &&
+    if (r.distance > 1e-6 * scale &&
         !((s.n_AB_W + r.n_AB_W).norm() <= 4.0 * witness_tol / r.distance + conditioning + 1e-12)) {
       fail("the swapped call's normal is not negated");
     }
   }
 
   for (const double margin : {0.0, 0.01 * scale}) {
-    if (std::abs(r.distance - margin) <= (subnormal ? 1e-6 * scale : tol)) continue;
+    if (std::abs(r.distance - margin) <= tol) continue;
     if (clearance::overlaps(a, b, margin) != (r.distance < margin)) fail("overlaps() disagrees with the distance");
   }
 }

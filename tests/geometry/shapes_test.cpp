@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "clearance/kernels/signed_distance.h"
 #include "clearance/kernels/sphere_halfspace.h"
 
 namespace clearance {
@@ -110,6 +111,55 @@ TEST(Shapes, SizesAndCoordinatesHaveADocumentedRange) {
   Capsule c({0, 0, 0}, {0, 0, 1}, 0.1);
   c.p_WQ.z() = 1e308;
   expect_error_naming([&] { validate(c); }, "Capsule.q");
+}
+
+// Non-zero magnitudes below kMinMagnitude: the constructors and
+// `transformed` store zero, validate() refuses them naming the field.
+TEST(Shapes, TinyValuesRoundToZero) {
+  const Sphere s({1e-31, -1e-200, 0.5}, 1e-35);
+  EXPECT_EQ(s.p_WC, Vector3d(0, 0, 0.5));
+  EXPECT_EQ(s.radius, 0.0);
+  EXPECT_EQ(Sphere({kMinMagnitude, 0, 0}, kMinMagnitude).radius, kMinMagnitude);  // the floor itself stays
+  // A core 1e-161 m long (a witness of such a capsule was 0.18 m off it when
+  // such values were kept) is a point: by hand, a capsule of radius 34 at
+  // the origin and a unit sphere at x = 40 are 5 m apart along +x.
+  const Capsule c({0, 0, -5e-162}, {0, 0, 5e-162}, 34.0);
+  EXPECT_EQ(c.p_WP, Vector3d::Zero());
+  EXPECT_EQ(c.p_WQ, Vector3d::Zero());
+  const SignedDistanceResult r = signed_distance(Sphere({40, 0, 0}, 1.0), c);
+  EXPECT_DOUBLE_EQ(r.distance, 5.0);
+  EXPECT_EQ(r.n_AB_W, Vector3d(-1, 0, 0));
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear()(0, 1) = 3.7e-33;  // a product of two rounding residues of cos(pi/2)
+  X.translation() = Vector3d(1.0, -2e-40, 0.0);
+  const Box b(X, {1, 1e-45, 1});
+  EXPECT_EQ(b.X_WB.linear(), Eigen::Matrix3d::Identity());
+  EXPECT_EQ(b.X_WB.translation(), Vector3d(1, 0, 0));
+  EXPECT_EQ(b.half_extents, Vector3d(1, 0, 1));
+  const Halfspace h({1e-40, 0, 1}, 1e-33);
+  EXPECT_EQ(h.n_W, Vector3d(0, 0, 1));
+  EXPECT_EQ(h.offset, 0.0);
+
+  Eigen::Isometry3d nudge = Eigen::Isometry3d::Identity();
+  nudge.translation() = Vector3d(1e-31, 2.0, 0.0);
+  const Shape moved = transformed(nudge, Sphere({0, 0, 0}, 1.0));
+  EXPECT_EQ(std::get<Sphere>(moved).p_WC, Vector3d(0, 2, 0));
+
+  Sphere tiny_radius = s;
+  tiny_radius.radius = 1e-40;
+  expect_error_naming([&] { validate(tiny_radius); }, "Sphere.radius");
+  Capsule tiny_end = c;
+  tiny_end.p_WP.x() = -1e-35;
+  expect_error_naming([&] { validate(tiny_end); }, "Capsule.p");
+  Box tiny_extent = b;
+  tiny_extent.half_extents.y() = 1e-31;
+  expect_error_naming([&] { validate(tiny_extent); }, "Box.half_extents");
+  Box tiny_entry = b;
+  tiny_entry.X_WB.linear()(2, 0) = 1e-34;
+  expect_error_naming([&] { validate(tiny_entry); }, "Box.pose.rotation");
+  Halfspace tiny_offset = h;
+  tiny_offset.offset = -1e-33;
+  expect_error_naming([&] { validate(tiny_offset); }, "Halfspace.offset");
 }
 
 Eigen::Matrix3d skew(const Vector3d& w) {

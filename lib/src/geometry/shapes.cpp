@@ -50,17 +50,40 @@ void require_size(const char* shape, const char* field, double value) {
   }
 }
 
+// Zero or at least kMinMagnitude (the constructors round smaller values).
+void require_not_tiny(const char* shape, const char* field, const Eigen::Ref<const Eigen::ArrayXd>& values) {
+  for (Eigen::Index i = 0; i < values.size(); ++i) {
+    if (values[i] != 0.0 && std::abs(values[i]) < kMinMagnitude) {
+      std::ostringstream why;
+      why << "non-zero values must be at least " << kMinMagnitude << " in magnitude (got " << values[i]
+          << "; the constructors round such values to zero)";
+      fail(shape, field, why.str());
+    }
+  }
+}
+
+void round_pose_tiny_to_zero(Eigen::Isometry3d* X) noexcept {
+  for (int j = 0; j < 3; ++j) {
+    for (int i = 0; i < 3; ++i) X->linear()(i, j) = round_tiny_to_zero(X->linear()(i, j));
+    X->translation()[j] = round_tiny_to_zero(X->translation()[j]);
+  }
+}
+
 }  // namespace
 
-Sphere::Sphere(const Eigen::Vector3d& centre, double radius_in) : p_WC(centre), radius(radius_in) { validate(*this); }
+Sphere::Sphere(const Eigen::Vector3d& centre, double radius_in)
+    : p_WC(round_tiny_to_zero(centre)), radius(round_tiny_to_zero(radius_in)) {
+  validate(*this);
+}
 
 Capsule::Capsule(const Eigen::Vector3d& p, const Eigen::Vector3d& q, double radius_in)
-    : p_WP(p), p_WQ(q), radius(radius_in) {
+    : p_WP(round_tiny_to_zero(p)), p_WQ(round_tiny_to_zero(q)), radius(round_tiny_to_zero(radius_in)) {
   validate(*this);
 }
 
 Box::Box(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half_extents_in)
-    : X_WB(pose), half_extents(half_extents_in) {
+    : X_WB(pose), half_extents(round_tiny_to_zero(half_extents_in)) {
+  round_pose_tiny_to_zero(&X_WB);
   validate(*this);
 }
 
@@ -72,19 +95,25 @@ Halfspace::Halfspace(const Eigen::Vector3d& normal, double offset_in) : n_W(norm
   const double largest = normal.cwiseAbs().maxCoeff();
   if (!(largest > 0.0)) fail("Halfspace", "normal", "must be non-zero");
   const Eigen::Vector3d scaled = normal / largest;
-  n_W = scaled / scaled.norm();
+  n_W = round_tiny_to_zero(Eigen::Vector3d(scaled / scaled.norm()));
+  offset = round_tiny_to_zero(offset_in);
   validate(*this);
 }
 
 void validate(const Sphere& sphere) {
   require_coordinates("Sphere", "centre", sphere.p_WC);
+  require_not_tiny("Sphere", "centre", sphere.p_WC.array());
   require_size("Sphere", "radius", sphere.radius);
+  require_not_tiny("Sphere", "radius", Eigen::Array<double, 1, 1>(sphere.radius));
 }
 
 void validate(const Capsule& capsule) {
   require_coordinates("Capsule", "p", capsule.p_WP);
+  require_not_tiny("Capsule", "p", capsule.p_WP.array());
   require_coordinates("Capsule", "q", capsule.p_WQ);
+  require_not_tiny("Capsule", "q", capsule.p_WQ.array());
   require_size("Capsule", "radius", capsule.radius);
+  require_not_tiny("Capsule", "radius", Eigen::Array<double, 1, 1>(capsule.radius));
 }
 
 void validate(const Box& box) {
@@ -103,9 +132,13 @@ void validate(const Box& box) {
         << orthogonality_error << ", |det R - 1| " << determinant_error << ")";
     fail("Box", "pose", why.str());
   }
+  const Eigen::Matrix<double, 9, 1> entries = Eigen::Map<const Eigen::Matrix<double, 9, 1>>(R.data());
+  require_not_tiny("Box", "pose.rotation", entries.array());
   require_coordinates("Box", "pose.translation", box.X_WB.translation());
+  require_not_tiny("Box", "pose.translation", box.X_WB.translation().array());
   const char* fields[3] = {"half_extents.x", "half_extents.y", "half_extents.z"};
   for (int i = 0; i < 3; ++i) require_size("Box", fields[i], box.half_extents[i]);
+  require_not_tiny("Box", "half_extents", box.half_extents.array());
 }
 
 void validate(const Halfspace& halfspace) {
@@ -116,7 +149,9 @@ void validate(const Halfspace& halfspace) {
     why << "must be unit length to " << kUnitNormalTolerance << " (| |n| - 1 | = " << length_error << ")";
     fail("Halfspace", "normal", why.str());
   }
+  require_not_tiny("Halfspace", "normal", halfspace.n_W.array());
   require_offset("Halfspace", "offset", halfspace.offset);
+  require_not_tiny("Halfspace", "offset", Eigen::Array<double, 1, 1>(halfspace.offset));
 }
 
 void validate(const Shape& shape) {
@@ -134,16 +169,17 @@ Shape transformed(const Eigen::Isometry3d& X_AB, const Shape& shape_B) noexcept 
         using T = std::decay_t<decltype(s)>;
         T moved = s;
         if constexpr (std::is_same_v<T, Sphere>) {
-          moved.p_WC = X_AB * s.p_WC;
+          moved.p_WC = round_tiny_to_zero(Eigen::Vector3d(X_AB * s.p_WC));
         } else if constexpr (std::is_same_v<T, Capsule>) {
-          moved.p_WP = X_AB * s.p_WP;
-          moved.p_WQ = X_AB * s.p_WQ;
+          moved.p_WP = round_tiny_to_zero(Eigen::Vector3d(X_AB * s.p_WP));
+          moved.p_WQ = round_tiny_to_zero(Eigen::Vector3d(X_AB * s.p_WQ));
         } else if constexpr (std::is_same_v<T, Box>) {
           moved.X_WB = X_AB * s.X_WB;
+          round_pose_tiny_to_zero(&moved.X_WB);
         } else {
           // {x_B : n_B . x_B <= c} maps to {x_A : (R n_B) . x_A <= c + (R n_B) . t}.
-          moved.n_W = X_AB.linear() * s.n_W;
-          moved.offset = s.offset + moved.n_W.dot(X_AB.translation());
+          moved.n_W = round_tiny_to_zero(Eigen::Vector3d(X_AB.linear() * s.n_W));
+          moved.offset = round_tiny_to_zero(s.offset + moved.n_W.dot(X_AB.translation()));
         }
         return moved;
       },

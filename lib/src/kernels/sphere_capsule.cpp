@@ -8,8 +8,9 @@ SignedDistanceResult signed_distance(const Sphere& a, const Capsule& b) noexcept
   const Eigen::Vector3d core = b.p_WQ - b.p_WP;
   const double core_squared = core.squaredNorm();
   // One reciprocal serves the parameter and the projection below. A core
-  // shorter than 1e-100 m (outside the promised range, shapes.h) acts as its
-  // start point, which keeps the reciprocal finite.
+  // whose squared length is below the zero threshold (never, in the valid
+  // range: shapes.h) acts as its start point, which keeps the reciprocal
+  // finite.
   const double inv_core_squared = core_squared > detail::kNormalisableSquaredNorm ? 1.0 / core_squared : 0.0;
   const double t_line = (a.p_WC - b.p_WP).dot(core) * inv_core_squared;
   const double t = detail::clamp01(t_line);

@@ -279,6 +279,7 @@ void PointCloud::build_from(const Source& source, std::size_t count, const Eigen
   for (std::size_t i = 0; i < count; ++i) {
     Eigen::Vector3d p = source(i);
     if (X_WS != nullptr) p = X_WS->linear() * p + X_WS->translation();
+    p = round_tiny_to_zero(p);  // as a Sphere's constructor would (shapes.h)
     if (in_range(p)) entries_.push_back({p, static_cast<std::uint32_t>(i)});
   }
   dropped_ = count - entries_.size();

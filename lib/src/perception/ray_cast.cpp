@@ -29,7 +29,7 @@ template <class S>
 RayHit origin_inside(const S& shape, const Ray& ray, double max_range) noexcept {
   if (!(0.0 <= max_range)) return {};
   Sphere origin;
-  origin.p_WC = ray.p_WO;
+  origin.p_WC = round_tiny_to_zero(ray.p_WO);  // as the constructor would (shapes.h)
   const SignedDistanceResult r = signed_distance(origin, shape);
   return hit_at(ray, 0.0, -r.n_AB_W);
 }

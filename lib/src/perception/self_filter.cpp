@@ -123,7 +123,7 @@ void SelfFilter::set_shapes(const Shape* shapes_W, std::size_t count, double pad
 
 bool SelfFilter::near_shape(std::size_t shape, const Eigen::Vector3d& p_W) const noexcept {
   Sphere point;
-  point.p_WC = p_W;
+  point.p_WC = round_tiny_to_zero(p_W);  // as the constructor would (shapes.h)
   return std::visit([&](const auto& s) { return signed_distance(point, s).distance <= padding_; }, shapes_[shape]);
 }
 

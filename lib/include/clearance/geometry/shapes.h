@@ -4,35 +4,46 @@
 // and throws std::invalid_argument naming the offending field; `validate()`
 // re-checks a shape whose public members were changed after construction.
 // Constructor and validate() apply one rule (the constructor builds the
-// members, then calls validate()).
+// members, rounding values below kMinMagnitude to zero, then calls
+// validate()).
 //
 // Valid range (what the kernels' error bounds are stated for):
 // - every size (radius, half extent) in [0, kMaxShapeSize] = [0, 1e4] m;
 // - every coordinate (centre, endpoint, box translation) and a half-space's
 //   offset within ±kMaxCoordinate = ±1e5 m;
 // - a box rotation orthonormal with determinant +1 to kRigidityTolerance;
-// - a half-space normal of unit length to kUnitNormalTolerance.
+// - a half-space normal of unit length to kUnitNormalTolerance;
+// - no non-zero magnitude below kMinMagnitude = 1e-30 (coordinates, sizes,
+//   rotation entries, normal components): the constructors and
+//   `transformed` round such values to zero (a change below 1e-30 m, far
+//   inside every error bound) and validate() refuses them.
 // Why these bounds: the kernels' rounding is a few ε (2.2e-16) times the
 // query's scale (sizes plus coordinates, <= ~4e5 m here), so distances are
 // good to ~1e-10 m across the range, inside the validation's 1e-9 m; the
 // largest intermediate the kernels form (box–box compares squared
-// products, ~scale^4 ~ 3e22) is far from overflow, and sizes so small that
-// their squares approach the kernels' zero thresholds (1e-200, i.e. lengths
-// ~1e-100 m) act as zero with an error of at most that size. There is no
-// positive minimum size for the distance, but a query holding a non-zero
-// length or coordinate below 1e-100 m (squares below the kernels' zero
-// thresholds, or subnormal) is outside the promised range for the rest: its
-// normal and witnesses can be off unit length and off the surface
-// (kernels_fuzzer: normals of length 1.0008 to 1.039 at 1e-161 m, a witness
-// 0.18 m off a capsule at 6.5e-125 m) and its distance off by up to 2.9e-7
-// m (4.4e-8 of the scale) at 1e-161 m. Zero itself is fine; such values do
-// not come out of forward kinematics (its rounding is ~1e-17 m), and
-// rescaling before each normalisation is the known fix.
+// products, ~scale^4 ~ 3e22) is far from overflow. With the floor every
+// value is 0 or at least 2^-100 in magnitude, hence a multiple of 2^-152, so
+// a non-zero difference of two coordinates is at least 1.7e-46 m, its
+// square 3e-92, and the products the kernels form stay normal numbers far
+// above their zero thresholds (1e-200): no normalisation sees a subnormal
+// length. (Lengths of 1e-125 to 1e-161 m, accepted before the floor, gave
+// normals of length 1.0008 to 1.039 and witnesses 0.18 m off a capsule.)
+// Forward kinematics forms such values only as products of rounding
+// residues (6e-17 squared), where zero is as right.
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <variant>
 
 namespace clearance {
+
+/// Smallest non-zero magnitude a shape holds (see the valid range above).
+inline constexpr double kMinMagnitude = 1e-30;
+/// `x`, or 0 when |x| < kMinMagnitude (what the constructors store).
+inline double round_tiny_to_zero(double x) noexcept { return std::abs(x) < kMinMagnitude ? 0.0 : x; }
+inline Eigen::Vector3d round_tiny_to_zero(const Eigen::Vector3d& v) noexcept {
+  return {round_tiny_to_zero(v.x()), round_tiny_to_zero(v.y()), round_tiny_to_zero(v.z())};
+}
 
 /// Largest accepted size (radius, half extent), m.
 inline constexpr double kMaxShapeSize = 1e4;
@@ -115,7 +126,9 @@ struct Halfspace {
 using Shape = std::variant<Sphere, Capsule, Box, Halfspace>;
 
 /// Re-check a shape's invariants (the rule its constructor applies; for a
-/// half-space, to the stored unit normal: |n_W| = 1 to kUnitNormalTolerance).
+/// half-space, to the stored unit normal: |n_W| = 1 to kUnitNormalTolerance;
+/// a non-zero value below kMinMagnitude, which a constructor would have
+/// rounded to zero, is refused).
 /// @throws std::invalid_argument naming the shape and field.
 void validate(const Sphere& sphere);
 void validate(const Capsule& capsule);
@@ -128,7 +141,8 @@ const char* shape_name(const Shape& shape) noexcept;
 
 /// shape_B, given in frame B, expressed in frame A: X_AB applied to every
 /// point (the result's "W" reads as A). For the real-time path: no
-/// validation, no allocation; X_AB must be a rigid motion.
+/// validation, no allocation; X_AB must be a rigid motion. Values below
+/// kMinMagnitude in the result are rounded to zero, as the constructors do.
 Shape transformed(const Eigen::Isometry3d& X_AB, const Shape& shape_B) noexcept;
 
 }  // namespace clearance
