@@ -14,8 +14,6 @@
 //            clearance_scalar  signed_distance() per pair, distance kept;
 //            fcl               FclPair::distance(kIndep, unsigned) per pair.
 // items_per_second counts pairs, so ns per pair = 1e9 / items_per_second.
-// The batch rows' counter scalar_lanes is the fraction of pairs the batch
-// handed to the scalar kernel (capsule-box cores meeting their box).
 // The pairs are the validation generator's (seed kBatchSeed): the single
 // shape is pair 0's, the batch is the other side of pairs 0 .. count-1.
 // Pairs on which FCL crashes or stalls in a child process (evaluate_with_fcl)
@@ -113,10 +111,7 @@ void register_engines(const std::string& prefix, Build build, Batch batch, Scala
   };
   benchmark::RegisterBenchmark((prefix + "clearance").c_str(), [get, batch](benchmark::State& st) {
     const auto p = get();
-    const std::uint64_t handed = batch_scalar_lanes();
     time_fill(st, p->fcl.size(), p->dropped, [&](double* out) { batch(*p, out); });
-    const double lanes = static_cast<double>(st.iterations()) * static_cast<double>(p->fcl.size());
-    st.counters["scalar_lanes"] = lanes > 0 ? static_cast<double>(batch_scalar_lanes() - handed) / lanes : 0.0;
   });
   benchmark::RegisterBenchmark((prefix + "clearance_scalar").c_str(), [get, scalar](benchmark::State& st) {
     const auto p = get();

@@ -2,6 +2,7 @@
 // counts, and every pair type is queried with the counter armed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -40,8 +41,8 @@ TEST(Kernels, AllocateNothing) {
   EXPECT_GT(overlapping, 0);
 }
 
-// The batched capsule-box kernel, the lanes it hands to the scalar kernel
-// (penetrating pairs) included, on every instruction set.
+// The batched capsule-box kernel, penetrating pairs included, on every
+// instruction set.
 TEST(Kernels, BatchCapsuleBoxesAllocateNothing) {
   std::vector<Capsule> capsules;
   BoxColumns boxes;
@@ -54,7 +55,6 @@ TEST(Kernels, BatchCapsuleBoxesAllocateNothing) {
   std::vector<double> out(boxes.size());
   for (const char* target : batch_targets()) {
     ASSERT_TRUE(force_batch_target(target));
-    const std::uint64_t handed = batch_scalar_lanes();
     double sum = 0.0;
     g_allocations = 0;
     g_counting = true;
@@ -65,7 +65,7 @@ TEST(Kernels, BatchCapsuleBoxesAllocateNothing) {
     g_counting = false;
     EXPECT_EQ(g_allocations.load(), 0) << target;
     EXPECT_TRUE(std::isfinite(sum)) << target;
-    EXPECT_GT(batch_scalar_lanes(), handed) << target << ": no lane took the scalar path";
+    EXPECT_GT(std::count_if(out.begin(), out.end(), [](double d) { return d < 0.0; }), 0) << "none penetrating";
   }
   ASSERT_TRUE(force_batch_target(nullptr));
 }

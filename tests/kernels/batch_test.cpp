@@ -172,9 +172,8 @@ TEST(Batch, CapsuleCapsules) { check_one_to_many<Capsule, Capsule, CapsuleColumn
 TEST(Batch, CapsuleBoxes) { check_one_to_many<Capsule, Box, BoxColumns>(PairType::kCapsuleBox, false); }
 
 // The generated capsule-box pairs against the exact long-double reference
-// (an oracle independent of both kernels), and which path answered: the
-// vector code every core clearly apart from its box, the scalar kernel every
-// core clearly inside (so the first check is not the scalar kernel's alone).
+// (an oracle independent of both kernels), penetrating and touching pairs
+// included (the batch computes every lane itself).
 TEST(Batch, CapsuleBoxesAgainstTheReference) {
   const Cases<Capsule, Box> c = cases_of<Capsule, Box>(PairType::kCapsuleBox, false);
   const BoxColumns columns = columns_of<BoxColumns>(c.elements);
@@ -187,31 +186,85 @@ TEST(Batch, CapsuleBoxesAgainstTheReference) {
     families[i] = generate_pair(PairType::kCapsuleBox, kSeed, i).family;
   }
   for_each_target([&] {
-    std::size_t by_vector = 0, by_scalar = 0;
+    std::size_t apart = 0, inside = 0;
     double worst = 0.0;
     for (std::size_t i = 0; i < kPairs; ++i) {
-      const std::uint64_t before = batch_scalar_lanes();
       double batch = NAN;
       batch_distances(c.singles[i], columns, i, i + 1, &batch);
-      const std::uint64_t handed = batch_scalar_lanes() - before;
-      ASSERT_LE(handed, 1u) << "pair " << i << ": padding lanes handed to the scalar kernel";
       const double scale = c.scales[i];
       worst = std::max(worst, std::abs(batch - exact[i]) / scale);
       ASSERT_LE(std::abs(batch - exact[i]), kRelative * scale)
           << "pair " << i << " (" << families[i] << "): batch " << batch << ", exact " << exact[i];
-      if (core[i] > 1e-9 * scale) {
-        ASSERT_EQ(handed, 0u) << "pair " << i << " (" << families[i] << "): core " << core[i] << " apart";
-        ++by_vector;
-      } else if (core[i] < -1e-9 * scale) {
-        ASSERT_EQ(handed, 1u) << "pair " << i << " (" << families[i] << "): core " << core[i] << " inside";
-        ++by_scalar;
-      }
+      apart += core[i] > 0.0 ? 1 : 0;
+      inside += core[i] < 0.0 ? 1 : 0;
     }
-    // The generator's mix: about half the random pairs overlap.
-    EXPECT_GT(by_vector, kPairs / 5);
-    EXPECT_GT(by_scalar, kPairs / 10);
+    // Both branches ran: the generator's mix has cores apart and inside.
+    EXPECT_GT(apart, kPairs / 5);
+    EXPECT_GT(inside, kPairs / 10);
     std::printf("capsule-box on %s: worst |batch - exact| / scale %.3g; %zu cores apart, %zu inside\n",
-                batch_target_name(), worst, by_vector, by_scalar);
+                batch_target_name(), worst, apart, inside);
+  });
+}
+
+// Random pairs built to hit the kink logic's special cases: boxes aligned
+// (exactly or to a tilt of 1e-14 to 1e-8 rad) or not, some half extents
+// zero, cores along a box axis, in a box coordinate plane, of zero length or
+// anywhere; against the exact reference.
+TEST(Batch, CapsuleBoxStructuredRandom) {
+  using Eigen::Vector3d;
+  std::mt19937_64 rng(kSeed + 1);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::normal_distribution<double> normal;
+  const auto random_unit = [&] { return Vector3d(normal(rng), normal(rng), normal(rng)).normalized(); };
+  constexpr std::size_t kCases = 20000;
+  std::vector<Capsule> capsules;
+  BoxColumns boxes;
+  std::vector<double> exact, scales;
+  for (std::size_t i = 0; i < kCases; ++i) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    const double pick = uniform(rng);
+    if (pick < 0.3) {
+      X.linear() = testing::random_isometry(rng, 0.0).linear();
+    } else if (pick < 0.6) {
+      const double tilt = std::pow(10.0, -14.0 + 6.0 * uniform(rng));
+      X.linear() = Eigen::AngleAxisd(tilt, random_unit()).toRotationMatrix();
+    }
+    X.translation() = 2.0 * Vector3d(normal(rng), normal(rng), normal(rng));
+    Vector3d h;
+    for (int k = 0; k < 3; ++k) h[k] = uniform(rng) < 0.2 ? 0.0 : 0.01 + 2.0 * uniform(rng);
+    const Box box(X, h);
+    // The core in the box frame.
+    const Vector3d p_B = 2.5 * Vector3d(normal(rng), normal(rng), normal(rng));
+    Vector3d dir = random_unit();
+    const double shape = uniform(rng);
+    if (shape < 0.3) {
+      dir = Vector3d::Unit(static_cast<int>(3 * uniform(rng)));
+    } else if (shape < 0.5) {
+      dir[static_cast<int>(3 * uniform(rng))] = 0.0;
+    } else if (shape < 0.6) {
+      dir.setZero();
+    }
+    const double length = 4.0 * uniform(rng);
+    const Vector3d q_B = p_B + length * dir;
+    const double radius = uniform(rng) < 0.1 ? 0.0 : 0.5 * uniform(rng);
+    const Capsule capsule(X * p_B, X * q_B, radius);
+    capsules.push_back(capsule);
+    boxes.push_back(box);
+    exact.push_back(static_cast<double>(validation::reference_signed_distance(capsule, box).distance));
+    scales.push_back(scale_of(capsule, box));
+  }
+  for_each_target([&] {
+    double worst = 0.0;
+    for (std::size_t i = 0; i < kCases; ++i) {
+      double batch = NAN;
+      batch_distances(capsules[i], boxes, i, i + 1, &batch);
+      worst = std::max(worst, std::abs(batch - exact[i]) / scales[i]);
+      ASSERT_LE(std::abs(batch - exact[i]), kRelative * scales[i])
+          << "case " << i << ": batch " << batch << ", exact " << exact[i] << ", capsule "
+          << capsules[i].p_WP.transpose() << " / " << capsules[i].p_WQ.transpose() << " r " << capsules[i].radius;
+    }
+    std::printf("capsule-box structured on %s: worst |batch - exact| / scale %.3g over %zu\n", batch_target_name(),
+                worst, kCases);
   });
 }
 

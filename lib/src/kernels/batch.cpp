@@ -47,12 +47,6 @@ struct BoxSoA {
   const double* c[15];  // BoxColumns' columns
 };
 
-/// values[j] = signed_distance(a, b[i + j]).distance for each set bit j of
-/// `lanes`: the capsule-box lanes the vector code leaves to the scalar kernel
-/// (compiled once, at the default target, like the kernel itself).
-void finish_capsule_box_lanes(const Capsule& a, const BoxSoA& b, std::size_t i, std::uint64_t lanes,
-                              double* values) noexcept;
-
 }  // namespace clearance::batch_detail
 
 #endif  // CLEARANCE_BATCH_ONCE_
@@ -172,6 +166,8 @@ HWY_INLINE V BoxPointSigned(const bd::BoxValues& box, const V3& x) {
   return hn::IfThenElse(hn::Gt(largest, zero), outside, largest);
 }
 
+HWY_INLINE V Median3(const V& a, const V& b, const V& c) { return hn::Max(hn::Min(a, b), hn::Min(hn::Max(a, b), c)); }
+
 // x − clamp(x, −h, h): the part of one box-frame coordinate outside the box.
 HWY_INLINE V Excess(const V& x, const V& minus_h, const V& h) { return hn::Sub(x, hn::Min(hn::Max(x, minus_h), h)); }
 
@@ -181,99 +177,183 @@ HWY_INLINE V Excess(const V& x, const V& minus_h, const V& h) { return hn::Sub(x
 // for coordinates below 1e100 m.
 constexpr double kSlabParallel = 1e-200;
 
+// A core distance at or below this fraction of the bound on the scale
+// below has its separating axes checked as capsule_box.cpp does: above
+// sqrt(3) times its touch tolerance (a gap shows on some axis at 1/sqrt(3)
+// or more of its length), so every core the scalar kernel may see as
+// meeting the box is checked, and only rounding-level gaps besides.
+constexpr double kCheckAxesBelow = 1e-12;
+
+// For lanes whose core is within kCheckAxesBelow of the box: capsule_box.cpp's
+// separating-axis step. When no axis of the 3 faces and the 3 cross axes
+// e_i × d separates the core by more than its touch tolerance, the capsule's
+// distance is −(r + least overlap), else the separated one (distance).
+HWY_INLINE V CoreMeetsBoxDistance(const V* p, const V* dir, const V* h, const V3& o, const V& r, const V& distance) {
+  const D d;
+  const V zero = hn::Zero(d);
+  V q[3];
+  V scale = hn::Max(hn::Max(hn::Abs(o.x), hn::Abs(o.y)), hn::Abs(o.z));
+  for (int k = 0; k < 3; ++k) {
+    q[k] = hn::Add(p[k], dir[k]);
+    scale = hn::Max(scale, hn::Max(h[k], hn::Max(hn::Abs(p[k]), hn::Abs(q[k]))));
+  }
+  const V touch = hn::Mul(hn::Set(d, detail::kCapsuleBoxTouchTolerance), scale);
+  // Faces: B moves by lo along −e_k or hi along +e_k to clear the core.
+  V face = hn::Set(d, std::numeric_limits<double>::infinity());
+  for (int k = 0; k < 3; ++k) {
+    const V lo = hn::Sub(h[k], hn::Min(p[k], q[k]));
+    const V hi = hn::Add(h[k], hn::Max(p[k], q[k]));
+    face = hn::Min(face, hn::Min(lo, hi));
+  }
+  M separated = hn::Lt(face, hn::Neg(touch));
+  // Cross axes u = e_i × d: u_j = −d_l, u_l = d_j; skipped where d is along
+  // e_i (or |u|² would lose digits), as in capsule_box.cpp.
+  const V dd = Dot3(V3{dir[0], dir[1], dir[2]}, V3{dir[0], dir[1], dir[2]});
+  V cross = hn::Set(d, std::numeric_limits<double>::infinity());
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3;
+    const int l = (i + 2) % 3;
+    const V uu = hn::MulAdd(dir[l], dir[l], hn::Mul(dir[j], dir[j]));
+    const M used = hn::And(hn::Gt(uu, hn::Mul(hn::Set(d, detail::kSquaredEpsilon), dd)),
+                           hn::Gt(uu, hn::Set(d, detail::kNormalisableSquaredNorm)));
+    const V support = hn::MulAdd(h[j], hn::Abs(dir[l]), hn::Mul(h[l], hn::Abs(dir[j])));
+    const V pu = hn::Sub(hn::Mul(p[l], dir[j]), hn::Mul(p[j], dir[l]));
+    const V qu = hn::Sub(hn::Mul(q[l], dir[j]), hn::Mul(q[j], dir[l]));
+    const V gap = hn::Min(hn::Sub(support, hn::Min(pu, qu)), hn::Add(support, hn::Max(pu, qu)));
+    const M apart = hn::And(hn::Lt(gap, zero), hn::Gt(hn::Mul(gap, gap), hn::Mul(hn::Mul(touch, touch), uu)));
+    separated = hn::Or(separated, hn::And(used, apart));
+    const V normalised = hn::Div(gap, hn::Sqrt(hn::IfThenElse(used, uu, hn::Set(d, 1.0))));
+    cross = hn::Min(cross, hn::IfThenElse(used, normalised, hn::Set(d, std::numeric_limits<double>::infinity())));
+  }
+  // A cross axis wins only by more than the touch tolerance (capsule_box.h).
+  const V overlap = hn::IfThenElse(hn::Lt(hn::Add(cross, touch), face), cross, face);
+  return hn::IfThenElse(separated, distance, hn::Neg(hn::Add(r, overlap)));
+}
+
 // Capsule against oriented boxes; the method and its error are stated at
 // batch_distances(Capsule, BoxColumns) in batch.h.
 struct CapsuleBoxes {
-  const Capsule* a;  // for the lanes finished by the scalar kernel
-  V3 p_WP, d_W;      // core start and Q − P
+  V3 p_WP, d_W;  // core start and Q − P
   V r;
   V extent;  // max(|P|, |Q|) (Euclidean)
   bd::BoxSoA b;
-  std::size_t end;  // lanes at or past end are padding: never handed on
 
   HWY_INLINE V operator()(std::size_t i) const {
+    V out;
+    Lanes<1>(i, &out);
+    return out;
+  }
+
+  // The vectors at i, i + N, ..., i + (U − 1) N into out[0 .. U): each step
+  // is written for all U at once, so their chains of dependent steps overlap.
+  template <int U>
+  HWY_INLINE void Lanes(std::size_t i0, V* HWY_RESTRICT out) const {
     const D d;
+    const std::size_t N = hn::Lanes(d);
     const V zero = hn::Zero(d);
     const V one = hn::Set(d, 1.0);
-    // The core in the box frame: p = R^T (P − o), d = R^T (Q − P) (column k
-    // of R dotted with a vector gives coordinate k).
-    const V3 o = Load3(b.c[9], b.c[10], b.c[11], i);
-    const V3 rel_p = Sub3(p_WP, o);
-    V p[3], dir[3], h[3], minus_h[3];
-    for (int k = 0; k < 3; ++k) {
-      const V3 axis{hn::LoadU(d, b.c[k] + i), hn::LoadU(d, b.c[3 + k] + i), hn::LoadU(d, b.c[6 + k] + i)};
-      p[k] = hn::MulAdd(axis.z, rel_p.z, hn::MulAdd(axis.y, rel_p.y, hn::Mul(axis.x, rel_p.x)));
-      dir[k] = hn::MulAdd(axis.z, d_W.z, hn::MulAdd(axis.y, d_W.y, hn::Mul(axis.x, d_W.x)));
-      h[k] = hn::LoadU(d, b.c[12 + k] + i);
-      minus_h[k] = hn::Neg(h[k]);
-    }
-    // At least capsule_box.h's scale max(|p|, |q|, h, |p_WB|) (|p| <= |P| +
-    // |o|), and at most ~10 times it; cheaper than the scale itself.
-    const V scale = hn::Add(hn::Add(hn::Add(extent, hn::Add(h[0], h[1])), hn::Add(h[2], hn::Abs(o.x))),
-                            hn::Add(hn::Abs(o.y), hn::Abs(o.z)));
-    // The piece [t_lo, t_hi] of the whole line x(t), t real, holding its
-    // minimiser: the largest kink with f' < 0 and the smallest with f' >= 0
-    // (f' is non-decreasing on the line too); at a kink coordinate k sits on
-    // its bound and adds nothing to f'. Clamped to [0, 1] below, since the
-    // minimiser over [0, 1] of a convex f is the line's, clamped.
     const V below = hn::Set(d, -std::numeric_limits<double>::infinity());
     const V above = hn::Set(d, std::numeric_limits<double>::infinity());
-    V lo[6], hi[6];
-    for (int k = 0; k < 3; ++k) {
-      const int j = (k + 1) % 3;
-      const int l = (k + 2) % 3;
-      // For d_k = 0 (divisor 1) c is no kink, but still a point where the
-      // slope is right (coordinate k adds d_k (x_k − clamp_k) = 0): harmless.
-      const V inverse = hn::Div(one, hn::IfThenElse(hn::Gt(hn::Abs(dir[k]), hn::Set(d, kSlabParallel)), dir[k], one));
-      for (int side = 0; side < 2; ++side) {
-        const V c = hn::Mul(hn::Sub(side == 0 ? h[k] : minus_h[k], p[k]), inverse);
-        const V slope = hn::MulAdd(dir[l], Excess(hn::MulAdd(c, dir[l], p[l]), minus_h[l], h[l]),
-                                   hn::Mul(dir[j], Excess(hn::MulAdd(c, dir[j], p[j]), minus_h[j], h[j])));
-        const M falling = hn::Lt(slope, zero);
-        lo[2 * k + side] = hn::IfThenElse(falling, c, below);
-        hi[2 * k + side] = hn::IfThenElse(falling, above, c);
+    V3 o[U];
+    V p[U][3], dir[U][3], h[U][3], minus_h[U][3], scale[U];
+    for (int v = 0; v < U; ++v) {
+      const std::size_t i = i0 + static_cast<std::size_t>(v) * N;
+      // The core in the box frame: p = R^T (P − o), d = R^T (Q − P) (column
+      // k of R dotted with a vector gives coordinate k).
+      o[v] = Load3(b.c[9], b.c[10], b.c[11], i);
+      const V3 rel_p = Sub3(p_WP, o[v]);
+      for (int k = 0; k < 3; ++k) {
+        const V3 axis{hn::LoadU(d, b.c[k] + i), hn::LoadU(d, b.c[3 + k] + i), hn::LoadU(d, b.c[6 + k] + i)};
+        p[v][k] = hn::MulAdd(axis.z, rel_p.z, hn::MulAdd(axis.y, rel_p.y, hn::Mul(axis.x, rel_p.x)));
+        dir[v][k] = hn::MulAdd(axis.z, d_W.z, hn::MulAdd(axis.y, d_W.y, hn::Mul(axis.x, d_W.x)));
+        h[v][k] = hn::LoadU(d, b.c[12 + k] + i);
+        minus_h[v][k] = hn::Neg(h[v][k]);
+      }
+      // At least capsule_box.h's scale max(|p|, |q|, h, |p_WB|) (|p| <= |P|
+      // + |o|), and at most ~10 times it; cheaper than the scale itself.
+      scale[v] = hn::Add(hn::Add(hn::Add(extent, hn::Add(h[v][0], h[v][1])), hn::Add(h[v][2], hn::Abs(o[v].x))),
+                         hn::Add(hn::Abs(o[v].y), hn::Abs(o[v].z)));
+    }
+    // On the whole line x(t), t real, each coordinate's share of f'/2,
+    // d_k (x_k − clamp_k), is < 0 before its entering kink w_k, 0 up to its
+    // leaving kink u_k, > 0 after (w_k, u_k: the two (±h_k − p_k) / d_k). So
+    // f' <= 0 at U = min u and >= 0 at W = max w: the line's minimiser lies
+    // between them, where the only kinks are the third coordinate's (the one
+    // leaving first enters before U, the one entering last leaves after W),
+    // the medians of the w and of the u. Their f' signs pick the piece.
+    // Everything is clamped to [0, 1]: the minimiser over [0, 1] of a convex
+    // f is the line's, clamped. A coordinate with d_k ~ 0 adds nothing to f'
+    // and counts as free (w_k = −inf, u_k = +inf).
+    V enter[U][3], leave[U][3];
+    for (int v = 0; v < U; ++v) {
+      for (int k = 0; k < 3; ++k) {
+        const M crosses = hn::Gt(hn::Abs(dir[v][k]), hn::Set(d, kSlabParallel));
+        const V inverse = hn::Div(one, hn::IfThenElse(crosses, dir[v][k], one));
+        const V c0 = hn::Mul(hn::Sub(h[v][k], p[v][k]), inverse);
+        const V c1 = hn::Mul(hn::Sub(minus_h[v][k], p[v][k]), inverse);
+        enter[v][k] = hn::IfThenElse(crosses, hn::Min(c0, c1), below);
+        leave[v][k] = hn::IfThenElse(crosses, hn::Max(c0, c1), above);
       }
     }
-    // Reduced as trees: the chain of dependent steps stays short.
-    V t_lo = hn::Max(hn::Max(hn::Max(lo[0], lo[1]), hn::Max(lo[2], lo[3])), hn::Max(lo[4], lo[5]));
-    V t_hi = hn::Min(hn::Min(hn::Min(hi[0], hi[1]), hn::Min(hi[2], hi[3])), hn::Min(hi[4], hi[5]));
-    t_lo = hn::Min(hn::Max(t_lo, zero), one);
-    t_hi = hn::Min(hn::Max(t_hi, zero), one);
+    V t_lo[U], t_hi[U], kinks[U][2];
+    for (int v = 0; v < U; ++v) {
+      const V first_leaving = hn::Min(hn::Min(leave[v][0], leave[v][1]), leave[v][2]);
+      const V last_entering = hn::Max(hn::Max(enter[v][0], enter[v][1]), enter[v][2]);
+      // (U >= W: the line crosses the box, f = 0 between; any point of it does.)
+      t_lo[v] = hn::Min(hn::Max(hn::Min(first_leaving, last_entering), zero), one);
+      t_hi[v] = hn::Min(hn::Max(hn::Max(first_leaving, last_entering), zero), one);
+      kinks[v][0] = hn::Min(hn::Max(Median3(enter[v][0], enter[v][1], enter[v][2]), t_lo[v]), t_hi[v]);
+      kinks[v][1] = hn::Min(hn::Max(Median3(leave[v][0], leave[v][1], leave[v][2]), t_lo[v]), t_hi[v]);
+    }
+    for (int n = 0; n < 2; ++n) {
+      for (int v = 0; v < U; ++v) {
+        const V c = kinks[v][n];
+        V slope = zero;
+        for (int k = 0; k < 3; ++k) {
+          slope = hn::MulAdd(dir[v][k], Excess(hn::MulAdd(c, dir[v][k], p[v][k]), minus_h[v][k], h[v][k]), slope);
+        }
+        const M falling = hn::Lt(slope, zero);
+        t_lo[v] = hn::IfThenElse(falling, hn::Max(t_lo[v], c), t_lo[v]);
+        t_hi[v] = hn::IfThenElse(falling, t_hi[v], hn::Min(t_hi[v], c));
+      }
+    }
     // On the piece coordinate k is free or clamped to a fixed bound b_k:
     // f'/2 = Σ_clamped d_k (p_k + t d_k − b_k) = 0 at t = num / den (no
     // clamped coordinate: f = 0 on the piece, any point does).
-    const V t_mid = hn::Mul(hn::Set(d, 0.5), hn::Add(t_lo, t_hi));
-    V num = zero;
-    V den = zero;
-    for (int k = 0; k < 3; ++k) {
-      const V x = hn::MulAdd(t_mid, dir[k], p[k]);
-      const V bound = hn::Min(hn::Max(x, minus_h[k]), h[k]);
-      const M clamped = hn::Ne(bound, x);
-      num = hn::Add(num, hn::IfThenElseZero(clamped, hn::Mul(dir[k], hn::Sub(bound, p[k]))));
-      den = hn::Add(den, hn::IfThenElseZero(clamped, hn::Mul(dir[k], dir[k])));
+    V t_star[U];
+    for (int v = 0; v < U; ++v) {
+      const V t_mid = hn::Mul(hn::Set(d, 0.5), hn::Add(t_lo[v], t_hi[v]));
+      V num = zero;
+      V den = zero;
+      for (int k = 0; k < 3; ++k) {
+        const V x = hn::MulAdd(t_mid, dir[v][k], p[v][k]);
+        const V bound = hn::Min(hn::Max(x, minus_h[v][k]), h[v][k]);
+        const M clamped = hn::Ne(bound, x);
+        num = hn::Add(num, hn::IfThenElseZero(clamped, hn::Mul(dir[v][k], hn::Sub(bound, p[v][k]))));
+        den = hn::Add(den, hn::IfThenElseZero(clamped, hn::Mul(dir[v][k], dir[v][k])));
+      }
+      t_star[v] = hn::Min(hn::Max(DivIfPositive(num, den, t_mid), t_lo[v]), t_hi[v]);
     }
-    const V t_star = hn::Min(hn::Max(DivIfPositive(num, den, t_mid), t_lo), t_hi);
-    V squared = zero;
-    for (int k = 0; k < 3; ++k) {
-      const V e = Excess(hn::MulAdd(t_star, dir[k], p[k]), minus_h[k], h[k]);
-      squared = hn::MulAdd(e, e, squared);
+    M near[U];
+    bool any_near = false;
+    for (int v = 0; v < U; ++v) {
+      V squared = zero;
+      for (int k = 0; k < 3; ++k) {
+        const V e = Excess(hn::MulAdd(t_star[v], dir[v][k], p[v][k]), minus_h[v][k], h[v][k]);
+        squared = hn::MulAdd(e, e, squared);
+      }
+      const V core = hn::Sqrt(squared);
+      out[v] = hn::Sub(core, r);
+      near[v] = hn::Le(core, hn::Mul(hn::Set(d, kCheckAxesBelow), scale[v]));
+      any_near = any_near || !hn::AllFalse(d, near[v]);
     }
-    const V core = hn::Sqrt(squared);
-    const V distance = hn::Sub(core, r);
-    const M to_scalar = hn::Le(core, hn::Mul(hn::Set(d, kCapsuleBoxScalarBelow), scale));
-    if (HWY_LIKELY(hn::AllFalse(d, to_scalar))) return distance;
-    // Rare: the core meets or nearly meets a box (collisions, or the padding
-    // past end, whose zero boxes are never handed on).
-    HWY_ALIGN double values[HWY_MAX_BYTES / sizeof(double)];
-    hn::Store(distance, d, values);
-    std::uint8_t bits[8] = {};
-    hn::StoreMaskBits(d, to_scalar, bits);
-    std::uint64_t lanes = 0;
-    std::memcpy(&lanes, bits, sizeof bits);
-    const std::size_t valid = end > i ? end - i : 0;
-    if (valid < 64) lanes &= (std::uint64_t{1} << valid) - 1;
-    if (lanes != 0) bd::finish_capsule_box_lanes(*a, b, i, lanes, values);
-    return hn::Load(d, values);
+    if (HWY_LIKELY(!any_near)) return;
+    // Rare: a core meeting or nearly meeting its box (collisions, or the
+    // zero boxes padding the columns past size()).
+    for (int v = 0; v < U; ++v) {
+      if (hn::AllFalse(d, near[v])) continue;
+      out[v] = hn::IfThenElse(near[v], CoreMeetsBoxDistance(p[v], dir[v], h[v], o[v], r, out[v]), out[v]);
+    }
   }
 };
 
@@ -426,15 +506,64 @@ CapsuleCapsules MakeLane(const Capsule& a, const bd::CapsuleSoA& b) {
           hn::Set(D(), a.radius), b};
 }
 
-CapsuleBoxes MakeCapsuleBoxes(const Capsule& a, const bd::BoxSoA& b, std::size_t end) {
+CapsuleBoxes MakeCapsuleBoxes(const Capsule& a, const bd::BoxSoA& b) {
   const Eigen::Vector3d d_W = a.p_WQ - a.p_WP;
-  return {&a,
-          Broadcast3(a.p_WP.x(), a.p_WP.y(), a.p_WP.z()),
-          Broadcast3(d_W.x(), d_W.y(), d_W.z()),
-          hn::Set(D(), a.radius),
-          hn::Set(D(), std::max(a.p_WP.norm(), a.p_WQ.norm())),
-          b,
-          end};
+  return {Broadcast3(a.p_WP.x(), a.p_WP.y(), a.p_WP.z()), Broadcast3(d_W.x(), d_W.y(), d_W.z()), hn::Set(D(), a.radius),
+          hn::Set(D(), std::max(a.p_WP.norm(), a.p_WQ.norm())), b};
+}
+
+// How many vectors the capsule-box loops take a step: the lane's chain of
+// dependent steps is long (two divisions and a square root in series), so
+// several are kept in flight, as many as the registers hold without spilling
+// (chosen by timing each target; AVX-512's state is twice as wide).
+#if HWY_TARGET == HWY_AVX3
+constexpr int kCapsuleBoxUnroll = 2;
+#else
+constexpr int kCapsuleBoxUnroll = 4;
+#endif
+
+// ForEachVector and ArgMin for a lane with Lanes<U>: U vectors a step.
+template <int U, class Lane>
+HWY_INLINE void ForEachVectorUnrolled(std::size_t begin, std::size_t end, double* HWY_RESTRICT out, const Lane& lane) {
+  const D d;
+  const std::size_t N = hn::Lanes(d);
+  std::size_t i = begin;
+  for (; i + U * N <= end; i += U * N) {
+    V values[U];
+    lane.template Lanes<U>(i, values);
+    for (int v = 0; v < U; ++v) hn::StoreU(values[v], d, out + (i - begin) + static_cast<std::size_t>(v) * N);
+  }
+  ForEachVector(i, end, out + (i - begin), lane);
+}
+
+template <int U, class Lane>
+HWY_INLINE std::size_t ArgMinUnrolled(std::size_t begin, std::size_t end, const Lane& lane) {
+  const D d;
+  const std::size_t N = hn::Lanes(d);
+  if (begin >= end) return end;
+  V best = hn::Set(d, std::numeric_limits<double>::infinity());
+  V best_index = hn::Set(d, static_cast<double>(begin));
+  const V step = hn::Set(d, static_cast<double>(N));
+  const V last = hn::Set(d, static_cast<double>(end));
+  V index = hn::Iota(d, static_cast<double>(begin));
+  // Lanes past end are excluded; strict < keeps the first of equal values.
+  const auto take = [&](const V& value) {
+    const M better = hn::And(hn::Lt(value, best), hn::Lt(index, last));
+    best = hn::IfThenElse(better, value, best);
+    best_index = hn::IfThenElse(better, index, best_index);
+    index = hn::Add(index, step);
+  };
+  std::size_t i = begin;
+  for (; i + U * N <= end; i += U * N) {
+    V values[U];
+    lane.template Lanes<U>(i, values);
+    for (const V& value : values) take(value);
+  }
+  for (; i < end; i += N) take(lane(i));
+  const V lowest = hn::MinOfLanes(d, best);
+  const V candidates = hn::IfThenElse(hn::Eq(best, lowest), best_index, hn::Set(d, static_cast<double>(end)));
+  const double winner = hn::GetLane(hn::MinOfLanes(d, candidates));
+  return winner < static_cast<double>(end) ? static_cast<std::size_t>(winner) : begin;
 }
 
 // ---- per-target entry points (exported below) ----
@@ -475,10 +604,10 @@ std::size_t CapsuleCapsuleArgMin(const Capsule& a, const bd::CapsuleSoA& b, std:
   return ArgMinT(a, b, begin, end);
 }
 void CapsuleBoxDistances(const Capsule& a, const bd::BoxSoA& b, std::size_t begin, std::size_t end, double* out) {
-  ForEachVector(begin, end, out, MakeCapsuleBoxes(a, b, end));
+  ForEachVectorUnrolled<kCapsuleBoxUnroll>(begin, end, out, MakeCapsuleBoxes(a, b));
 }
 std::size_t CapsuleBoxArgMin(const Capsule& a, const bd::BoxSoA& b, std::size_t begin, std::size_t end) {
-  return ArgMin(begin, end, MakeCapsuleBoxes(a, b, end));
+  return ArgMinUnrolled<kCapsuleBoxUnroll>(begin, end, MakeCapsuleBoxes(a, b));
 }
 void CapsuleCapsulePairDistances(const bd::CapsuleSoA& a, const bd::CapsuleSoA& b, std::size_t n, double* out) {
   ForEachVector(0, n, out, CapsuleCapsulePairs{a, b});
@@ -742,26 +871,6 @@ Box BoxColumns::operator[](std::size_t i) const noexcept {
     box.half_extents[r] = at(12 + r, i);
   }
   return box;
-}
-
-// Per thread: no shared cache line written by concurrent batch calls.
-thread_local std::uint64_t t_scalar_lanes = 0;
-
-std::uint64_t batch_scalar_lanes() noexcept { return t_scalar_lanes; }
-
-void batch_detail::finish_capsule_box_lanes(const Capsule& a, const BoxSoA& b, std::size_t i, std::uint64_t lanes,
-                                            double* values) noexcept {
-  t_scalar_lanes += static_cast<std::uint64_t>(__builtin_popcountll(lanes));
-  for (; lanes != 0; lanes &= lanes - 1) {
-    const auto j = static_cast<std::size_t>(__builtin_ctzll(lanes));
-    Box box;
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) box.X_WB.matrix()(r, c) = b.c[3 * r + c][i + j];
-      box.X_WB.matrix()(r, 3) = b.c[9 + r][i + j];
-      box.half_extents[r] = b.c[12 + r][i + j];
-    }
-    values[j] = signed_distance(a, box).distance;
-  }
 }
 
 void batch_distances(const Sphere& a, const SphereColumns& b, std::size_t begin, std::size_t end,

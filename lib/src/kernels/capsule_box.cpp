@@ -20,7 +20,7 @@ namespace {
 // treated as touching (the frame change alone costs a few ulps of the scale,
 // and below ~500 ulps the closest-point direction is noise): the distance
 // error this makes is at most the gap itself, within the 1e-12 target.
-constexpr double kTouchTolerance = 1e-13;
+constexpr double kTouchTolerance = detail::kCapsuleBoxTouchTolerance;
 
 // The normal's correction at an interior closest core point is accepted up
 // to this times the scale: a few tens of ulps, what rounding of t* produces.

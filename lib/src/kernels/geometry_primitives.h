@@ -24,6 +24,11 @@ constexpr double kNormalisableSquaredNorm = 1e-200;
 /// either direction is the better answer.
 constexpr double kParallelSinSquared = 1e-16;
 
+/// Capsule–box separating-axis gaps at or below this fraction of the
+/// coordinate scale count as touching (capsule_box.cpp says why; the batched
+/// kernel, batch.cpp, applies the same rule).
+constexpr double kCapsuleBoxTouchTolerance = 1e-13;
+
 /// A length below this fraction of the magnitude of the coordinates that
 /// produced it is rounding noise: points that close count as coincident.
 constexpr double kCoincidentRelative = 1e-14;

@@ -16,11 +16,10 @@
 // the winner. Every function is noexcept, allocation-free and safe to call
 // concurrently on shared columns.
 //
-// Capsule–box is the exception: the scalar kernel's separating-axis search
-// and sorted kinks branch too much for lanes, so the batch minimises the
-// same convex function another way (see batch_distances(Capsule,
-// BoxColumns)) and hands the lanes where the core meets or nearly meets the
-// box to the scalar kernel itself.
+// Capsule–box is the exception: the scalar kernel's sorted kinks branch too
+// much for lanes, so the batch minimises the same convex function another
+// way (see batch_distances(Capsule, BoxColumns)); the penetration depth is
+// the scalar kernel's separating-axis formula, as masks.
 
 #include <cstddef>
 #include <cstdint>
@@ -151,29 +150,28 @@ void batch_distances(const Box& a, const SphereColumns& b, std::size_t begin, st
 void batch_distances(const Capsule& a, const CapsuleColumns& b, std::size_t begin, std::size_t end,
                      double* out) noexcept;
 /// Capsule against oriented boxes. In box i's frame the core is
-/// x(t) = p + t d, t in [0, 1], and f(t) = Σ_k max(|x_k(t)| − h_k, 0)² its
-/// squared distance to the box: convex, C¹, f'/2 = Σ_k d_k (x_k − clamp_k)
-/// non-decreasing and linear between the kinks c where some x_k(c) = ±h_k.
-/// The lane finds the piece holding the minimiser without sorting: the
-/// largest kink in (0, 1) with f' < 0 and the smallest with f' >= 0 bound it
-/// (monotone f'), then solves the piece's linear equation, as the scalar
-/// kernel does; distance = sqrt(f(t*)) − r. Error: a t* off by δ moves the
-/// core distance by at most |d| δ, and the rounding of f' (a few ε · scale
-/// · |d| in the clamped coordinates, which also set the piece's slope) puts
-/// t* within a few ε · scale of the best value reachable: a few ε · scale
-/// in all, where scale = max(|p|, |q|, h, |p_WB|) as in capsule_box.h.
-/// Lanes whose core distance is at most kCapsuleBoxScalarBelow · scale
-/// (core meeting the box: a penetration needing the depth; or within the
-/// scalar kernel's touch tolerance, where it answers from separating axes)
-/// are finished by signed_distance(a, b[i]), so every lane keeps the scalar
-/// contract, degenerate boxes and cores included.
+/// x(t) = p + t d and f(t) = Σ_k max(|x_k(t)| − h_k, 0)² its squared
+/// distance to the box: convex, C¹, with f'/2 = Σ_k d_k (x_k − clamp_k)
+/// non-decreasing and linear between the kinks where some x_k = ±h_k.
+/// Without sorting: on the whole line each coordinate's share of f' is < 0
+/// before its entering kink, 0 to its leaving kink, > 0 after, so the
+/// line's minimiser lies between the first leaving and the last entering
+/// kink, with only the third coordinate's kinks (the medians of the
+/// entering and of the leaving kinks) in between; f' at those two picks the
+/// piece, whose linear equation is solved as in capsule_box.cpp. The root,
+/// clamped to the piece and to [0, 1], is the segment's minimiser t*; distance =
+/// sqrt(f(t*)) − r. Error: f' is rounded by a few ε · scale · |d_c| (d_c: d
+/// in the clamped coordinates, which also give the piece's slope |d_c|²),
+/// and a kink misplaced by rounding moves only its own coordinate, by
+/// ε · scale, so the core distance is off by a few ε · scale (scale =
+/// max(|p|, |q|, h, |p_WB|), capsule_box.h's); measured at most 1e-15 ·
+/// scale against the exact reference (batch_test). A core within 1e-12 · S
+/// of the box (S = max(|P|, |Q|) + |p_WB|₁ + Σ h >= scale) takes capsule_box.cpp's
+/// separating-axis step instead (depth r + least overlap over the 3 face and
+/// 3 edge axes, the cross axes under the same tolerances), so penetrating,
+/// touching and degenerate pairs (zero extents, zero-length cores) get the
+/// scalar kernel's answer to rounding.
 void batch_distances(const Capsule& a, const BoxColumns& b, std::size_t begin, std::size_t end, double* out) noexcept;
-
-/// The core distance below which batch_distances(Capsule, BoxColumns)
-/// calls the scalar kernel, relative to the scale: above the scalar
-/// kernel's touch tolerance (1e-13) times sqrt(3) (its separating axes
-/// see at least 1/sqrt(3) of a gap), so above it both agree to rounding.
-inline constexpr double kCapsuleBoxScalarBelow = 1e-12;
 
 /// Many pairs at once: out[i] = signed_distance(a[i], b[i]).distance for
 /// i < n (n <= a.size(), b.size()).
@@ -187,12 +185,6 @@ BatchClosest batch_closest(const Capsule& a, const SphereColumns& b, std::size_t
 BatchClosest batch_closest(const Box& a, const SphereColumns& b, std::size_t begin, std::size_t end) noexcept;
 BatchClosest batch_closest(const Capsule& a, const CapsuleColumns& b, std::size_t begin, std::size_t end) noexcept;
 BatchClosest batch_closest(const Capsule& a, const BoxColumns& b, std::size_t begin, std::size_t end) noexcept;
-
-/// How many capsule-box lanes the batch functions on this thread have
-/// handed to the scalar kernel (cores meeting, or within
-/// kCapsuleBoxScalarBelow of, their box) since the thread started: for
-/// tests and profiling (a count that grows with the boxes means collisions).
-std::uint64_t batch_scalar_lanes() noexcept;
 
 /// The instruction set the batch functions dispatch to ("AVX3", "AVX2",
 /// "SSE4", "SSSE3" or the portable "SCALAR"/"EMU128", Highway's names): the
