@@ -51,7 +51,9 @@ TEST(Scenarios, SingleArmWithoutTheTermCollides) {
   EXPECT_TRUE(s.collided);
   EXPECT_LT(s.min_clearance_m, 0.0);
   EXPECT_FALSE(s.reached_goal);
-  EXPECT_NE(s.collision_pair.find("obstacle"), std::string::npos);
+  // The scenario's only obstacle is named "ball"; the arm is the other body.
+  EXPECT_NE(s.collision_pair.find("obstacle 'ball'"), std::string::npos) << s.collision_pair;
+  EXPECT_NE(s.collision_pair.find("link "), std::string::npos) << s.collision_pair;
 }
 
 TEST(Scenarios, SingleArmWithTheTermAvoids) { expect_success(run("single_arm_gamma35"), false); }

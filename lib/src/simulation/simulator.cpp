@@ -165,6 +165,8 @@ Simulator::Simulator(const Scenario& scenario) : scenario_(scenario) {
 
   for (const ObstacleSpec& o : sc.obstacles) {
     const ObstacleHandle h = monitor_->add_obstacle(o.shape_W);
+    if (obstacle_names_.size() <= static_cast<std::size_t>(h.id)) obstacle_names_.resize(h.id + 1);
+    obstacle_names_[static_cast<std::size_t>(h.id)] = o.name;
     if (o.path.empty()) continue;
     MovingObstacle mo;
     mo.handle = h;
@@ -419,6 +421,14 @@ void Simulator::keep_nearest_set_pairs() noexcept {
 
 Simulator::~Simulator() = default;
 
+std::string Simulator::body_label(const Body& body) const {
+  if (body.kind == BodyKind::kObstacle && body.obstacle.id >= 0 &&
+      static_cast<std::size_t>(body.obstacle.id) < obstacle_names_.size()) {
+    return "obstacle '" + obstacle_names_[static_cast<std::size_t>(body.obstacle.id)] + "'";
+  }
+  return monitor_->body_name(body);
+}
+
 const Monitor& Simulator::monitor() const noexcept { return *monitor_; }
 const Monitor& Simulator::control_monitor() const noexcept { return perceived_ ? *perceived_ : *monitor_; }
 
@@ -493,7 +503,7 @@ bool Simulator::step() noexcept {
     summary_.collided = true;
     summary_.collision_time_s = t_;
     // Formatting allocates, once, when the run is decided.
-    summary_.collision_pair = monitor_->body_name(closest->a) + " - " + monitor_->body_name(closest->b);
+    summary_.collision_pair = body_label(closest->a) + " - " + body_label(closest->b);
     if (sc.stop_on_collision) {
       finished_ = true;
       goals_reached();

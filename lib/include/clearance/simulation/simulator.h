@@ -46,7 +46,7 @@ struct SimulationSummary {
   bool reached_goal = false;  ///< every arm and the base within tolerance at the end
   bool collided = false;
   double collision_time_s = -1.0;
-  std::string collision_pair;  ///< "link A - obstacle B" at the collision
+  std::string collision_pair;  ///< "link A - obstacle 'B'" at the collision (obstacles by scenario name)
   double final_error_m = 0.0;  ///< the largest arm end-effector error (m)
   double base_position_error_m = 0.0;
   double base_angle_error_rad = 0.0;
@@ -110,6 +110,8 @@ class Simulator {
   void record() noexcept;
   void place_moving_obstacles() noexcept;
   bool goals_reached() noexcept;
+  // A body as the summary names it: scenario obstacles by their name.
+  std::string body_label(const Body& body) const;
   void load_obstacle_files();
   void mount_sensor();
   void sense() noexcept;
@@ -131,6 +133,7 @@ class Simulator {
   std::vector<MonitorPair> near_;
   std::vector<BaseRepulsion> repulsions_;
   std::vector<ObstacleHandle> repulsion_obstacles_;  // repulsions_[i] is from this obstacle
+  std::vector<std::string> obstacle_names_;          // scenario names, by handle id (obstacles are never removed)
   double near_range_ = 0.0;
   double t_ = 0.0;
   int steps_ = 0;
