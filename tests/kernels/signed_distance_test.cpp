@@ -146,7 +146,7 @@ TEST_P(EveryPair, InflatingARoundShapeSubtractsTheInflation) {
 
 // The valid range's corners (shapes.h): the generated pairs scaled to sizes
 // of 1e4 m, or shrunk to 1e-6 m and moved out to coordinates near 1e5 m, or
-// both large and far. The distance and the witnesses keep the relative bound
+// both large and far, or shrunk to 1e-28 m, near the floor kMinMagnitude. The distance and the witnesses keep the relative bound
 // against the exact reference.
 Shape scaled_and_moved(const Shape& shape, double s, const Eigen::Vector3d& t) {
   return std::visit(
@@ -177,6 +177,9 @@ TEST_P(EveryPair, RangeCornersAgreeWithTheReference) {
       {"sizes to 1e4 m", 1e3, Eigen::Vector3d::Zero()},
       {"1e-6 m shapes at 1e5 m", 1e-7, Eigen::Vector3d(0.999e5, -0.999e5, 0.999e5)},
       {"1e4 m shapes at 1e5 m", 1e3, Eigen::Vector3d(-4e4, 4e4, -4e4)},
+      // Near the floor kMinMagnitude: the bound is relative, so it holds for
+      // scenes of 1e-28 m too (values below 1e-30 are rounded to zero).
+      {"1e-28 m shapes at the origin", 1e-28, Eigen::Vector3d::Zero()},
   };
   int checked = 0;
   for (const Corner& corner : corners) {
