@@ -171,10 +171,10 @@ HWY_INLINE V Median3(const V& a, const V& b, const V& c) { return hn::Max(hn::Mi
 // x − clamp(x, −h, h): the part of one box-frame coordinate outside the box.
 HWY_INLINE V Excess(const V& x, const V& minus_h, const V& h) { return hn::Sub(x, hn::Min(hn::Max(x, minus_h), h)); }
 
-// |d_k| at or below this: the core is taken as parallel to slab k, whose
-// kinks are skipped (over t in [0, 1] x_k moves by under 1e-200 m: no kink to
-// miss), so no lane divides by (nearly) zero and the kinks kept stay finite
-// for coordinates below 1e100 m.
+// |d_k| at or below this: the core is taken as parallel to slab k (x_k moves
+// by under 1e-200 m over t in [0, 1], adding nothing to f') and its kinks
+// are made up with divisor 1, so no lane divides by (nearly) zero and every
+// kink stays finite for coordinates below 1e100 m.
 constexpr double kSlabParallel = 1e-200;
 
 // A core distance at or below this fraction of the bound on the scale
@@ -252,8 +252,6 @@ struct CapsuleBoxes {
     const std::size_t N = hn::Lanes(d);
     const V zero = hn::Zero(d);
     const V one = hn::Set(d, 1.0);
-    const V below = hn::Set(d, -std::numeric_limits<double>::infinity());
-    const V above = hn::Set(d, std::numeric_limits<double>::infinity());
     V3 o[U];
     V p[U][3], dir[U][3], h[U][3], minus_h[U][3], scale[U];
     for (int v = 0; v < U; ++v) {
@@ -283,7 +281,8 @@ struct CapsuleBoxes {
     // the medians of the w and of the u. Their f' signs pick the piece.
     // Everything is clamped to [0, 1]: the minimiser over [0, 1] of a convex
     // f is the line's, clamped. A coordinate with d_k ~ 0 adds nothing to f'
-    // and counts as free (w_k = −inf, u_k = +inf).
+    // anywhere, so its made-up kinks (divisor 1) break none of this: the
+    // argument needs only w_k <= u_k, and a point evaluated is just a point.
     V enter[U][3], leave[U][3];
     for (int v = 0; v < U; ++v) {
       for (int k = 0; k < 3; ++k) {
@@ -291,8 +290,8 @@ struct CapsuleBoxes {
         const V inverse = hn::Div(one, hn::IfThenElse(crosses, dir[v][k], one));
         const V c0 = hn::Mul(hn::Sub(h[v][k], p[v][k]), inverse);
         const V c1 = hn::Mul(hn::Sub(minus_h[v][k], p[v][k]), inverse);
-        enter[v][k] = hn::IfThenElse(crosses, hn::Min(c0, c1), below);
-        leave[v][k] = hn::IfThenElse(crosses, hn::Max(c0, c1), above);
+        enter[v][k] = hn::Min(c0, c1);
+        leave[v][k] = hn::Max(c0, c1);
       }
     }
     V t_lo[U], t_hi[U], kinks[U][2];
