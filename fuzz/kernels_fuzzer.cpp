@@ -28,10 +28,13 @@
 //   1e-6 · scale (where the normal is unique), the normal must be negated, to
 //   the witnesses' bound plus what rounding leaves undetermined along nearly
 //   parallel features (see the check);
-// - overlaps(a, b, margin) is distance < margin, away from the boundary.
+// - overlaps(a, b, margin) is distance < margin, away from the boundary;
+// - the batched kernels (batch.h) that cover the pair give the scalar
+//   distance to 1e-12 · scale on every instruction set this CPU runs.
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <sstream>
@@ -39,8 +42,10 @@
 #include <string>
 #include <type_traits>
 #include <variant>
+#include <vector>
 
 #include "clearance/geometry/shapes.h"
+#include "clearance/kernels/batch.h"
 #include "clearance/kernels/signed_distance.h"
 #include "clearance/validation/reference.h"
 #include "fuzz_support.h"
@@ -169,6 +174,56 @@ std::string describe(const clearance::Shape& shape) {
   return out.str();
 }
 
+// The batched kernels (batch.h) against the scalar distance d, on every
+// instruction set this CPU runs: `single` against kBatchCopies copies of
+// `other` (so full vectors and a tail), each lane within tol of d, and
+// batch_closest picking the first copy with that distance.
+constexpr std::size_t kBatchCopies = 11;
+
+template <class Columns, class Single, class Other, class Fail>
+void check_batch(const Single& single, const Other& other, double d, double tol, const Fail& fail) {
+  Columns columns;
+  for (std::size_t i = 0; i < kBatchCopies; ++i) columns.push_back(other);
+  static const std::vector<const char*> targets = clearance::batch_targets();
+  std::array<double, kBatchCopies> out;
+  for (const char* target : targets) {
+    clearance::force_batch_target(target);
+    clearance::batch_distances(single, columns, 0, kBatchCopies, out.data());
+    for (std::size_t i = 0; i < kBatchCopies; ++i) {
+      if (!(std::abs(out[i] - d) <= tol)) {
+        fail(std::string("batch_distances (") + target + ") lane " + std::to_string(i) + " gives " +
+             std::to_string(out[i]));
+      }
+    }
+    const clearance::BatchClosest closest = clearance::batch_closest(single, columns, 0, kBatchCopies);
+    if (closest.index >= kBatchCopies || !(std::abs(closest.result.distance - d) <= tol)) {
+      fail(std::string("batch_closest (") + target + ") gives index " + std::to_string(closest.index) +
+           ", distance " + std::to_string(closest.result.distance));
+    }
+  }
+  clearance::force_batch_target(nullptr);
+}
+
+// The distance is symmetric: the batch's single shape may be either.
+template <class Single, class Other, class Columns, class Fail>
+void check_batch_either(const clearance::Shape& a, const clearance::Shape& b, double d, double tol, const Fail& fail) {
+  if (std::holds_alternative<Single>(a) && std::holds_alternative<Other>(b)) {
+    check_batch<Columns>(std::get<Single>(a), std::get<Other>(b), d, tol, fail);
+  } else if (std::holds_alternative<Single>(b) && std::holds_alternative<Other>(a)) {
+    check_batch<Columns>(std::get<Single>(b), std::get<Other>(a), d, tol, fail);
+  }
+}
+
+template <class Fail>
+void check_batches(const clearance::Shape& a, const clearance::Shape& b, double d, double tol, const Fail& fail) {
+  using namespace clearance;
+  check_batch_either<Sphere, Sphere, SphereColumns>(a, b, d, tol, fail);
+  check_batch_either<Capsule, Sphere, SphereColumns>(a, b, d, tol, fail);
+  check_batch_either<Box, Sphere, SphereColumns>(a, b, d, tol, fail);
+  check_batch_either<Capsule, Capsule, CapsuleColumns>(a, b, d, tol, fail);
+  check_batch_either<Capsule, Box, BoxColumns>(a, b, d, tol, fail);
+}
+
 void check(const clearance::Shape& a, const clearance::Shape& b) {
   const double scale = std::max(scale_of(a) + scale_of(b), kMinScale);
   const double tol = kRelativeTolerance * scale;
@@ -254,6 +309,7 @@ void check(const clearance::Shape& a, const clearance::Shape& b) {
     if (std::abs(r.distance - margin) <= tol) continue;
     if (clearance::overlaps(a, b, margin) != (r.distance < margin)) fail("overlaps() disagrees with the distance");
   }
+  check_batches(a, b, r.distance, tol, fail);
 }
 
 }  // namespace
