@@ -757,5 +757,38 @@ TEST(BoxBox, TiltedCubeCornerBesideASegment) {
   }
 }
 
+// kernels_fuzzer: the same segment box touching a cube turned by 1.05e-8
+// rad near its corner. Several edge axes tie at the touch; the winner's
+// support edges (the segment and the cube's edge along y) missed each other
+// by 3.2e-7 m, and the swapped call's witness was 1.9e-7 m off the cube. The
+// contact is where the segment crosses the cube's edge along z.
+TEST(BoxBox, SegmentTouchingATiltedCubesEdgeNearItsCorner) {
+  const double c = 0.99999999999999989;
+  const double s = 1.0536712127723507e-08;
+  const double e = 5.5511151231257815e-17;
+  Matrix3d R;
+  R.col(0) << c, -s, s;
+  R.col(1) << s, c, e;
+  R.col(2) << -s, e, c;
+  const double h = 21.75;
+  const Box cube(Pose(R, Vector3d::Constant(-h)), Vector3d::Constant(h));
+  Matrix3d R_segment;
+  R_segment.col(0) << 1, 0, 0;
+  R_segment.col(1) << 0, 0.60000000000000009, -0.79999999999999993;
+  R_segment.col(2) << 0, 0.79999999999999993, 0.60000000000000009;
+  const Box segment(Pose(R_segment, Vector3d::Zero()), Vector3d(0, 0, 1e4));
+  const double scale = SceneScale(cube, segment);
+  const SignedDistanceResult r = signed_distance(cube, segment);
+  const SignedDistanceResult swapped = signed_distance(segment, cube);
+  EXPECT_NEAR(r.distance, swapped.distance, 1e-13 * scale);
+  for (const SignedDistanceResult* x : {&r, &swapped}) {
+    const bool is_swapped = x == &swapped;
+    EXPECT_NEAR(SignedDistanceToSurface(x->p_WA, is_swapped ? segment : cube), 0.0, WitnessTol(scale)) << is_swapped;
+    EXPECT_NEAR(SignedDistanceToSurface(x->p_WB, is_swapped ? cube : segment), 0.0, WitnessTol(scale)) << is_swapped;
+    EXPECT_LE((x->p_WB - x->p_WA - x->distance * x->n_AB_W).norm(), 1e-12 * scale) << is_swapped;
+  }
+  EXPECT_LE((r.n_AB_W + swapped.n_AB_W).norm(), 1e-6);
+}
+
 }  // namespace
 }  // namespace clearance

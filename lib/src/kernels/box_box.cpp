@@ -949,13 +949,13 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
     best.n_A = R.col(best.j) * sign_of(t_B[best.j]);
   }
   const bool edges_examined = -best.overlap <= contact_gap;
+  EdgeAxisTable table;  // filled when edges_examined
   if (edges_examined) {
     // An edge axis must get below `threshold` to win. overlap = raw / |u|,
     // so when raw >= 0, raw² >= signed_square(threshold) |u|² rejects it
     // without a square root (the common case: edge axes rarely win); a
     // negative threshold gives −1, which rejects every raw >= 0.
     double threshold = best.overlap - kAxisTieTolerance * scale;
-    EdgeAxisTable table;
     edge_axis_table(R, abs_R, t, a, b, &table);
     double threshold_sq = signed_square(threshold);
     double best_inv_norm = 0.0;
@@ -1044,12 +1044,43 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
         const double sin_sq =
             R(next(best.i), best.j) * R(next(best.i), best.j) + R(prev(best.i), best.j) * R(prev(best.i), best.j);
         const EdgeCrossing crossing = support_edge_crossing(R, t, a, b, best.i, best.j, n_A, sin_sq);
-        if (crossing.usable) {
+        // A crossing outside an edge (the line's closest point clamped on
+        // its own, not re-projected) is not on the other box: the robust
+        // segment-segment routine then (kernels_fuzzer: a segment box
+        // touching a cube tilted by 1.05e-8 rad at its corner got a witness
+        // 5.35e-7 m off the cube, the crossing 3.8e-7 m beyond the edge's end).
+        if (crossing.usable && crossing.interior) {
           q_A = crossing.p_A;
         } else {
           double best_sq = std::numeric_limits<double>::infinity();
           Vector3d c_B;
           support_edges_closest(R, t, a, b, best.i, best.j, n_A, &best_sq, &q_A, &c_B);
+          // Support edges farther apart than the depth do not touch once B
+          // has moved: at a touch, several edge axes tie to rounding and the
+          // winner's edges can miss each other (kernels_fuzzer: a segment
+          // box touching a cube tilted by 1.05e-8 rad near its corner got a
+          // witness 1.9e-7 m off the cube). An axis within the tie whose
+          // edges meet gives the contact; its normal goes with it (the
+          // distance moves by at most the tie).
+          const double reach = std::abs(depth) + contact_gap;
+          if (best_sq > reach * reach) {
+            const double tie = best.overlap + kAxisTieTolerance * scale;
+            for (int i = 0; i < 3; ++i) {
+              for (int j = 0; j < 3; ++j) {
+                const double norm_sq = table.norm_sq(i, j);
+                if ((i == best.i && j == best.j) || norm_sq <= kMinEdgeAxisSquaredNorm) continue;
+                const double inv_norm = 1.0 / std::sqrt(norm_sq);
+                if (!(table.raw_overlap(i, j) * inv_norm <= tie)) continue;
+                const double t_u = R(next(i), j) * t[prev(i)] - R(prev(i), j) * t[next(i)];
+                Vector3d n = Vector3d::Zero();
+                n[next(i)] = -R(prev(i), j) * inv_norm * sign_of(t_u);
+                n[prev(i)] = R(next(i), j) * inv_norm * sign_of(t_u);
+                const double before = best_sq;
+                support_edges_closest(R, t, a, b, i, j, n, &best_sq, &q_A, &c_B);
+                if (best_sq < before) n_A = n;
+              }
+            }
+          }
         }
         // The crossing is ill-conditioned along nearly parallel edges, but
         // only along them: q_B stays on B's edge line to rounding.
