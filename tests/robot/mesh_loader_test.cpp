@@ -268,7 +268,22 @@ TEST(MeshLoaderErrors, ColladaPrescan) {
     close += "</node>";
   }
   deep.insert(deep.find("</node>"), close).insert(deep.find("<instance_geometry"), open);
+  // Data arrays and accessors (the mesh harness: a float_array without its
+  // count crashed assimp with a null read; 4e9 made it allocate 16 GB).
+  const auto edited = [](const std::string& from, const std::string& to) {
+    std::string text = collada("0.001", "Z_UP");
+    text.replace(text.find(from), from.size(), to);
+    return text;
+  };
   const std::vector<Case> cases = {
+      {"no_count.dae", edited(" count=\"12\"", ""), {"<float_array> (line 5)", "no count attribute"}},
+      {"zero_count.dae", edited("count=\"12\"", "count=\"0\""), {"<float_array>", "count=\"0\" but holds 12 values"}},
+      {"word_count.dae", edited("count=\"12\"", "count=\"t2\""), {"<float_array>", "no count attribute"}},
+      {"huge_count.dae", edited("count=\"12\"", "count=\"4000000000\""), {"<float_array>", "no count attribute"}},
+      {"long_accessor.dae", edited("count=\"4\" stride", "count=\"5\" stride"),
+       {"<accessor> (line 6)", "reads 15 values of 'pa', which holds 12"}},
+      {"unknown_source.dae", edited("source=\"#pa\"", "source=\"#qa\""), {"<accessor>", "'#qa' names no data array"}},
+      {"zero_stride.dae", edited("stride=\"3\"", "stride=\"0\""), {"<accessor>", "stride (at least 1)"}},
       {"unit_nan.dae", collada("nan", "Y_UP"), {"<unit meter=\"nan\">", "line 3"}},
       {"unit_word.dae", collada("1m", "Y_UP"), {"<unit meter=\"1m\">"}},
       {"negative_index.dae", indices, {"index '-1' in <p>", "line 8"}},

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "clearance/geometry/shapes.h"
@@ -235,8 +236,93 @@ void check_index_list(const std::string& path, const tinyxml2::XMLElement& e) {
   }
 }
 
+// A whole decimal number from 0 to kMaxColladaIndex, or false.
+bool parse_count(const char* text, unsigned long* out) {
+  if (text == nullptr) return false;
+  const std::string token(text);
+  if (token.empty() || token.size() > 10 ||
+      !std::all_of(token.begin(), token.end(), [](unsigned char c) { return std::isdigit(c) != 0; })) {
+    return false;
+  }
+  *out = std::strtoul(token.c_str(), nullptr, 10);
+  return *out <= kMaxColladaIndex;
+}
+
+bool is_data_array(const tinyxml2::XMLElement& e) {
+  static const char* const kArrays[] = {"float_array", "int_array", "Name_array", "IDREF_array", "bool_array"};
+  return std::any_of(std::begin(kArrays), std::end(kArrays), [&e](const char* n) { return std::string(n) == e.Name(); });
+}
+
+unsigned long count_tokens(const tinyxml2::XMLElement& e) {
+  unsigned long tokens = 0;
+  for (const tinyxml2::XMLNode* node = e.FirstChild(); node != nullptr; node = node->NextSibling()) {
+    const tinyxml2::XMLText* text = node->ToText();
+    if (text == nullptr) continue;
+    std::istringstream in(text->Value());
+    for (std::string token; in >> token;) ++tokens;
+  }
+  return tokens;
+}
+
+// Data arrays and their accessors as assimp 5.2 trusts them: an array's
+// count must be what it holds (a missing, zero or unreadable count with an
+// accessor on it crashed assimp with a null read, found by the mesh
+// harness; a count of 4e9 made it allocate 16 GB), and an accessor must
+// name an array of the file that holds the values it reads.
+void check_data_arrays(const std::string& path, const tinyxml2::XMLElement& root) {
+  std::unordered_map<std::string, unsigned long> counts;
+  const auto where = [](const tinyxml2::XMLElement& e) {
+    return "<" + std::string(e.Name()) + "> (line " + std::to_string(e.GetLineNum()) + ")";
+  };
+  for (const tinyxml2::XMLElement* e = &root; e != nullptr; e = next_element(e, &root)) {
+    if (!is_data_array(*e)) continue;
+    unsigned long count = 0;
+    if (!parse_count(e->Attribute("count"), &count)) {
+      fail(path, ": " + where(*e) + " has no count attribute that is a whole number from 0 to 2^31 - 1");
+    }
+    const unsigned long tokens = count_tokens(*e);
+    if (tokens != count) {
+      fail(path, ": " + where(*e) + " says count=\"" + std::to_string(count) + "\" but holds " +
+                     std::to_string(tokens) + " values");
+    }
+    if (const char* id = e->Attribute("id")) counts[id] = count;
+  }
+  for (const tinyxml2::XMLElement* e = &root; e != nullptr; e = next_element(e, &root)) {
+    if (std::string(e->Name()) != "accessor") continue;
+    const char* source = e->Attribute("source");
+    const auto array = source != nullptr && source[0] == '#' ? counts.find(source + 1) : counts.end();
+    if (array == counts.end()) {
+      fail(path, ": " + where(*e) + " source '" + std::string(source ? source : "") +
+                     "' names no data array of this file");
+    }
+    unsigned long count = 0;
+    unsigned long stride = 1;
+    unsigned long offset = 0;
+    if (!parse_count(e->Attribute("count"), &count) ||
+        (e->Attribute("stride") != nullptr && (!parse_count(e->Attribute("stride"), &stride) || stride == 0)) ||
+        (e->Attribute("offset") != nullptr && !parse_count(e->Attribute("offset"), &offset))) {
+      fail(path, ": " + where(*e) + " needs whole-number count, stride (at least 1) and offset");
+    }
+    // The last element's values end at offset + stride (count - 1) + its
+    // params (COLLADA 1.4's accessor); all below 2^31, so no overflow in 64 bits.
+    unsigned long long params = 0;
+    for (const tinyxml2::XMLElement* p = e->FirstChildElement("param"); p != nullptr;
+         p = p->NextSiblingElement("param")) {
+      ++params;
+    }
+    const unsigned long long needed =
+        count == 0 ? 0ULL
+                   : static_cast<unsigned long long>(count - 1) * stride + offset + std::max<unsigned long long>(params, 1);
+    if (needed > array->second) {
+      fail(path, ": " + where(*e) + " reads " + std::to_string(needed) + " values of '" + std::string(source + 1) +
+                     "', which holds " + std::to_string(array->second));
+    }
+  }
+}
+
 // Reads the COLLADA file with tinyxml2 before assimp does: the depth, the
-// index lists, and the unit, returned in metres.
+// index lists, the data arrays and their accessors, and the unit, returned
+// in metres.
 double prescan_collada(const std::string& path) {
   tinyxml2::XMLDocument doc;
   const tinyxml2::XMLError status = doc.LoadFile(path.c_str());
@@ -253,6 +339,7 @@ double prescan_collada(const std::string& path) {
   for (const tinyxml2::XMLElement* e = root; e != nullptr; e = next_element(e, root)) {
     if (is_index_list(*e)) check_index_list(path, *e);
   }
+  check_data_arrays(path, *root);
   const tinyxml2::XMLElement* asset = root->FirstChildElement("asset");
   const tinyxml2::XMLElement* unit = asset ? asset->FirstChildElement("unit") : nullptr;
   const char* meter = unit ? unit->Attribute("meter") : nullptr;
