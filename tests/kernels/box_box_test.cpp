@@ -742,10 +742,10 @@ TEST(BoxBox, TiltedCubeCornerBesideASegment) {
   Matrix3d R_segment;
   R_segment << 1, 0, 0, 0, 0.6, 0.8, 0, -0.8, 0.6;
   const Box segment(Pose(R_segment, Vector3d::Zero()), Vector3d(0, 0, 1e4));
-  const long double corner_x = -static_cast<long double>(h) + static_cast<long double>(h) *
-                                   (std::abs(static_cast<long double>(R(0, 0))) +
-                                    std::abs(static_cast<long double>(R(0, 1))) +
-                                    std::abs(static_cast<long double>(R(0, 2))));
+  const long double corner_x =
+      -static_cast<long double>(h) + static_cast<long double>(h) * (std::abs(static_cast<long double>(R(0, 0))) +
+                                                                    std::abs(static_cast<long double>(R(0, 1))) +
+                                                                    std::abs(static_cast<long double>(R(0, 2))));
   const double scale = SceneScale(cube, segment);
   for (const bool swap : {false, true}) {
     const SignedDistanceResult r = swap ? signed_distance(segment, cube) : signed_distance(cube, segment);
@@ -758,36 +758,43 @@ TEST(BoxBox, TiltedCubeCornerBesideASegment) {
 }
 
 // kernels_fuzzer: the same segment box touching a cube turned by 1.05e-8
-// rad near its corner. Several edge axes tie at the touch; the winner's
-// support edges (the segment and the cube's edge along y) missed each other
-// by 3.2e-7 m, and the swapped call's witness was 1.9e-7 m off the cube. The
-// contact is where the segment crosses the cube's edge along z.
+// rad near its corner, and the cube stretched along x so that the segment
+// is 3.75 m deep. Several edge axes tie; the winner's support edges (the
+// segment and the cube's edge along y) missed each other sideways by 3.2e-7
+// m, and the swapped call's witness was 1.9e-7 m off the cube. The contact
+// is where the segment crosses the cube's edge along z.
 TEST(BoxBox, SegmentTouchingATiltedCubesEdgeNearItsCorner) {
-  const double c = 0.99999999999999989;
-  const double s = 1.0536712127723507e-08;
-  const double e = 5.5511151231257815e-17;
-  Matrix3d R;
-  R.col(0) << c, -s, s;
-  R.col(1) << s, c, e;
-  R.col(2) << -s, e, c;
-  const double h = 21.75;
-  const Box cube(Pose(R, Vector3d::Constant(-h)), Vector3d::Constant(h));
-  Matrix3d R_segment;
-  R_segment.col(0) << 1, 0, 0;
-  R_segment.col(1) << 0, 0.60000000000000009, -0.79999999999999993;
-  R_segment.col(2) << 0, 0.79999999999999993, 0.60000000000000009;
-  const Box segment(Pose(R_segment, Vector3d::Zero()), Vector3d(0, 0, 1e4));
-  const double scale = SceneScale(cube, segment);
-  const SignedDistanceResult r = signed_distance(cube, segment);
-  const SignedDistanceResult swapped = signed_distance(segment, cube);
-  EXPECT_NEAR(r.distance, swapped.distance, 1e-13 * scale);
-  for (const SignedDistanceResult* x : {&r, &swapped}) {
-    const bool is_swapped = x == &swapped;
-    EXPECT_NEAR(SignedDistanceToSurface(x->p_WA, is_swapped ? segment : cube), 0.0, WitnessTol(scale)) << is_swapped;
-    EXPECT_NEAR(SignedDistanceToSurface(x->p_WB, is_swapped ? cube : segment), 0.0, WitnessTol(scale)) << is_swapped;
-    EXPECT_LE((x->p_WB - x->p_WA - x->distance * x->n_AB_W).norm(), 1e-12 * scale) << is_swapped;
+  for (const double stretch : {0.0, 3.75}) {
+    SCOPED_TRACE("stretch " + std::to_string(stretch));
+    const double c = 0.99999999999999989;
+    const double s = 1.0536712127723507e-08;
+    const double e = 5.5511151231257815e-17;
+    Matrix3d R;
+    R.col(0) << c, -s, s;
+    R.col(1) << s, c, e;
+    R.col(2) << -s, e, c;
+    const double h = 21.75;
+    const Box cube(Pose(R, Vector3d::Constant(-h)), Vector3d(h + stretch, h, h));
+    Matrix3d R_segment;
+    R_segment.col(0) << 1, 0, 0;
+    R_segment.col(1) << 0, 0.60000000000000009, -0.79999999999999993;
+    R_segment.col(2) << 0, 0.79999999999999993, 0.60000000000000009;
+    const Box segment(Pose(R_segment, Vector3d::Zero()), Vector3d(0, 0, 1e4));
+    const double scale = SceneScale(cube, segment);
+    const SignedDistanceResult r = signed_distance(cube, segment);
+    const SignedDistanceResult swapped = signed_distance(segment, cube);
+    EXPECT_NEAR(r.distance, swapped.distance, 1e-13 * scale);
+    for (const SignedDistanceResult* x : {&r, &swapped}) {
+      const bool is_swapped = x == &swapped;
+      EXPECT_NEAR(SignedDistanceToSurface(x->p_WA, is_swapped ? segment : cube), 0.0, WitnessTol(scale)) << is_swapped;
+      EXPECT_NEAR(SignedDistanceToSurface(x->p_WB, is_swapped ? cube : segment), 0.0, WitnessTol(scale)) << is_swapped;
+      EXPECT_LE((x->p_WB - x->p_WA - x->distance * x->n_AB_W).norm(), 1e-12 * scale) << is_swapped;
+    }
+    EXPECT_LE((r.n_AB_W + swapped.n_AB_W).norm(), 1e-6);
+    // By hand: the segment lies in the plane x = 0, the cube's face at x =
+    // stretch (to the tilt), so the depth is the stretch.
+    EXPECT_NEAR(r.distance, -stretch, 1e-12 * scale);
   }
-  EXPECT_LE((r.n_AB_W + swapped.n_AB_W).norm(), 1e-6);
 }
 
 }  // namespace

@@ -1055,15 +1055,20 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
           double best_sq = std::numeric_limits<double>::infinity();
           Vector3d c_B;
           support_edges_closest(R, t, a, b, best.i, best.j, n_A, &best_sq, &q_A, &c_B);
-          // Support edges farther apart than the depth do not touch once B
-          // has moved: at a touch, several edge axes tie to rounding and the
-          // winner's edges can miss each other (kernels_fuzzer: a segment
-          // box touching a cube tilted by 1.05e-8 rad near its corner got a
-          // witness 1.9e-7 m off the cube). An axis within the tie whose
-          // edges meet gives the contact; its normal goes with it (the
-          // distance moves by at most the tie).
-          const double reach = std::abs(depth) + contact_gap;
-          if (best_sq > reach * reach) {
+          // Support edges that miss each other sideways (c_B - q_A not along
+          // n) do not touch once B has moved: at a touch, or when the edge
+          // axes tie, the winner's edges can be the wrong pair
+          // (kernels_fuzzer: a segment box against a cube tilted by 1.05e-8
+          // rad near its corner, touching and 3.75 m deep, got witnesses up
+          // to 1.9e-7 m off the cube). An axis within the tie whose edges
+          // meet gives the contact; its normal goes with it (the distance
+          // moves by at most the tie).
+          const auto sideways_sq = [](const Vector3d& p, const Vector3d& q, const Vector3d& n) {
+            const Vector3d d = q - p;
+            return (d - d.dot(n) * n).squaredNorm();
+          };
+          double miss_sq = sideways_sq(q_A, c_B, n_A);
+          if (miss_sq > contact_gap * contact_gap) {
             const double tie = best.overlap + kAxisTieTolerance * scale;
             for (int i = 0; i < 3; ++i) {
               for (int j = 0; j < 3; ++j) {
@@ -1075,9 +1080,16 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
                 Vector3d n = Vector3d::Zero();
                 n[next(i)] = -R(prev(i), j) * inv_norm * sign_of(t_u);
                 n[prev(i)] = R(next(i), j) * inv_norm * sign_of(t_u);
-                const double before = best_sq;
-                support_edges_closest(R, t, a, b, i, j, n, &best_sq, &q_A, &c_B);
-                if (best_sq < before) n_A = n;
+                double sq = std::numeric_limits<double>::infinity();
+                Vector3d p;
+                Vector3d q;
+                support_edges_closest(R, t, a, b, i, j, n, &sq, &p, &q);
+                const double miss = sideways_sq(p, q, n);
+                if (miss < miss_sq) {
+                  miss_sq = miss;
+                  q_A = p;
+                  n_A = n;
+                }
               }
             }
           }
