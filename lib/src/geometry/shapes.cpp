@@ -62,11 +62,11 @@ void require_not_tiny(const char* shape, const char* field, const Eigen::Ref<con
   }
 }
 
+// All 16 entries at once (the last row, 0 0 0 1, is unchanged): one vector
+// compare and select, cheap enough for every element of every update.
 void round_pose_tiny_to_zero(Eigen::Isometry3d* X) noexcept {
-  for (int j = 0; j < 3; ++j) {
-    for (int i = 0; i < 3; ++i) X->linear()(i, j) = round_tiny_to_zero(X->linear()(i, j));
-    X->translation()[j] = round_tiny_to_zero(X->translation()[j]);
-  }
+  auto m = X->matrix().array();
+  m = (m.abs() < kMinMagnitude).select(0.0, m);
 }
 
 }  // namespace

@@ -42,7 +42,7 @@ inline constexpr double kMinMagnitude = 1e-30;
 /// `x`, or 0 when |x| < kMinMagnitude (what the constructors store).
 inline double round_tiny_to_zero(double x) noexcept { return std::abs(x) < kMinMagnitude ? 0.0 : x; }
 inline Eigen::Vector3d round_tiny_to_zero(const Eigen::Vector3d& v) noexcept {
-  return {round_tiny_to_zero(v.x()), round_tiny_to_zero(v.y()), round_tiny_to_zero(v.z())};
+  return (v.array().abs() < kMinMagnitude).select(Eigen::Array3d::Zero(), v.array()).matrix();
 }
 
 /// Largest accepted size (radius, half extent), m.
