@@ -374,32 +374,48 @@ HWY_INLINE void ForEachVector(std::size_t begin, std::size_t end, double* HWY_RE
   }
 }
 
+// Running minimum over vectors of lanes at consecutive indices from begin,
+// with the index that holds it. Lanes past end are excluded; strict < keeps
+// the first of equal values.
+class ArgMinState {
+ public:
+  ArgMinState(std::size_t begin, std::size_t end)
+      : best_(hn::Set(D(), std::numeric_limits<double>::infinity())),
+        best_index_(hn::Set(D(), static_cast<double>(begin))),
+        step_(hn::Set(D(), static_cast<double>(hn::Lanes(D())))),
+        last_(hn::Set(D(), static_cast<double>(end))),
+        index_(hn::Iota(D(), static_cast<double>(begin))),
+        begin_(begin),
+        end_(end) {}
+  HWY_INLINE void Take(const V& value) {
+    const M better = hn::And(hn::Lt(value, best_), hn::Lt(index_, last_));
+    best_ = hn::IfThenElse(better, value, best_);
+    best_index_ = hn::IfThenElse(better, index_, best_index_);
+    index_ = hn::Add(index_, step_);
+  }
+  // Among lanes holding the minimum, the smallest index. NaN-free inputs
+  // always find a winner; an all-NaN range falls back to begin.
+  HWY_INLINE std::size_t Result() const {
+    const D d;
+    const V lowest = hn::MinOfLanes(d, best_);
+    const V candidates = hn::IfThenElse(hn::Eq(best_, lowest), best_index_, last_);
+    const double winner = hn::GetLane(hn::MinOfLanes(d, candidates));
+    return winner < static_cast<double>(end_) ? static_cast<std::size_t>(winner) : begin_;
+  }
+
+ private:
+  V best_, best_index_, step_, last_, index_;
+  std::size_t begin_, end_;
+};
+
 // Index of the smallest lane(i) over [begin, end) (the lowest index among
 // ties), or end for an empty range.
 template <class Lane>
 HWY_INLINE std::size_t ArgMin(std::size_t begin, std::size_t end, const Lane& lane) {
-  const D d;
-  const std::size_t N = hn::Lanes(d);
   if (begin >= end) return end;
-  V best = hn::Set(d, std::numeric_limits<double>::infinity());
-  V best_index = hn::Set(d, static_cast<double>(begin));
-  const V step = hn::Set(d, static_cast<double>(N));
-  const V last = hn::Set(d, static_cast<double>(end));
-  V index = hn::Iota(d, static_cast<double>(begin));
-  for (std::size_t i = begin; i < end; i += N) {
-    const V value = lane(i);
-    // Lanes past end are excluded; strict < keeps the first of equal values.
-    const M better = hn::And(hn::Lt(value, best), hn::Lt(index, last));
-    best = hn::IfThenElse(better, value, best);
-    best_index = hn::IfThenElse(better, index, best_index);
-    index = hn::Add(index, step);
-  }
-  const V lowest = hn::MinOfLanes(d, best);
-  // Among lanes holding the minimum, the smallest index.
-  const V candidates = hn::IfThenElse(hn::Eq(best, lowest), best_index, hn::Set(d, static_cast<double>(end)));
-  const double winner = hn::GetLane(hn::MinOfLanes(d, candidates));
-  // NaN-free inputs always find a winner; an all-NaN range falls back to begin.
-  return winner < static_cast<double>(end) ? static_cast<std::size_t>(winner) : begin;
+  ArgMinState state(begin, end);
+  for (std::size_t i = begin; i < end; i += hn::Lanes(D())) state.Take(lane(i));
+  return state.Result();
 }
 
 // ---- lane functors per pair ----
@@ -537,32 +553,17 @@ HWY_INLINE void ForEachVectorUnrolled(std::size_t begin, std::size_t end, double
 
 template <int U, class Lane>
 HWY_INLINE std::size_t ArgMinUnrolled(std::size_t begin, std::size_t end, const Lane& lane) {
-  const D d;
-  const std::size_t N = hn::Lanes(d);
+  const std::size_t N = hn::Lanes(D());
   if (begin >= end) return end;
-  V best = hn::Set(d, std::numeric_limits<double>::infinity());
-  V best_index = hn::Set(d, static_cast<double>(begin));
-  const V step = hn::Set(d, static_cast<double>(N));
-  const V last = hn::Set(d, static_cast<double>(end));
-  V index = hn::Iota(d, static_cast<double>(begin));
-  // Lanes past end are excluded; strict < keeps the first of equal values.
-  const auto take = [&](const V& value) {
-    const M better = hn::And(hn::Lt(value, best), hn::Lt(index, last));
-    best = hn::IfThenElse(better, value, best);
-    best_index = hn::IfThenElse(better, index, best_index);
-    index = hn::Add(index, step);
-  };
+  ArgMinState state(begin, end);
   std::size_t i = begin;
   for (; i + U * N <= end; i += U * N) {
     V values[U];
     lane.template Lanes<U>(i, values);
-    for (const V& value : values) take(value);
+    for (const V& value : values) state.Take(value);
   }
-  for (; i < end; i += N) take(lane(i));
-  const V lowest = hn::MinOfLanes(d, best);
-  const V candidates = hn::IfThenElse(hn::Eq(best, lowest), best_index, hn::Set(d, static_cast<double>(end)));
-  const double winner = hn::GetLane(hn::MinOfLanes(d, candidates));
-  return winner < static_cast<double>(end) ? static_cast<std::size_t>(winner) : begin;
+  for (; i < end; i += N) state.Take(lane(i));
+  return state.Result();
 }
 
 // ---- per-target entry points (exported below) ----

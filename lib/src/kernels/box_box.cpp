@@ -414,9 +414,9 @@ bool deepest_incident_over_face(const Vector3d& h_ref, int axis, double sign, co
     }
   }
   if (!(best > -std::numeric_limits<double>::infinity())) return false;
-  face_point->operator[](axis) = sign * h_ref[axis];
-  face_point->operator[](u) = best_q.x();
-  face_point->operator[](v) = best_q.y();
+  (*face_point)[axis] = sign * h_ref[axis];
+  (*face_point)[u] = best_q.x();
+  (*face_point)[v] = best_q.y();
   *incident_point = *face_point;
   (*incident_point)[axis] -= sign * best;
   return true;
@@ -461,6 +461,17 @@ inline Vector3d edge_normal(const EdgeAxis& axis, int i, double inv_norm) noexce
   const double scale = inv_norm * sign_of(axis.t_u);
   n[next(i)] = axis.u1 * scale;
   n[prev(i)] = axis.u2 * scale;
+  return n;
+}
+
+// The same unit axis e_i × c_j, oriented from A to B, from R and t directly
+// (i, j known only at run time).
+inline Vector3d edge_axis_normal(const Matrix3d& R, const Vector3d& t, int i, int j, double inv_norm) noexcept {
+  const double t_u = R(next(i), j) * t[prev(i)] - R(prev(i), j) * t[next(i)];
+  const double scale = inv_norm * sign_of(t_u);
+  Vector3d n = Vector3d::Zero();
+  n[next(i)] = -R(prev(i), j) * scale;
+  n[prev(i)] = R(next(i), j) * scale;
   return n;
 }
 
@@ -980,13 +991,7 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
     });
     if (best.kind == AxisKind::kEdge) {
       // The winner's unit normal, built once.
-      const int i = best.i;
-      const int j = best.j;
-      const double t_u = R(next(i), j) * t[prev(i)] - R(prev(i), j) * t[next(i)];
-      const double scale_n = best_inv_norm * sign_of(t_u);
-      best.n_A = Vector3d::Zero();
-      best.n_A[next(i)] = -R(prev(i), j) * scale_n;
-      best.n_A[prev(i)] = R(next(i), j) * scale_n;
+      best.n_A = edge_axis_normal(R, t, best.i, best.j, best_inv_norm);
     }
   }
 
@@ -1076,10 +1081,7 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
                 if ((i == best.i && j == best.j) || norm_sq <= kMinEdgeAxisSquaredNorm) continue;
                 const double inv_norm = 1.0 / std::sqrt(norm_sq);
                 if (!(table.raw_overlap(i, j) * inv_norm <= tie)) continue;
-                const double t_u = R(next(i), j) * t[prev(i)] - R(prev(i), j) * t[next(i)];
-                Vector3d n = Vector3d::Zero();
-                n[next(i)] = -R(prev(i), j) * inv_norm * sign_of(t_u);
-                n[prev(i)] = R(next(i), j) * inv_norm * sign_of(t_u);
+                const Vector3d n = edge_axis_normal(R, t, i, j, inv_norm);
                 double sq = std::numeric_limits<double>::infinity();
                 Vector3d p;
                 Vector3d q;

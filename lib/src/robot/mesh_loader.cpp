@@ -219,25 +219,8 @@ bool is_index_list(const tinyxml2::XMLElement& e) {
          std::any_of(std::begin(kOwners), std::end(kOwners), named(parent->Name()));
 }
 
-// Every token of an index list a plain non-negative integer in range.
-void check_index_list(const std::string& path, const tinyxml2::XMLElement& e) {
-  for (const tinyxml2::XMLNode* node = e.FirstChild(); node != nullptr; node = node->NextSibling()) {
-    const tinyxml2::XMLText* text = node->ToText();
-    if (text == nullptr) continue;
-    std::istringstream tokens(text->Value());
-    for (std::string token; tokens >> token;) {
-      const bool digits = token.size() <= 10 &&
-                          std::all_of(token.begin(), token.end(), [](unsigned char c) { return std::isdigit(c) != 0; });
-      if (!digits || std::strtoul(token.c_str(), nullptr, 10) > kMaxColladaIndex) {
-        fail(path, ": index '" + token.substr(0, 40) + "' in <" + e.Name() + "> (line " +
-                       std::to_string(e.GetLineNum()) + ") is not an integer from 0 to 2^31 - 1");
-      }
-    }
-  }
-}
-
 // A whole decimal number from 0 to kMaxColladaIndex, or false.
-bool parse_count(const char* text, unsigned long* out) {
+bool parse_whole_number(const char* text, unsigned long* out) {
   if (text == nullptr) return false;
   const std::string token(text);
   if (token.empty() || token.size() > 10 ||
@@ -246,6 +229,22 @@ bool parse_count(const char* text, unsigned long* out) {
   }
   *out = std::strtoul(token.c_str(), nullptr, 10);
   return *out <= kMaxColladaIndex;
+}
+
+// Every token of an index list a plain non-negative integer in range.
+void check_index_list(const std::string& path, const tinyxml2::XMLElement& e) {
+  for (const tinyxml2::XMLNode* node = e.FirstChild(); node != nullptr; node = node->NextSibling()) {
+    const tinyxml2::XMLText* text = node->ToText();
+    if (text == nullptr) continue;
+    std::istringstream tokens(text->Value());
+    for (std::string token; tokens >> token;) {
+      unsigned long index = 0;
+      if (!parse_whole_number(token.c_str(), &index)) {
+        fail(path, ": index '" + token.substr(0, 40) + "' in <" + e.Name() + "> (line " +
+                       std::to_string(e.GetLineNum()) + ") is not an integer from 0 to 2^31 - 1");
+      }
+    }
+  }
 }
 
 bool is_data_array(const tinyxml2::XMLElement& e) {
@@ -277,7 +276,7 @@ void check_data_arrays(const std::string& path, const tinyxml2::XMLElement& root
   for (const tinyxml2::XMLElement* e = &root; e != nullptr; e = next_element(e, &root)) {
     if (!is_data_array(*e)) continue;
     unsigned long count = 0;
-    if (!parse_count(e->Attribute("count"), &count)) {
+    if (!parse_whole_number(e->Attribute("count"), &count)) {
       fail(path, ": " + where(*e) + " has no count attribute that is a whole number from 0 to 2^31 - 1");
     }
     const unsigned long tokens = count_tokens(*e);
@@ -298,9 +297,9 @@ void check_data_arrays(const std::string& path, const tinyxml2::XMLElement& root
     unsigned long count = 0;
     unsigned long stride = 1;
     unsigned long offset = 0;
-    if (!parse_count(e->Attribute("count"), &count) ||
-        (e->Attribute("stride") != nullptr && (!parse_count(e->Attribute("stride"), &stride) || stride == 0)) ||
-        (e->Attribute("offset") != nullptr && !parse_count(e->Attribute("offset"), &offset))) {
+    if (!parse_whole_number(e->Attribute("count"), &count) ||
+        (e->Attribute("stride") != nullptr && (!parse_whole_number(e->Attribute("stride"), &stride) || stride == 0)) ||
+        (e->Attribute("offset") != nullptr && !parse_whole_number(e->Attribute("offset"), &offset))) {
       fail(path, ": " + where(*e) + " needs whole-number count, stride (at least 1) and offset");
     }
     // The last element's values end at offset + stride (count - 1) + its
