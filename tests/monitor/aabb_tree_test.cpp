@@ -67,6 +67,8 @@ TEST_P(AabbTreeEdits, QueriesMatchBruteForceThroughEdits) {
       }
       ++it;
     }
+    // A rebuild now and then: the edits after it must keep it balanced.
+    if (round % 10 == 9) tree.rebuild();
     ASSERT_EQ(tree.size(), static_cast<int>(live.size()));
     ASSERT_TRUE(tree.is_consistent()) << "round " << round;
     EXPECT_LE(tree.height(), height_bound(tree.size()));
@@ -102,6 +104,58 @@ TEST_P(AabbTreeEdits, QueriesMatchBruteForceThroughEdits) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Margins, AabbTreeEdits, ::testing::Values(0.0, 0.05));
+
+// The top-down build splits so that every subtree of m leaves has height
+// ceil(log2 m), whatever the boxes: spread, all at one place, or half of
+// them at one place; queries then match a flat scan.
+TEST(AabbTree, RebuildIsBalancedForAnyBoxes) {
+  std::mt19937_64 rng(11);
+  for (int n : {1, 2, 3, 5, 17, 100, 1000, 4097}) {
+    for (int layout = 0; layout < 3; ++layout) {
+      AabbTree tree(0.01);
+      std::vector<Aabb> boxes;
+      for (int i = 0; i < n; ++i) {
+        const bool stacked = layout == 1 || (layout == 2 && i % 2 == 0);
+        boxes.push_back(stacked ? Aabb{Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(1, 2, 3)} : random_box(rng, 5.0));
+        tree.insert(boxes.back(), i);
+      }
+      tree.rebuild();
+      ASSERT_TRUE(tree.is_consistent()) << n << " layout " << layout;
+      int ceil_log2 = 0;
+      while ((1 << ceil_log2) < n) ++ceil_log2;
+      EXPECT_EQ(tree.height(), ceil_log2) << n << " layout " << layout;
+      const Aabb probe = random_box(rng, 5.0);
+      std::set<int> want;
+      std::set<int> got;
+      for (int i = 0; i < n; ++i) {
+        if (may_be_within(probe, boxes[static_cast<std::size_t>(i)], 1.0)) want.insert(i);
+      }
+      tree.query([&](const Aabb& node) { return may_be_within(probe, node, 1.0); },
+                 [&](int payload) {
+                   if (may_be_within(probe, boxes[static_cast<std::size_t>(payload)], 1.0)) got.insert(payload);
+                 });
+      EXPECT_EQ(got, want) << n << " layout " << layout;
+      for (int i = 0; i < 50; ++i) tree.insert(random_box(rng, 5.0), n + i);
+      EXPECT_TRUE(tree.is_consistent()) << n << " layout " << layout;
+      EXPECT_LE(tree.height(), height_bound(tree.size()));
+    }
+  }
+}
+
+// A box far from all the others is cheapest, by the surface-area heuristic,
+// beside the root; splicing it there would leave the root's subtrees
+// levels apart. Clustered boxes, then far ones, one at a time.
+TEST(AabbTree, FarBoxesKeepTheBalance) {
+  std::mt19937_64 rng(5);
+  AabbTree tree;
+  for (int i = 0; i < 64; ++i) tree.insert(random_box(rng, 0.5), i);
+  for (int i = 0; i < 64; ++i) {
+    const Eigen::Vector3d c(10.0 * (i + 1), 0, 0);
+    tree.insert({c.array() - 0.1, c.array() + 0.1}, 64 + i);
+    ASSERT_TRUE(tree.is_consistent()) << i;
+    ASSERT_LE(tree.height(), height_bound(tree.size())) << i;
+  }
+}
 
 TEST(AabbTree, SortedInsertionStaysShallow) {
   // Boxes along a line, inserted in order, then removed from one end: the

@@ -1,7 +1,9 @@
 #include "clearance/monitor/aabb_tree.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -21,19 +23,25 @@ void AabbTree::reserve(int leaves) {
   const std::size_t nodes = 2 * static_cast<std::size_t>(std::max(leaves, 1));
   if (nodes_.size() >= nodes) return;
   nodes_.reserve(nodes);
+  children_.reserve(nodes);
   leaves_scratch_.reserve(static_cast<std::size_t>(leaves));
   // Pre-build the free nodes so that later inserts take them without growing.
-  while (nodes_.size() < nodes) {
+  while (nodes_.size() < nodes) grow_pool();
+}
+
+void AabbTree::grow_pool() {
+  children_.emplace_back();  // first: a throw leaves both pools as they were
+  try {
     nodes_.emplace_back();
-    free_node(static_cast<int>(nodes_.size()) - 1);
+  } catch (...) {
+    children_.pop_back();
+    throw;
   }
+  free_node(static_cast<int>(nodes_.size()) - 1);
 }
 
 int AabbTree::allocate_node() {
-  if (free_list_ == kNone) {
-    nodes_.emplace_back();
-    free_node(static_cast<int>(nodes_.size()) - 1);
-  }
+  if (free_list_ == kNone) grow_pool();
   return allocate_reserved_node();
 }
 
@@ -56,10 +64,7 @@ int AabbTree::insert(const Aabb& box, int payload) {
   // Two nodes per leaf (the leaf and its new parent): take both now so that
   // insert_leaf cannot fail half-way.
   const int leaf = allocate_node();
-  if (free_list_ == kNone) {
-    nodes_.emplace_back();
-    free_node(static_cast<int>(nodes_.size()) - 1);
-  }
+  if (free_list_ == kNone) grow_pool();
   if (leaves_scratch_.capacity() < static_cast<std::size_t>(leaf_count_ + 1)) {
     leaves_scratch_.reserve(2 * static_cast<std::size_t>(leaf_count_ + 1));
   }
@@ -100,6 +105,10 @@ void AabbTree::clear() noexcept {
 
 // Descends to the sibling whose enlargement costs least (Catto's b2DynamicTree
 // insertion, surface-area heuristic), then splices a new parent above it.
+// Only above a node of height <= 1: above a taller one the new parent's
+// subtrees would differ by two levels or more, which one rotation per
+// ancestor cannot mend (a box far from the rest, which the heuristic puts
+// beside the root, broke the balance this way).
 void AabbTree::insert_leaf(int leaf) noexcept {
   node(leaf).parent = kNone;
   node(leaf).left = node(leaf).right = kNone;
@@ -125,7 +134,7 @@ void AabbTree::insert_leaf(int leaf) noexcept {
     };
     const double cost_left = descend_cost(s.left);
     const double cost_right = descend_cost(s.right);
-    if (cost_here < cost_left && cost_here < cost_right) break;
+    if (s.height <= 1 && cost_here < cost_left && cost_here < cost_right) break;
     sibling = cost_left <= cost_right ? s.left : s.right;
   }
   const int old_parent = node(sibling).parent;
@@ -159,6 +168,44 @@ void AabbTree::update_from_children(int id) noexcept {
   const Node& r = node(n.right);
   n.box = l.box.merged(r.box);
   n.height = 1 + std::max(l.height, r.height);
+  sync_children(id);
+}
+
+namespace {
+
+// Float bounds that hold the double ones (a double beyond float's range
+// would be undefined to convert).
+float float_at_most(double x) noexcept {
+  constexpr double kMax = std::numeric_limits<float>::max();
+  if (x > kMax) return std::numeric_limits<float>::max();
+  if (x < -kMax) return -std::numeric_limits<float>::infinity();
+  const float f = static_cast<float>(x);
+  return static_cast<double>(f) > x ? std::nextafter(f, -std::numeric_limits<float>::infinity()) : f;
+}
+
+float float_at_least(double x) noexcept { return -float_at_most(-x); }
+
+}  // namespace
+
+void AabbTree::sync_children(int id) noexcept {
+  const Node& n = node(id);
+  Children& c = children_[static_cast<std::size_t>(id)];
+  const int kids[2] = {n.left, n.right};
+  for (int k = 0; k < 2; ++k) {
+    const Node& kid = node(kids[k]);
+    for (int i = 0; i < 3; ++i) {
+      c.lower[k][i] = float_at_most(kid.box.lower[i]);
+      c.upper[k][i] = float_at_least(kid.box.upper[i]);
+    }
+    c.ref[k] = ref_of(kids[k]);
+    c.payload[k] = kid.payload;
+  }
+}
+
+void AabbTree::set_payload(int leaf, int payload) noexcept {
+  node(leaf).payload = payload;
+  const int parent = node(leaf).parent;
+  if (parent != kNone) sync_children(parent);
 }
 
 void AabbTree::refit_upwards(int id) noexcept {
@@ -234,6 +281,13 @@ bool AabbTree::is_consistent() const noexcept {
     if (l.parent != id || r.parent != id) return false;
     if (n.height != 1 + std::max(l.height, r.height) || std::abs(l.height - r.height) > 1) return false;
     if (!n.box.contains(l.box) || !n.box.contains(r.box)) return false;
+    const Children& c = children_[static_cast<std::size_t>(id)];
+    for (int k = 0; k < 2; ++k) {
+      const int kid = k == 0 ? n.left : n.right;
+      if (c.ref[k] != ref_of(kid) || c.payload[k] != node(kid).payload || !c.box(k).contains(node(kid).box)) {
+        return false;
+      }
+    }
     if (top + 2 > kMaxDepth + 1) return false;
     stack[top++] = n.left;
     stack[top++] = n.right;
@@ -277,39 +331,114 @@ void AabbTree::assign(const Aabb* boxes, int count) {
   node(root_).parent = kNone;
 }
 
-// Top-down: split the leaves at the median centre along the longest axis of
-// their centres' bounds. Depth is ceil(log2(n)).
+namespace {
+
+/// ceil(log2(n)) for n >= 1: the height of a subtree of n leaves built by
+/// balanced splits.
+int ceil_log2(int n) noexcept {
+  int h = 0;
+  while ((1 << h) < n) ++h;
+  return h;
+}
+
+constexpr int kSahBins = 16;
+
+}  // namespace
+
+// Top-down by the surface-area heuristic over kSahBins bins of the centres
+// along each axis: the split minimising area x leaves summed over both sides.
+// The split counts are held to those that keep every node's subtrees within
+// one level (both sides at most 2^(h-1) leaves and more than 2^(h-3), for h
+// = ceil(log2 n): every subtree's height is then ceil(log2) of its leaves), so that the built tree is as balanced as the edits keep
+// it; when no bin boundary qualifies, the median of the best axis is taken.
 int AabbTree::build(int begin, int end) noexcept {
-  if (end - begin == 1) {
+  const int n = end - begin;
+  if (n == 1) {
     const int leaf = leaves_scratch_[static_cast<std::size_t>(begin)];
     node(leaf).height = 0;
     return leaf;
   }
+  const auto centre = [this](int id, int axis) {
+    const Aabb& b = node(id).box;
+    return b.lower[axis] + b.upper[axis];  // twice the centre
+  };
   Aabb centres;
   for (int i = begin; i < end; ++i) {
     const Aabb& b = node(leaves_scratch_[static_cast<std::size_t>(i)]).box;
-    const Eigen::Vector3d c = 0.5 * (b.lower + b.upper);
+    const Eigen::Vector3d c = b.lower + b.upper;
     centres = centres.merged({c, c});
   }
-  int axis = 0;
-  (centres.upper - centres.lower).maxCoeff(&axis);
-  const int middle = begin + (end - begin) / 2;
+  const int h = ceil_log2(n);
+  const int most = 1 << (h - 1);
+  const int min_side = h >= 3 ? (1 << (h - 3)) + 1 : 1;
+  const int fewest = std::max(n - most, min_side);
+  const int largest = std::min(most, n - min_side);
+
+  int best_axis = -1;
+  int best_bin = -1;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (int axis = 0; axis < 3; ++axis) {
+    const double lo = centres.lower[axis];
+    const double extent = centres.upper[axis] - lo;
+    if (!(extent > 0.0)) continue;
+    std::array<Aabb, kSahBins> bins;
+    std::array<int, kSahBins> counts{};
+    const double scale = kSahBins / extent;
+    for (int i = begin; i < end; ++i) {
+      const int id = leaves_scratch_[static_cast<std::size_t>(i)];
+      const int bin = std::min(kSahBins - 1, static_cast<int>((centre(id, axis) - lo) * scale));
+      bins[static_cast<std::size_t>(bin)] = bins[static_cast<std::size_t>(bin)].merged(node(id).box);
+      ++counts[static_cast<std::size_t>(bin)];
+    }
+    // Right-hand sums, then a sweep from the left: split after bin b.
+    std::array<double, kSahBins> right_area{};
+    Aabb right;
+    for (int b = kSahBins - 1; b > 0; --b) {
+      right = right.merged(bins[static_cast<std::size_t>(b)]);
+      right_area[static_cast<std::size_t>(b)] = right.half_area();
+    }
+    Aabb left;
+    int left_count = 0;
+    for (int b = 0; b + 1 < kSahBins; ++b) {
+      left = left.merged(bins[static_cast<std::size_t>(b)]);
+      left_count += counts[static_cast<std::size_t>(b)];
+      if (left_count < fewest || left_count > largest) continue;
+      const double cost =
+          left.half_area() * left_count + right_area[static_cast<std::size_t>(b) + 1] * (n - left_count);
+      if (cost < best_cost) {
+        best_cost = cost;
+        best_axis = axis;
+        best_bin = b;
+      }
+    }
+  }
   auto first = leaves_scratch_.begin() + begin;
-  std::nth_element(first, leaves_scratch_.begin() + middle, leaves_scratch_.begin() + end, [&](int a, int b) {
-    const Aabb& ba = node(a).box;
-    const Aabb& bb = node(b).box;
-    return ba.lower[axis] + ba.upper[axis] < bb.lower[axis] + bb.upper[axis];
-  });
+  auto last = leaves_scratch_.begin() + end;
+  int middle = 0;
+  if (best_axis >= 0) {
+    const int axis = best_axis;
+    const double lo = centres.lower[axis];
+    const double scale = kSahBins / (centres.upper[axis] - lo);
+    const auto split = std::partition(first, last, [&](int id) {
+      return std::min(kSahBins - 1, static_cast<int>((centre(id, axis) - lo) * scale)) <= best_bin;
+    });
+    middle = begin + static_cast<int>(split - first);
+  } else {
+    int axis = 0;
+    (centres.upper - centres.lower).maxCoeff(&axis);
+    middle = begin + n / 2;
+    std::nth_element(first, leaves_scratch_.begin() + middle, last,
+                     [&](int a, int b) { return centre(a, axis) < centre(b, axis); });
+  }
   const int left = build(begin, middle);
   const int right = build(middle, end);
   const int parent = allocate_reserved_node();
   Node& p = node(parent);
   p.left = left;
   p.right = right;
-  p.box = node(left).box.merged(node(right).box);
-  p.height = 1 + std::max(node(left).height, node(right).height);
   node(left).parent = parent;
   node(right).parent = parent;
+  update_from_children(parent);
   return parent;
 }
 

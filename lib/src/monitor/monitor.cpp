@@ -390,8 +390,15 @@ ObstacleHandle Monitor::insert_obstacle(const Shape& shape_W) {
     obstacle_leaf_.push_back(-1);
   } else {
     obstacle_leaf_.push_back(tree_.insert(box, slot));
+    if (++inserts_since_rebuild_ >= std::max(kInsertsBeforeRebuild, leaves_at_rebuild_)) rebuild_tree();
   }
   return handle;
+}
+
+void Monitor::rebuild_tree() noexcept {
+  tree_.rebuild();
+  inserts_since_rebuild_ = 0;
+  leaves_at_rebuild_ = tree_.size();
 }
 
 void Monitor::move_obstacle(ObstacleHandle handle, const Shape& shape_W) {
@@ -461,7 +468,7 @@ void Monitor::set_obstacles(const std::vector<Shape>& shapes_W, std::vector<Obst
   handles_out.resize(shapes_W.size());
   clear_obstacles();
   for (std::size_t i = 0; i < shapes_W.size(); ++i) handles_out[i] = insert_obstacle(shapes_W[i]);
-  tree_.rebuild();
+  rebuild_tree();
 }
 
 void Monitor::clear_obstacles() noexcept {
@@ -473,6 +480,8 @@ void Monitor::clear_obstacles() noexcept {
   obstacle_leaf_.clear();
   halfspace_slots_.clear();
   tree_.clear();
+  inserts_since_rebuild_ = 0;
+  leaves_at_rebuild_ = 0;
 }
 
 // --- Real-time path.

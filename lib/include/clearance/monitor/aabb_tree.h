@@ -16,6 +16,12 @@
 // Allocation: insert() may grow the node pool; remove(), move() and every
 // traversal allocate nothing once the pool holds as many nodes as the tree
 // ever had (reserve() sets that up front).
+//
+// Layout: traversals read only one 64-byte record per internal node, its
+// children's boxes (bounds rounded outward to float, so that a record is one
+// cache line) with their ids and payloads; the full nodes, touched by edits,
+// live apart. With 10^4 obstacles the nodes no longer fit the core's cache,
+// and reading a node and both children cost three lines a step.
 
 #include <array>
 #include <cstdint>
@@ -45,8 +51,9 @@ class AabbTree {
   /// holds `box` and is not too loose for it (grown by at most four margins
   /// on any side), and nothing changed; true when the leaf was re-inserted.
   bool move(int leaf, const Aabb& box) noexcept;
-  void set_payload(int leaf, int payload) noexcept { nodes_[static_cast<std::size_t>(leaf)].payload = payload; }
-  /// Rebuilds the whole tree top-down (O(n log n), for setup: a tighter
+  void set_payload(int leaf, int payload) noexcept;
+  /// Rebuilds the whole tree top-down by the surface-area heuristic, as
+  /// balanced as the edits keep it (O(n log n), allocation-free: a tighter
   /// tree after many edits); leaf ids are kept.
   void rebuild() noexcept;
   /// Replaces the tree by one leaf per box (payload i for boxes[i]), built
@@ -68,7 +75,9 @@ class AabbTree {
   int payload(int leaf) const noexcept { return node(leaf).payload; }
 
   /// Branch and bound. `key(box)` is a lower bound on what a node's leaves
-  /// can give (a squared gap, say), computed once per node; a node is
+  /// can give (a squared gap, say), computed once per node from a box that
+  /// holds the node's (its bounds rounded outward to float; a key must not
+  /// grow when the box does); a node is
   /// pruned when `prune(key)` holds at the time it is popped, so a visitor
   /// that tightens its bound prunes what is still queued. Of two children
   /// the one with the smaller key is visited first; `visit_leaf(payload)`
@@ -77,7 +86,9 @@ class AabbTree {
   void branch_and_bound(Key&& key, Prune&& prune, VisitLeaf&& visit_leaf) const noexcept;
 
   /// Calls `visit_leaf(payload)` for every leaf whose box passes `accept`,
-  /// pruning internal nodes that fail it.
+  /// pruning internal nodes that fail it. `accept` sees boxes that hold the
+  /// nodes' (rounded outward to float, as above), so the visitor tests the
+  /// leaf's own box if it needs the exact answer.
   template <typename Accept, typename VisitLeaf>
   void query(Accept&& accept, VisitLeaf&& visit_leaf) const noexcept;
 
@@ -92,8 +103,24 @@ class AabbTree {
     bool is_leaf() const noexcept { return left == kNone; }
   };
 
+  /// What a traversal reads of an internal node: for child k, its box's
+  /// bounds rounded outward to float, `ref` (the child's id, or ~id for a
+  /// leaf) and its payload.
+  struct alignas(64) Children {
+    float lower[2][3];
+    float upper[2][3];
+    int ref[2];
+    int payload[2];
+    Aabb box(int k) const noexcept {
+      return {Eigen::Vector3d(lower[k][0], lower[k][1], lower[k][2]),
+              Eigen::Vector3d(upper[k][0], upper[k][1], upper[k][2])};
+    }
+  };
+  static_assert(sizeof(Children) == 64, "one cache line a record");
+
   const Node& node(int id) const noexcept { return nodes_[static_cast<std::size_t>(id)]; }
   Node& node(int id) noexcept { return nodes_[static_cast<std::size_t>(id)]; }
+  void grow_pool();
   int allocate_node();
   int allocate_reserved_node() noexcept;
   void free_node(int id) noexcept;
@@ -105,8 +132,11 @@ class AabbTree {
   void update_from_children(int id) noexcept;
   Aabb fattened(const Aabb& box) const noexcept;
   int build(int begin, int end) noexcept;
+  void sync_children(int id) noexcept;
+  int ref_of(int id) const noexcept { return node(id).is_leaf() ? ~id : id; }
 
   std::vector<Node> nodes_;
+  std::vector<Children> children_;  // by node id, valid for internal nodes
   std::vector<int> leaves_scratch_;  // rebuild()'s working list, sized with the pool
   int root_ = kNone;
   int free_list_ = kNone;
@@ -119,22 +149,23 @@ template <typename Key, typename Prune, typename VisitLeaf>
 void AabbTree::branch_and_bound(Key&& key, Prune&& prune, VisitLeaf&& visit_leaf) const noexcept {
   if (root_ == kNone) return;
   struct Entry {
-    int node;
+    int ref;  // node id, or ~id for a leaf
+    int payload;
     double key;
   };
   std::array<Entry, kMaxDepth> stack;
   int top = 0;
-  stack[top++] = {root_, key(node(root_).box)};
+  stack[top++] = {ref_of(root_), node(root_).payload, key(node(root_).box)};
   while (top > 0) {
     const Entry entry = stack[--top];
     if (prune(entry.key)) continue;
-    const Node& n = node(entry.node);
-    if (n.is_leaf()) {
-      visit_leaf(n.payload);
+    if (entry.ref < 0) {
+      visit_leaf(entry.payload);
       continue;
     }
-    Entry near{n.left, key(node(n.left).box)};
-    Entry far{n.right, key(node(n.right).box)};
+    const Children& c = children_[static_cast<std::size_t>(entry.ref)];
+    Entry near{c.ref[0], c.payload[0], key(c.box(0))};
+    Entry far{c.ref[1], c.payload[1], key(c.box(1))};
     if (far.key < near.key) std::swap(near, far);
     // Pushed last is popped first: the nearer child.
     if (!prune(far.key)) stack[top++] = far;
@@ -145,18 +176,24 @@ void AabbTree::branch_and_bound(Key&& key, Prune&& prune, VisitLeaf&& visit_leaf
 template <typename Accept, typename VisitLeaf>
 void AabbTree::query(Accept&& accept, VisitLeaf&& visit_leaf) const noexcept {
   if (root_ == kNone) return;
+  if (!accept(node(root_).box)) return;
+  if (node(root_).is_leaf()) {
+    visit_leaf(node(root_).payload);
+    return;
+  }
   std::array<int, kMaxDepth> stack;
   int top = 0;
   stack[top++] = root_;
   while (top > 0) {
-    const Node& n = node(stack[--top]);
-    if (!accept(n.box)) continue;
-    if (n.is_leaf()) {
-      visit_leaf(n.payload);
-      continue;
+    const Children& c = children_[static_cast<std::size_t>(stack[--top])];
+    for (int k = 0; k < 2; ++k) {
+      if (!accept(c.box(k))) continue;
+      if (c.ref[k] < 0) {
+        visit_leaf(c.payload[k]);
+      } else {
+        stack[top++] = c.ref[k];
+      }
     }
-    stack[top++] = n.left;
-    stack[top++] = n.right;
   }
 }
 

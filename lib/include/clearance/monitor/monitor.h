@@ -217,8 +217,14 @@ class Monitor {
   // --- Obstacles (setup-time or between updates; not concurrent with
   // queries). Shapes are in W.
 
+  /// O(log n) amortised in the number of obstacles: each time the obstacles
+  /// added since the broad phase's last rebuild reach the number it then
+  /// held (and at least kInsertsBeforeRebuild), it is rebuilt top-down,
+  /// O(n log n) and allocation-free: trees grown one insert at a time
+  /// answer queries more slowly (measured: 27% at 10^4 obstacles).
   /// @throws std::invalid_argument naming the obstacle's field if invalid.
   ObstacleHandle add_obstacle(const Shape& shape_W);
+  static constexpr int kInsertsBeforeRebuild = 256;
   /// Replaces the obstacle's shape (any type). Allocates nothing unless a
   /// half-space becomes a bounded shape or the other way round. O(log n)
   /// in the number of obstacles at worst; O(1) while the new shape's box
@@ -421,6 +427,9 @@ class Monitor {
   void free_handle(ObstacleHandle handle) noexcept;
   std::vector<int> halfspace_slots_;
   AabbTree tree_;
+  int inserts_since_rebuild_ = 0;
+  int leaves_at_rebuild_ = 0;
+  void rebuild_tree() noexcept;
 
   struct ObstacleSet {
     std::string name;
