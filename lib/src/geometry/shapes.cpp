@@ -163,27 +163,36 @@ const char* shape_name(const Shape& shape) noexcept {
   return names[shape.index()];
 }
 
+Sphere transformed(const Eigen::Isometry3d& X_AB, const Sphere& sphere_B) noexcept {
+  Sphere moved = sphere_B;
+  moved.p_WC = round_tiny_to_zero(Eigen::Vector3d(X_AB * sphere_B.p_WC));
+  return moved;
+}
+
+Capsule transformed(const Eigen::Isometry3d& X_AB, const Capsule& capsule_B) noexcept {
+  Capsule moved = capsule_B;
+  moved.p_WP = round_tiny_to_zero(Eigen::Vector3d(X_AB * capsule_B.p_WP));
+  moved.p_WQ = round_tiny_to_zero(Eigen::Vector3d(X_AB * capsule_B.p_WQ));
+  return moved;
+}
+
+Box transformed(const Eigen::Isometry3d& X_AB, const Box& box_B) noexcept {
+  Box moved = box_B;
+  moved.X_WB = X_AB * box_B.X_WB;
+  round_pose_tiny_to_zero(&moved.X_WB);
+  return moved;
+}
+
+Halfspace transformed(const Eigen::Isometry3d& X_AB, const Halfspace& halfspace_B) noexcept {
+  // {x_B : n_B . x_B <= c} maps to {x_A : (R n_B) . x_A <= c + (R n_B) . t}.
+  Halfspace moved = halfspace_B;
+  moved.n_W = round_tiny_to_zero(Eigen::Vector3d(X_AB.linear() * halfspace_B.n_W));
+  moved.offset = round_tiny_to_zero(halfspace_B.offset + moved.n_W.dot(X_AB.translation()));
+  return moved;
+}
+
 Shape transformed(const Eigen::Isometry3d& X_AB, const Shape& shape_B) noexcept {
-  return std::visit(
-      [&X_AB](const auto& s) -> Shape {
-        using T = std::decay_t<decltype(s)>;
-        T moved = s;
-        if constexpr (std::is_same_v<T, Sphere>) {
-          moved.p_WC = round_tiny_to_zero(Eigen::Vector3d(X_AB * s.p_WC));
-        } else if constexpr (std::is_same_v<T, Capsule>) {
-          moved.p_WP = round_tiny_to_zero(Eigen::Vector3d(X_AB * s.p_WP));
-          moved.p_WQ = round_tiny_to_zero(Eigen::Vector3d(X_AB * s.p_WQ));
-        } else if constexpr (std::is_same_v<T, Box>) {
-          moved.X_WB = X_AB * s.X_WB;
-          round_pose_tiny_to_zero(&moved.X_WB);
-        } else {
-          // {x_B : n_B . x_B <= c} maps to {x_A : (R n_B) . x_A <= c + (R n_B) . t}.
-          moved.n_W = round_tiny_to_zero(Eigen::Vector3d(X_AB.linear() * s.n_W));
-          moved.offset = round_tiny_to_zero(s.offset + moved.n_W.dot(X_AB.translation()));
-        }
-        return moved;
-      },
-      shape_B);
+  return std::visit([&X_AB](const auto& s) -> Shape { return transformed(X_AB, s); }, shape_B);
 }
 
 }  // namespace clearance

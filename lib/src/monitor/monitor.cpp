@@ -5,7 +5,9 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
+#include <variant>
 
 #include "clearance/kernels/batch.h"
 #include "clearance/kernels/signed_distance.h"
@@ -521,10 +523,18 @@ void Monitor::place_elements() noexcept {
   for (std::size_t e = 0; e < elements_.size(); ++e) {
     const Element& el = elements_[e];
     const Link& link = model_.links()[static_cast<std::size_t>(el.link)];
-    element_shapes_W_[e] = transformed(state_.X_WL[static_cast<std::size_t>(el.link)],
-                                       link.collisions[static_cast<std::size_t>(el.element)].shape_L);
-    element_boxes_[e] = aabb_of(element_shapes_W_[e]);
-    element_spheres_[e] = bounding_sphere_of(element_shapes_W_[e]);
+    const Eigen::Isometry3d& X_WL = state_.X_WL[static_cast<std::size_t>(el.link)];
+    // One visit per element, the world shape written in place.
+    std::visit(
+        [&](const auto& shape_L) {
+          using T = std::decay_t<decltype(shape_L)>;
+          T* shape_W = std::get_if<T>(&element_shapes_W_[e]);
+          if (shape_W == nullptr) shape_W = &element_shapes_W_[e].template emplace<T>(shape_L);
+          *shape_W = transformed(X_WL, shape_L);
+          element_boxes_[e] = aabb_of(*shape_W);
+          element_spheres_[e] = bounding_sphere_of(*shape_W);
+        },
+        link.collisions[static_cast<std::size_t>(el.element)].shape_L);
     element_box_columns_.set(e, element_boxes_[e]);
   }
   auto fit = [this](ElementGroup& group) {

@@ -81,7 +81,10 @@ KinematicsStatus forward_kinematics(const RobotModel& model, RobotState& state, 
     const Joint& joint = joints[j];
     // X_WC = X_WP * X_PJ * X_JC(q), with X_JC a rotation about or a
     // translation along axis_J.
-    Eigen::Isometry3d X_WJ = state.X_WL[static_cast<std::size_t>(joint.parent_link)] * joint.X_PJ;
+    // Written in place: a link's parent comes before it (RobotModel), so the
+    // parent's pose is final and never the child's slot.
+    Eigen::Isometry3d& X_WJ = state.X_WL[static_cast<std::size_t>(joint.child_link)];
+    X_WJ = state.X_WL[static_cast<std::size_t>(joint.parent_link)] * joint.X_PJ;
     switch (joint.type) {
       case JointType::kRevolute:
       case JointType::kContinuous:
@@ -93,7 +96,6 @@ KinematicsStatus forward_kinematics(const RobotModel& model, RobotState& state, 
       case JointType::kFixed:
         break;
     }
-    state.X_WL[static_cast<std::size_t>(joint.child_link)] = X_WJ;
   }
   return KinematicsStatus::kOk;
 }

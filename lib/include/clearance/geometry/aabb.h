@@ -34,6 +34,19 @@ struct Aabb {
 
 /// The smallest Aabb holding `shape` (exact for spheres, capsules and boxes).
 Aabb aabb_of(const Shape& shape) noexcept;
+inline Aabb aabb_of(const Sphere& s) noexcept { return {s.p_WC.array() - s.radius, s.p_WC.array() + s.radius}; }
+inline Aabb aabb_of(const Capsule& s) noexcept {
+  return {s.p_WP.cwiseMin(s.p_WQ).array() - s.radius, s.p_WP.cwiseMax(s.p_WQ).array() + s.radius};
+}
+inline Aabb aabb_of(const Box& s) noexcept {
+  // Half extent along world axis i: sum_j |R_ij| h_j.
+  const Eigen::Vector3d reach = s.X_WB.linear().cwiseAbs() * s.half_extents;
+  return {s.X_WB.translation() - reach, s.X_WB.translation() + reach};
+}
+inline Aabb aabb_of(const Halfspace&) noexcept {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  return {Eigen::Vector3d::Constant(-kInf), Eigen::Vector3d::Constant(kInf)};
+}
 
 /// Squared Euclidean gap (m^2) between the boxes: 0 when they touch or
 /// overlap.

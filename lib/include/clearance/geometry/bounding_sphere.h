@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <limits>
 
 #include "clearance/geometry/aabb.h"
 #include "clearance/geometry/shapes.h"
@@ -21,6 +22,14 @@ struct BoundingSphere {
 /// A ball holding `shape` (not the least one for boxes: centre and half
 /// diagonal).
 BoundingSphere bounding_sphere_of(const Shape& shape) noexcept;
+inline BoundingSphere bounding_sphere_of(const Sphere& s) noexcept { return {s.p_WC, s.radius}; }
+inline BoundingSphere bounding_sphere_of(const Capsule& s) noexcept {
+  return {0.5 * (s.p_WP + s.p_WQ), 0.5 * (s.p_WQ - s.p_WP).norm() + s.radius};
+}
+inline BoundingSphere bounding_sphere_of(const Box& s) noexcept { return {s.X_WB.translation(), s.half_extents.norm()}; }
+inline BoundingSphere bounding_sphere_of(const Halfspace&) noexcept {
+  return {Eigen::Vector3d::Zero(), std::numeric_limits<double>::infinity()};
+}
 
 /// True when two shapes inside the balls may be at a signed distance
 /// strictly below `bound` (m): |c_a - c_b| - r_a - r_b < bound, in squares.

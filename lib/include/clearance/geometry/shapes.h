@@ -144,5 +144,10 @@ const char* shape_name(const Shape& shape) noexcept;
 /// validation, no allocation; X_AB must be a rigid motion. Values below
 /// kMinMagnitude in the result are rounded to zero, as the constructors do.
 Shape transformed(const Eigen::Isometry3d& X_AB, const Shape& shape_B) noexcept;
+/// The same for one type, without the variant.
+Sphere transformed(const Eigen::Isometry3d& X_AB, const Sphere& sphere_B) noexcept;
+Capsule transformed(const Eigen::Isometry3d& X_AB, const Capsule& capsule_B) noexcept;
+Box transformed(const Eigen::Isometry3d& X_AB, const Box& box_B) noexcept;
+Halfspace transformed(const Eigen::Isometry3d& X_AB, const Halfspace& halfspace_B) noexcept;
 
 }  // namespace clearance
