@@ -59,6 +59,8 @@ namespace bd = clearance::batch_detail;
 using D = hn::ScalableTag<double>;
 using V = decltype(hn::Zero(D()));
 using M = decltype(hn::Eq(V(), V()));
+using DI = hn::RebindToSigned<D>;
+using VI = decltype(hn::Zero(DI()));
 
 struct V3 {
   V x, y, z;
@@ -238,39 +240,42 @@ struct CapsuleBoxes {
   V extent;  // max(|P|, |Q|) (Euclidean)
   bd::BoxSoA b;
 
-  HWY_INLINE V operator()(std::size_t i) const {
-    V out;
-    Lanes<1>(i, &out);
-    return out;
+  // The core in the box frame, p = R^T (P − o), d = R^T (Q − P) (column k
+  // of R dotted with a vector gives coordinate k), and the half extents h,
+  // from the boxes' columns: column(k) reads column k's lanes (loads or
+  // gathers; the same arithmetic either way).
+  template <class Column>
+  HWY_INLINE void BoxFrame(const Column& column, V3& o, V* p, V* dir, V* h) const {
+    o = V3{column(9), column(10), column(11)};
+    const V3 rel_p = Sub3(p_WP, o);
+    for (int k = 0; k < 3; ++k) {
+      const V3 axis{column(k), column(3 + k), column(6 + k)};
+      p[k] = hn::MulAdd(axis.z, rel_p.z, hn::MulAdd(axis.y, rel_p.y, hn::Mul(axis.x, rel_p.x)));
+      dir[k] = hn::MulAdd(axis.z, d_W.z, hn::MulAdd(axis.y, d_W.y, hn::Mul(axis.x, d_W.x)));
+      h[k] = column(12 + k);
+    }
   }
 
   // The vectors at i, i + N, ..., i + (U − 1) N into out[0 .. U): each step
   // is written for all U at once, so their chains of dependent steps overlap.
+  // near[v] marks the lanes whose core is within kCheckAxesBelow of the box:
+  // their out is the separated formula's, and Near() gives their distance.
   template <int U>
-  HWY_INLINE void Lanes(std::size_t i0, V* HWY_RESTRICT out) const {
+  HWY_INLINE void Lanes(std::size_t i0, V* HWY_RESTRICT out, M* HWY_RESTRICT near) const {
     const D d;
     const std::size_t N = hn::Lanes(d);
     const V zero = hn::Zero(d);
     const V one = hn::Set(d, 1.0);
-    V3 o[U];
     V p[U][3], dir[U][3], h[U][3], minus_h[U][3], scale[U];
     for (int v = 0; v < U; ++v) {
       const std::size_t i = i0 + static_cast<std::size_t>(v) * N;
-      // The core in the box frame: p = R^T (P − o), d = R^T (Q − P) (column
-      // k of R dotted with a vector gives coordinate k).
-      o[v] = Load3(b.c[9], b.c[10], b.c[11], i);
-      const V3 rel_p = Sub3(p_WP, o[v]);
-      for (int k = 0; k < 3; ++k) {
-        const V3 axis{hn::LoadU(d, b.c[k] + i), hn::LoadU(d, b.c[3 + k] + i), hn::LoadU(d, b.c[6 + k] + i)};
-        p[v][k] = hn::MulAdd(axis.z, rel_p.z, hn::MulAdd(axis.y, rel_p.y, hn::Mul(axis.x, rel_p.x)));
-        dir[v][k] = hn::MulAdd(axis.z, d_W.z, hn::MulAdd(axis.y, d_W.y, hn::Mul(axis.x, d_W.x)));
-        h[v][k] = hn::LoadU(d, b.c[12 + k] + i);
-        minus_h[v][k] = hn::Neg(h[v][k]);
-      }
+      V3 o;
+      BoxFrame([&](int k) { return hn::LoadU(d, b.c[k] + i); }, o, p[v], dir[v], h[v]);
+      for (int k = 0; k < 3; ++k) minus_h[v][k] = hn::Neg(h[v][k]);
       // At least capsule_box.h's scale max(|p|, |q|, h, |p_WB|) (|p| <= |P|
       // + |o|), and at most ~10 times it; cheaper than the scale itself.
-      scale[v] = hn::Add(hn::Add(hn::Add(extent, hn::Add(h[v][0], h[v][1])), hn::Add(h[v][2], hn::Abs(o[v].x))),
-                         hn::Add(hn::Abs(o[v].y), hn::Abs(o[v].z)));
+      scale[v] = hn::Add(hn::Add(hn::Add(extent, hn::Add(h[v][0], h[v][1])), hn::Add(h[v][2], hn::Abs(o.x))),
+                         hn::Add(hn::Abs(o.y), hn::Abs(o.z)));
     }
     // On the whole line x(t), t real, each coordinate's share of f'/2,
     // d_k (x_k − clamp_k), is < 0 before its entering kink w_k, 0 up to its
@@ -316,25 +321,27 @@ struct CapsuleBoxes {
         t_hi[v] = hn::IfThenElse(falling, t_hi[v], hn::Min(t_hi[v], c));
       }
     }
-    // On the piece coordinate k is free or clamped to a fixed bound b_k:
-    // f'/2 = Σ_clamped d_k (p_k + t d_k − b_k) = 0 at t = num / den (no
-    // clamped coordinate: f = 0 on the piece, any point does).
+    // On the piece coordinate k is free or clamped to a fixed bound b_k, so
+    // f'/2 = Σ_clamped d_k (p_k + t d_k − b_k) is linear: its root is
+    // t_mid − (f'/2)(t_mid) / den, den = Σ_clamped d_k² (no clamped
+    // coordinate: f = 0 on the piece, any point does). The free coordinates'
+    // x_k − clamp_k is exactly 0 at t_mid, so only the clamped ones round.
     V t_star[U];
     for (int v = 0; v < U; ++v) {
       const V t_mid = hn::Mul(hn::Set(d, 0.5), hn::Add(t_lo[v], t_hi[v]));
-      V num = zero;
+      V slope = zero;
       V den = zero;
       for (int k = 0; k < 3; ++k) {
-        const V x = hn::MulAdd(t_mid, dir[v][k], p[v][k]);
-        const V bound = hn::Min(hn::Max(x, minus_h[v][k]), h[v][k]);
-        const M clamped = hn::Ne(bound, x);
-        num = hn::Add(num, hn::IfThenElseZero(clamped, hn::Mul(dir[v][k], hn::Sub(bound, p[v][k]))));
-        den = hn::Add(den, hn::IfThenElseZero(clamped, hn::Mul(dir[v][k], dir[v][k])));
+        const V e = Excess(hn::MulAdd(t_mid, dir[v][k], p[v][k]), minus_h[v][k], h[v][k]);
+        slope = hn::MulAdd(dir[v][k], e, slope);
+        const V clamped_dir = hn::IfThenZeroElse(hn::Eq(e, zero), dir[v][k]);
+        den = hn::MulAdd(clamped_dir, clamped_dir, den);
       }
-      t_star[v] = hn::Min(hn::Max(DivIfPositive(num, den, t_mid), t_lo[v]), t_hi[v]);
+      // den below the least normal double (clamped d_k ~ 1e-154 or less): f is
+      // flat on the piece to ~1e-300, and the clamps below keep t on it.
+      const V step = hn::Div(slope, hn::Max(den, hn::Set(d, std::numeric_limits<double>::min())));
+      t_star[v] = hn::Min(hn::Max(hn::Sub(t_mid, step), t_lo[v]), t_hi[v]);
     }
-    M near[U];
-    bool any_near = false;
     for (int v = 0; v < U; ++v) {
       V squared = zero;
       for (int k = 0; k < 3; ++k) {
@@ -344,15 +351,18 @@ struct CapsuleBoxes {
       const V core = hn::Sqrt(squared);
       out[v] = hn::Sub(core, r);
       near[v] = hn::Le(core, hn::Mul(hn::Set(d, kCheckAxesBelow), scale[v]));
-      any_near = any_near || !hn::AllFalse(d, near[v]);
     }
-    if (HWY_LIKELY(!any_near)) return;
-    // Rare: a core meeting or nearly meeting its box (collisions, or the
-    // zero boxes padding the columns past size()).
-    for (int v = 0; v < U; ++v) {
-      if (hn::AllFalse(d, near[v])) continue;
-      out[v] = hn::IfThenElse(near[v], CoreMeetsBoxDistance(p[v], dir[v], h[v], o[v], r, out[v]), out[v]);
-    }
+  }
+
+  // The distances of the boxes at offsets `index` from `begin` whose cores
+  // Lanes() found near, given its values for them: capsule_box.cpp's
+  // separating-axis step on the same box-frame values, gathered.
+  HWY_INLINE V Near(std::size_t begin, const VI& index, const V& separated_distance) const {
+    const D d;
+    V3 o;
+    V p[3], dir[3], h[3];
+    BoxFrame([&](int k) { return hn::GatherIndex(d, b.c[k] + begin, index); }, o, p, dir, h);
+    return CoreMeetsBoxDistance(p, dir, h, o, r, separated_distance);
   }
 };
 
@@ -529,40 +539,101 @@ CapsuleBoxes MakeCapsuleBoxes(const Capsule& a, const bd::BoxSoA& b) {
 
 // How many vectors the capsule-box loops take a step: the lane's chain of
 // dependent steps is long (two divisions and a square root in series), so
-// several are kept in flight, as many as the registers hold without spilling
-// (chosen by timing each target; AVX-512's state is twice as wide).
+// several are kept in flight (chosen by timing each target; AVX-512's state is
+// twice as wide).
 #if HWY_TARGET == HWY_AVX3
 constexpr int kCapsuleBoxUnroll = 2;
 #else
 constexpr int kCapsuleBoxUnroll = 4;
 #endif
 
-// ForEachVector and ArgMin for a lane with Lanes<U>: U vectors a step.
-template <int U, class Lane>
-HWY_INLINE void ForEachVectorUnrolled(std::size_t begin, std::size_t end, double* HWY_RESTRICT out, const Lane& lane) {
+// batch_distances(Capsule, BoxColumns) with U vectors a step. The rare lanes
+// whose core comes near its box (collisions) get their separating-axis step
+// N at a time, on gathered columns, after each block of steps: a loop that
+// ran it where they are found would run it for whole vectors, mostly on
+// lanes that need none. The block's loop only records each step's near lanes
+// as a bit mask (no call, nor stores to addresses that depend on the masks,
+// in the loop: each measured slower).
+template <int U>
+HWY_INLINE void CapsuleBoxLoop(const CapsuleBoxes& lane, std::size_t begin, std::size_t end, double* HWY_RESTRICT out) {
   const D d;
+  const DI di;
   const std::size_t N = hn::Lanes(d);
-  std::size_t i = begin;
-  for (; i + U * N <= end; i += U * N) {
-    V values[U];
-    lane.template Lanes<U>(i, values);
-    for (int v = 0; v < U; ++v) hn::StoreU(values[v], d, out + (i - begin) + static_cast<std::size_t>(v) * N);
+  const std::size_t step = U * N;  // at most 32 lanes, the bits of a mask
+  constexpr std::size_t kBlockSteps = 16;
+  std::uint32_t masks[kBlockSteps];
+  HWY_ALIGN std::int64_t queue[kBlockSteps * 32];  // offsets from begin
+  for (std::size_t block = begin; block < end; block += kBlockSteps * step) {
+    const std::size_t block_end = std::min(end, block + kBlockSteps * step);
+    std::size_t masked = 0;
+    std::size_t i = block;
+    for (; i + step <= block_end; i += step) {
+      V values[U];
+      M near[U];
+      lane.template Lanes<U>(i, values, near);
+      std::uint32_t bits = 0;
+      for (int v = 0; v < U; ++v) {
+        hn::StoreU(values[v], d, out + (i - begin) + static_cast<std::size_t>(v) * N);
+        std::uint8_t vector_bits[8] = {};
+        hn::StoreMaskBits(d, near[v], vector_bits);
+        bits |= static_cast<std::uint32_t>(vector_bits[0]) << (static_cast<std::size_t>(v) * N);
+      }
+      masks[masked++] = bits;
+    }
+    if (i < block_end) {
+      // The last step's vectors one at a time; lanes past end (the columns'
+      // padding) are neither stored nor marked.
+      std::uint32_t bits = 0;
+      for (std::size_t shift = 0; i < block_end; i += N, shift += N) {
+        V value;
+        M near;
+        lane.template Lanes<1>(i, &value, &near);
+        const std::size_t valid = std::min(N, block_end - i);
+        HWY_ALIGN double tail[HWY_MAX_BYTES / sizeof(double)];
+        hn::Store(value, d, tail);
+        std::copy(tail, tail + valid, out + (i - begin));
+        std::uint8_t vector_bits[8] = {};
+        hn::StoreMaskBits(d, hn::And(near, hn::FirstN(d, valid)), vector_bits);
+        bits |= static_cast<std::uint32_t>(vector_bits[0]) << shift;
+      }
+      masks[masked++] = bits;
+    }
+    std::size_t queued = 0;
+    for (std::size_t k = 0; k < masked; ++k) {
+      for (std::uint32_t bits = masks[k]; bits != 0; bits &= bits - 1) {
+        queue[queued++] =
+            static_cast<std::int64_t>(block - begin + k * step + static_cast<std::size_t>(__builtin_ctz(bits)));
+      }
+    }
+    for (std::size_t taken = 0; taken < queued; taken += N) {
+      VI index = hn::LoadU(di, queue + taken);
+      if (queued - taken < N) {
+        // The last few: the rest of the vector repeats the first (same box,
+        // same answer written twice).
+        index = hn::IfThenElse(hn::FirstN(di, queued - taken), index, hn::Set(di, queue[taken]));
+      }
+      const V value = lane.Near(begin, index, hn::GatherIndex(d, out, index));
+      hn::ScatterIndex(value, d, out, index);
+    }
   }
-  ForEachVector(i, end, out + (i - begin), lane);
 }
 
-template <int U, class Lane>
-HWY_INLINE std::size_t ArgMinUnrolled(std::size_t begin, std::size_t end, const Lane& lane) {
-  const std::size_t N = hn::Lanes(D());
+// Running minimum of CapsuleBoxLoop's distances, a block at a time.
+template <int U>
+HWY_INLINE std::size_t CapsuleBoxArgMinLoop(const CapsuleBoxes& lane, std::size_t begin, std::size_t end) {
+  const D d;
+  const std::size_t N = hn::Lanes(d);
   if (begin >= end) return end;
+  constexpr std::size_t kBlock = 256;
+  HWY_ALIGN double block[kBlock + HWY_MAX_BYTES / sizeof(double)];
   ArgMinState state(begin, end);
-  std::size_t i = begin;
-  for (; i + U * N <= end; i += U * N) {
-    V values[U];
-    lane.template Lanes<U>(i, values);
-    for (const V& value : values) state.Take(value);
+  for (std::size_t start = begin; start < end; start += kBlock) {
+    const std::size_t n = std::min(kBlock, end - start);
+    CapsuleBoxLoop<U>(lane, start, start + n, block);
+    // The last vector's lanes past end are dropped by ArgMinState; set them.
+    std::fill(block + n, block + n + N, std::numeric_limits<double>::infinity());
+    for (std::size_t j = 0; j < n; j += N) state.Take(hn::Load(d, block + j));
   }
-  for (; i < end; i += N) state.Take(lane(i));
   return state.Result();
 }
 
@@ -603,12 +674,55 @@ std::size_t BoxSphereArgMin(const bd::BoxValues& a, const bd::SphereSoA& b, std:
 std::size_t CapsuleCapsuleArgMin(const Capsule& a, const bd::CapsuleSoA& b, std::size_t begin, std::size_t end) {
   return ArgMinT(a, b, begin, end);
 }
+#if HWY_TARGET == HWY_SCALAR || HWY_TARGET == HWY_EMU128
+// The portable targets emulate lanes (every Min and Max also tests for NaN),
+// so the vector method costs more there than the scalar kernel, which they
+// loop over instead: the answers are signed_distance()'s, bit for bit. Box
+// i + 1 is written out before box i is measured: the kernel reads a box with
+// wide loads, which stall on the narrow stores that built it while those are
+// still in flight.
+void StoreBox(const bd::BoxSoA& b, std::size_t i, Box& box) {
+  // As BoxColumns::operator[]: the values as stored, not validated.
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) box.X_WB.matrix()(r, c) = b.c[3 * r + c][i];
+    box.X_WB.matrix()(r, 3) = b.c[9 + r][i];
+    box.half_extents[r] = b.c[12 + r][i];
+  }
+}
+template <class Take>
+void ForEachBox(const Capsule& a, const bd::BoxSoA& b, std::size_t begin, std::size_t end, const Take& take) {
+  Box boxes[2];  // one array, so the stores to both complete before each call
+  if (begin < end) StoreBox(b, begin, boxes[0]);
+  for (std::size_t i = begin; i < end; ++i) {
+    if (i + 1 < end) StoreBox(b, i + 1, boxes[(i + 1 - begin) & 1]);
+    take(i, signed_distance(a, boxes[(i - begin) & 1]).distance);
+  }
+}
 void CapsuleBoxDistances(const Capsule& a, const bd::BoxSoA& b, std::size_t begin, std::size_t end, double* out) {
-  ForEachVectorUnrolled<kCapsuleBoxUnroll>(begin, end, out, MakeCapsuleBoxes(a, b));
+  ForEachBox(a, b, begin, end, [&](std::size_t i, double distance) { out[i - begin] = distance; });
+}
+// ArgMinState's rule: strict < keeps the first of equal distances; NaNs never
+// win, and an all-NaN range gives begin.
+std::size_t CapsuleBoxArgMin(const Capsule& a, const bd::BoxSoA& b, std::size_t begin, std::size_t end) {
+  if (begin >= end) return end;
+  double best = std::numeric_limits<double>::infinity();
+  std::size_t winner = begin;
+  ForEachBox(a, b, begin, end, [&](std::size_t i, double distance) {
+    if (distance < best) {
+      best = distance;
+      winner = i;
+    }
+  });
+  return winner;
+}
+#else
+void CapsuleBoxDistances(const Capsule& a, const bd::BoxSoA& b, std::size_t begin, std::size_t end, double* out) {
+  CapsuleBoxLoop<kCapsuleBoxUnroll>(MakeCapsuleBoxes(a, b), begin, end, out);
 }
 std::size_t CapsuleBoxArgMin(const Capsule& a, const bd::BoxSoA& b, std::size_t begin, std::size_t end) {
-  return ArgMinUnrolled<kCapsuleBoxUnroll>(begin, end, MakeCapsuleBoxes(a, b));
+  return CapsuleBoxArgMinLoop<kCapsuleBoxUnroll>(MakeCapsuleBoxes(a, b), begin, end);
 }
+#endif
 void CapsuleCapsulePairDistances(const bd::CapsuleSoA& a, const bd::CapsuleSoA& b, std::size_t n, double* out) {
   ForEachVector(0, n, out, CapsuleCapsulePairs{a, b});
 }

@@ -158,8 +158,10 @@ void batch_distances(const Capsule& a, const CapsuleColumns& b, std::size_t begi
 /// line's minimiser lies between the first leaving and the last entering
 /// kink, with only the third coordinate's kinks (the medians of the
 /// entering and of the leaving kinks) in between; f' at those two picks the
-/// piece, whose linear equation is solved as in capsule_box.cpp. The root,
-/// clamped to the piece and to [0, 1], is the segment's minimiser t*; distance =
+/// piece, on which f'/2 is linear with slope |d_c|²: its root is t_m −
+/// f'(t_m) / (2 |d_c|²), t_m the piece's middle (where the free coordinates'
+/// terms are exactly 0). The root, clamped to the piece and to [0, 1], is the
+/// segment's minimiser t*; distance =
 /// sqrt(f(t*)) − r. Error: f' is rounded by a few ε · scale · |d_c| (d_c: d
 /// in the clamped coordinates, which also give the piece's slope |d_c|²),
 /// and a kink misplaced by rounding moves only its own coordinate, by
@@ -168,9 +170,11 @@ void batch_distances(const Capsule& a, const CapsuleColumns& b, std::size_t begi
 /// scale against the exact reference (batch_test). A core within 1e-12 · S
 /// of the box (S = max(|P|, |Q|) + |p_WB|₁ + Σ h >= scale) takes capsule_box.cpp's
 /// separating-axis step instead (depth r + least overlap over the 3 face and
-/// 3 edge axes, the cross axes under the same tolerances), so penetrating,
-/// touching and degenerate pairs (zero extents, zero-length cores) get the
-/// scalar kernel's answer to rounding.
+/// 3 edge axes, the cross axes under the same tolerances; run on those lanes
+/// gathered, after the vector loop), so penetrating, touching and degenerate
+/// pairs (zero extents, zero-length cores) get the scalar kernel's answer to
+/// rounding. The portable target ("SCALAR"/"EMU128") instead loops over
+/// signed_distance(Capsule, Box) itself: the scalar kernel's answers exactly.
 void batch_distances(const Capsule& a, const BoxColumns& b, std::size_t begin, std::size_t end, double* out) noexcept;
 
 /// Many pairs at once: out[i] = signed_distance(a[i], b[i]).distance for
