@@ -571,6 +571,11 @@ void Monitor::closest_robot_pair(PairClass pair_class, MonitorPair& best) const 
   const std::size_t c = static_cast<std::size_t>(pair_class);
   auto consider = [&](const RobotPair& p, double g2) {
     if (!gap_may_be_closer_than(g2, best.result.distance)) return;
+    // Links along a chain have overlapping boxes; their balls prune more.
+    if (!may_be_closer_than(element_spheres_[static_cast<std::size_t>(p.a)],
+                            element_spheres_[static_cast<std::size_t>(p.b)], best.result.distance)) {
+      return;
+    }
     const SignedDistanceResult r = signed_distance(element_shapes_W_[static_cast<std::size_t>(p.a)],
                                                    element_shapes_W_[static_cast<std::size_t>(p.b)]);
     if (r.distance < best.result.distance) best = robot_pair_result(p, r);
