@@ -346,11 +346,14 @@ constexpr int kSahBins = 16;
 }  // namespace
 
 // Top-down by the surface-area heuristic over kSahBins bins of the centres
-// along each axis: the split minimising area x leaves summed over both sides.
-// The split counts are held to those that keep every node's subtrees within
-// one level (both sides at most 2^(h-1) leaves and more than 2^(h-3), for h
-// = ceil(log2 n): every subtree's height is then ceil(log2) of its leaves), so that the built tree is as balanced as the edits keep
-// it; when no bin boundary qualifies, the median of the best axis is taken.
+// along their longest axis: the split minimising area x leaves summed over
+// both sides. (Binning all three axes, measured in monitor_bench: octomap
+// queries 1-7% faster, MonitorLoop/clearance/10000 6% slower, builds 20-27%
+// slower.) The split counts are held to those that keep every node's
+// subtrees within one level: both sides at most 2^(h-1) leaves and more than
+// 2^(h-3), for h = ceil(log2 n), so that every subtree's height is ceil(log2)
+// of its leaves, as balanced as the edits keep it. When no bin boundary
+// qualifies (or all centres coincide), the median is taken.
 int AabbTree::build(int begin, int end) noexcept {
   const int n = end - begin;
   if (n == 1) {
@@ -358,39 +361,38 @@ int AabbTree::build(int begin, int end) noexcept {
     node(leaf).height = 0;
     return leaf;
   }
-  const auto centre = [this](int id, int axis) {
-    const Aabb& b = node(id).box;
-    return b.lower[axis] + b.upper[axis];  // twice the centre
-  };
-  Aabb centres;
+  Aabb centres;  // of twice the centres
   for (int i = begin; i < end; ++i) {
     const Aabb& b = node(leaves_scratch_[static_cast<std::size_t>(i)]).box;
     const Eigen::Vector3d c = b.lower + b.upper;
     centres = centres.merged({c, c});
   }
+  int axis = 0;
+  (centres.upper - centres.lower).maxCoeff(&axis);
+  const double lo = centres.lower[axis];
+  const double extent = centres.upper[axis] - lo;
+  const double scale = extent > 0.0 ? kSahBins / extent : 0.0;
+  const auto bin_of = [&](int id) {
+    const Aabb& b = node(id).box;
+    return std::min(kSahBins - 1, static_cast<int>((b.lower[axis] + b.upper[axis] - lo) * scale));
+  };
+
   const int h = ceil_log2(n);
   const int most = 1 << (h - 1);
   const int min_side = h >= 3 ? (1 << (h - 3)) + 1 : 1;
   const int fewest = std::max(n - most, min_side);
   const int largest = std::min(most, n - min_side);
-
-  int best_axis = -1;
   int best_bin = -1;
-  double best_cost = std::numeric_limits<double>::infinity();
-  for (int axis = 0; axis < 3; ++axis) {
-    const double lo = centres.lower[axis];
-    const double extent = centres.upper[axis] - lo;
-    if (!(extent > 0.0)) continue;
+  if (extent > 0.0) {
     std::array<Aabb, kSahBins> bins;
     std::array<int, kSahBins> counts{};
-    const double scale = kSahBins / extent;
     for (int i = begin; i < end; ++i) {
       const int id = leaves_scratch_[static_cast<std::size_t>(i)];
-      const int bin = std::min(kSahBins - 1, static_cast<int>((centre(id, axis) - lo) * scale));
-      bins[static_cast<std::size_t>(bin)] = bins[static_cast<std::size_t>(bin)].merged(node(id).box);
-      ++counts[static_cast<std::size_t>(bin)];
+      const auto bin = static_cast<std::size_t>(bin_of(id));
+      bins[bin] = bins[bin].merged(node(id).box);
+      ++counts[bin];
     }
-    // Right-hand sums, then a sweep from the left: split after bin b.
+    // Right-hand areas, then a sweep from the left: split after bin b.
     std::array<double, kSahBins> right_area{};
     Aabb right;
     for (int b = kSahBins - 1; b > 0; --b) {
@@ -399,6 +401,7 @@ int AabbTree::build(int begin, int end) noexcept {
     }
     Aabb left;
     int left_count = 0;
+    double best_cost = std::numeric_limits<double>::infinity();
     for (int b = 0; b + 1 < kSahBins; ++b) {
       left = left.merged(bins[static_cast<std::size_t>(b)]);
       left_count += counts[static_cast<std::size_t>(b)];
@@ -407,28 +410,20 @@ int AabbTree::build(int begin, int end) noexcept {
           left.half_area() * left_count + right_area[static_cast<std::size_t>(b) + 1] * (n - left_count);
       if (cost < best_cost) {
         best_cost = cost;
-        best_axis = axis;
         best_bin = b;
       }
     }
   }
   auto first = leaves_scratch_.begin() + begin;
   auto last = leaves_scratch_.begin() + end;
-  int middle = 0;
-  if (best_axis >= 0) {
-    const int axis = best_axis;
-    const double lo = centres.lower[axis];
-    const double scale = kSahBins / (centres.upper[axis] - lo);
-    const auto split = std::partition(first, last, [&](int id) {
-      return std::min(kSahBins - 1, static_cast<int>((centre(id, axis) - lo) * scale)) <= best_bin;
-    });
-    middle = begin + static_cast<int>(split - first);
+  int middle = begin + n / 2;
+  if (best_bin >= 0) {
+    middle = begin + static_cast<int>(std::partition(first, last, [&](int id) { return bin_of(id) <= best_bin; }) -
+                                      first);
   } else {
-    int axis = 0;
-    (centres.upper - centres.lower).maxCoeff(&axis);
-    middle = begin + n / 2;
-    std::nth_element(first, leaves_scratch_.begin() + middle, last,
-                     [&](int a, int b) { return centre(a, axis) < centre(b, axis); });
+    std::nth_element(first, leaves_scratch_.begin() + middle, last, [&](int a, int b) {
+      return node(a).box.lower[axis] + node(a).box.upper[axis] < node(b).box.lower[axis] + node(b).box.upper[axis];
+    });
   }
   const int left = build(begin, middle);
   const int right = build(middle, end);
