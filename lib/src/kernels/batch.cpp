@@ -540,11 +540,11 @@ CapsuleBoxes MakeCapsuleBoxes(const Capsule& a, const bd::BoxSoA& b) {
 // How many vectors the capsule-box loops take a step: the lane's chain of
 // dependent steps is long (two divisions and a square root in series), so
 // several are kept in flight (chosen by timing each target; AVX-512's state is
-// twice as wide).
+// twice as wide). The portable target loops over the scalar kernel instead.
 #if HWY_TARGET == HWY_AVX3
-constexpr int kCapsuleBoxUnroll = 2;
+[[maybe_unused]] constexpr int kCapsuleBoxUnroll = 2;
 #else
-constexpr int kCapsuleBoxUnroll = 4;
+[[maybe_unused]] constexpr int kCapsuleBoxUnroll = 4;
 #endif
 
 // batch_distances(Capsule, BoxColumns) with U vectors a step. The rare lanes

@@ -84,7 +84,14 @@ KinematicsStatus forward_kinematics(const RobotModel& model, RobotState& state, 
     // Written in place: a link's parent comes before it (RobotModel), so the
     // parent's pose is final and never the child's slot.
     Eigen::Isometry3d& X_WJ = state.X_WL[static_cast<std::size_t>(joint.child_link)];
-    X_WJ = state.X_WL[static_cast<std::size_t>(joint.parent_link)] * joint.X_PJ;
+    const Eigen::Isometry3d& X_WP = state.X_WL[static_cast<std::size_t>(joint.parent_link)];
+    if (joint.X_PJ.linear() == Eigen::Matrix3d::Identity()) {
+      // An origin without rpy (most of a chain's): the rotation is the parent's.
+      X_WJ.linear() = X_WP.linear();
+      X_WJ.translation() = X_WP.translation() + X_WP.linear() * joint.X_PJ.translation();
+    } else {
+      X_WJ = X_WP * joint.X_PJ;
+    }
     switch (joint.type) {
       case JointType::kRevolute:
       case JointType::kContinuous:
