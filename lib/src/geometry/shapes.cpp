@@ -15,51 +15,67 @@ namespace {
   throw std::invalid_argument(message.str());
 }
 
-void require_finite(const char* shape, const char* field, const Eigen::Vector3d& v) {
-  if (!v.allFinite()) {
-    std::ostringstream why;
-    why << "must be finite (got " << v.transpose() << ")";
-    fail(shape, field, why.str());
-  }
+// The checks below run for every obstacle added or moved: each is inlined,
+// and only a failure (cold, out of line) formats its message.
+[[noreturn]] __attribute__((noinline, cold)) void fail_finite(const char* shape, const char* field,
+                                                              const Eigen::Vector3d& v) {
+  std::ostringstream why;
+  why << "must be finite (got " << v.transpose() << ")";
+  fail(shape, field, why.str());
+}
+
+[[noreturn]] __attribute__((noinline, cold)) void fail_coordinates(const char* shape, const char* field,
+                                                                   const Eigen::Vector3d& v) {
+  std::ostringstream why;
+  why << "coordinates must be within +-" << kMaxCoordinate << " m (got " << v.transpose() << ")";
+  fail(shape, field, why.str());
+}
+
+[[noreturn]] __attribute__((noinline, cold)) void fail_offset(const char* shape, const char* field, double value) {
+  std::ostringstream why;
+  why << "must be finite and within +-" << kMaxCoordinate << " m (got " << value << ")";
+  fail(shape, field, why.str());
+}
+
+[[noreturn]] __attribute__((noinline, cold)) void fail_size(const char* shape, const char* field, double value) {
+  std::ostringstream why;
+  why << "must be finite and in [0, " << kMaxShapeSize << "] m (got " << value << ")";
+  fail(shape, field, why.str());
+}
+
+[[noreturn]] __attribute__((noinline, cold)) void fail_tiny(const char* shape, const char* field, double value) {
+  std::ostringstream why;
+  why << "non-zero values must be at least " << kMinMagnitude << " in magnitude (got " << value
+      << "; the constructors round such values to zero)";
+  fail(shape, field, why.str());
+}
+
+inline void require_finite(const char* shape, const char* field, const Eigen::Vector3d& v) {
+  if (!v.allFinite()) fail_finite(shape, field, v);
 }
 
 // Finite and within ±kMaxCoordinate (the valid range, shapes.h).
-void require_coordinates(const char* shape, const char* field, const Eigen::Vector3d& v) {
+inline void require_coordinates(const char* shape, const char* field, const Eigen::Vector3d& v) {
   require_finite(shape, field, v);
-  if (!(v.cwiseAbs().maxCoeff() <= kMaxCoordinate)) {
-    std::ostringstream why;
-    why << "coordinates must be within +-" << kMaxCoordinate << " m (got " << v.transpose() << ")";
-    fail(shape, field, why.str());
-  }
+  if (!(v.cwiseAbs().maxCoeff() <= kMaxCoordinate)) fail_coordinates(shape, field, v);
 }
 
-void require_offset(const char* shape, const char* field, double value) {
-  if (!(std::abs(value) <= kMaxCoordinate)) {
-    std::ostringstream why;
-    why << "must be finite and within +-" << kMaxCoordinate << " m (got " << value << ")";
-    fail(shape, field, why.str());
-  }
+inline void require_offset(const char* shape, const char* field, double value) {
+  if (!(std::abs(value) <= kMaxCoordinate)) fail_offset(shape, field, value);
 }
 
 // In [0, kMaxShapeSize]; NaN fails every comparison.
-void require_size(const char* shape, const char* field, double value) {
-  if (!(value >= 0.0 && value <= kMaxShapeSize)) {
-    std::ostringstream why;
-    why << "must be finite and in [0, " << kMaxShapeSize << "] m (got " << value << ")";
-    fail(shape, field, why.str());
-  }
+inline void require_size(const char* shape, const char* field, double value) {
+  if (!(value >= 0.0 && value <= kMaxShapeSize)) fail_size(shape, field, value);
 }
 
 // Zero or at least kMinMagnitude (the constructors round smaller values).
-void require_not_tiny(const char* shape, const char* field, const Eigen::Ref<const Eigen::ArrayXd>& values) {
-  for (Eigen::Index i = 0; i < values.size(); ++i) {
-    if (values[i] != 0.0 && std::abs(values[i]) < kMinMagnitude) {
-      std::ostringstream why;
-      why << "non-zero values must be at least " << kMinMagnitude << " in magnitude (got " << values[i]
-          << "; the constructors round such values to zero)";
-      fail(shape, field, why.str());
-    }
-  }
+inline void require_not_tiny(const char* shape, const char* field, double value) {
+  if (value != 0.0 && std::abs(value) < kMinMagnitude) fail_tiny(shape, field, value);
+}
+template <typename Values>
+void require_not_tiny(const char* shape, const char* field, const Values& values) {
+  for (Eigen::Index i = 0; i < values.size(); ++i) require_not_tiny(shape, field, values(i));
 }
 
 // All 16 entries at once (the last row, 0 0 0 1, is unchanged): one vector
@@ -104,7 +120,7 @@ void validate(const Sphere& sphere) {
   require_coordinates("Sphere", "centre", sphere.p_WC);
   require_not_tiny("Sphere", "centre", sphere.p_WC.array());
   require_size("Sphere", "radius", sphere.radius);
-  require_not_tiny("Sphere", "radius", Eigen::Array<double, 1, 1>(sphere.radius));
+  require_not_tiny("Sphere", "radius", sphere.radius);
 }
 
 void validate(const Capsule& capsule) {
@@ -113,7 +129,7 @@ void validate(const Capsule& capsule) {
   require_coordinates("Capsule", "q", capsule.p_WQ);
   require_not_tiny("Capsule", "q", capsule.p_WQ.array());
   require_size("Capsule", "radius", capsule.radius);
-  require_not_tiny("Capsule", "radius", Eigen::Array<double, 1, 1>(capsule.radius));
+  require_not_tiny("Capsule", "radius", capsule.radius);
 }
 
 void validate(const Box& box) {
@@ -132,8 +148,7 @@ void validate(const Box& box) {
         << orthogonality_error << ", |det R - 1| " << determinant_error << ")";
     fail("Box", "pose", why.str());
   }
-  const Eigen::Matrix<double, 9, 1> entries = Eigen::Map<const Eigen::Matrix<double, 9, 1>>(R.data());
-  require_not_tiny("Box", "pose.rotation", entries.array());
+  require_not_tiny("Box", "pose.rotation", R.reshaped());
   require_coordinates("Box", "pose.translation", box.X_WB.translation());
   require_not_tiny("Box", "pose.translation", box.X_WB.translation().array());
   const char* fields[3] = {"half_extents.x", "half_extents.y", "half_extents.z"};
@@ -151,7 +166,7 @@ void validate(const Halfspace& halfspace) {
   }
   require_not_tiny("Halfspace", "normal", halfspace.n_W.array());
   require_offset("Halfspace", "offset", halfspace.offset);
-  require_not_tiny("Halfspace", "offset", Eigen::Array<double, 1, 1>(halfspace.offset));
+  require_not_tiny("Halfspace", "offset", halfspace.offset);
 }
 
 void validate(const Shape& shape) {
