@@ -47,6 +47,16 @@ struct BoxSoA {
   const double* c[15];  // BoxColumns' columns
 };
 
+/// Box i of the columns, the values as stored (not the validating
+/// constructor): BoxColumns::operator[] and the portable capsule-box loop.
+inline void read_box(const BoxSoA& b, std::size_t i, Box& box) noexcept {
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) box.X_WB.matrix()(r, c) = b.c[3 * r + c][i];
+    box.X_WB.matrix()(r, 3) = b.c[9 + r][i];
+    box.half_extents[r] = b.c[12 + r][i];
+  }
+}
+
 }  // namespace clearance::batch_detail
 
 #endif  // CLEARANCE_BATCH_ONCE_
@@ -681,20 +691,12 @@ std::size_t CapsuleCapsuleArgMin(const Capsule& a, const bd::CapsuleSoA& b, std:
 // i + 1 is written out before box i is measured: the kernel reads a box with
 // wide loads, which stall on the narrow stores that built it while those are
 // still in flight.
-void StoreBox(const bd::BoxSoA& b, std::size_t i, Box& box) {
-  // As BoxColumns::operator[]: the values as stored, not validated.
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) box.X_WB.matrix()(r, c) = b.c[3 * r + c][i];
-    box.X_WB.matrix()(r, 3) = b.c[9 + r][i];
-    box.half_extents[r] = b.c[12 + r][i];
-  }
-}
 template <class Take>
 void ForEachBox(const Capsule& a, const bd::BoxSoA& b, std::size_t begin, std::size_t end, const Take& take) {
   Box boxes[2];  // one array, so the stores to both complete before each call
-  if (begin < end) StoreBox(b, begin, boxes[0]);
+  if (begin < end) bd::read_box(b, begin, boxes[0]);
   for (std::size_t i = begin; i < end; ++i) {
-    if (i + 1 < end) StoreBox(b, i + 1, boxes[(i + 1 - begin) & 1]);
+    if (i + 1 < end) bd::read_box(b, i + 1, boxes[(i + 1 - begin) & 1]);
     take(i, signed_distance(a, boxes[(i - begin) & 1]).distance);
   }
 }
@@ -978,12 +980,8 @@ void BoxColumns::set(std::size_t i, const Box& box) noexcept {
 }
 
 Box BoxColumns::operator[](std::size_t i) const noexcept {
-  Box box;  // not the validating constructor: the values go back as stored
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) box.X_WB.matrix()(r, c) = at(3 * r + c, i);
-    box.X_WB.matrix()(r, 3) = at(9 + r, i);
-    box.half_extents[r] = at(12 + r, i);
-  }
+  Box box;
+  bd::read_box(soa(*this), i, box);
   return box;
 }
 

@@ -348,7 +348,7 @@ constexpr int kSahBins = 16;
 // Top-down by the surface-area heuristic over kSahBins bins of the centres
 // along their longest axis: the split minimising area x leaves summed over
 // both sides. (Binning all three axes, measured in monitor_bench: octomap
-// queries 1-7% faster, MonitorLoop/clearance/10000 6% slower, builds 20-27%
+// queries 1-7% faster, MonitorLoop/clearance/10000 6% slower, builds 20-28%
 // slower.) The split counts are held to those that keep every node's
 // subtrees within one level: both sides at most 2^(h-1) leaves and more than
 // 2^(h-3), for h = ceil(log2 n), so that every subtree's height is ceil(log2)
@@ -372,9 +372,9 @@ int AabbTree::build(int begin, int end) noexcept {
   const double lo = centres.lower[axis];
   const double extent = centres.upper[axis] - lo;
   const double scale = extent > 0.0 ? kSahBins / extent : 0.0;
+  const auto twice_centre = [&](int id) { return node(id).box.lower[axis] + node(id).box.upper[axis]; };
   const auto bin_of = [&](int id) {
-    const Aabb& b = node(id).box;
-    return std::min(kSahBins - 1, static_cast<int>((b.lower[axis] + b.upper[axis] - lo) * scale));
+    return std::min(kSahBins - 1, static_cast<int>((twice_centre(id) - lo) * scale));
   };
 
   const int h = ceil_log2(n);
@@ -421,9 +421,8 @@ int AabbTree::build(int begin, int end) noexcept {
     middle = begin + static_cast<int>(std::partition(first, last, [&](int id) { return bin_of(id) <= best_bin; }) -
                                       first);
   } else {
-    std::nth_element(first, leaves_scratch_.begin() + middle, last, [&](int a, int b) {
-      return node(a).box.lower[axis] + node(a).box.upper[axis] < node(b).box.lower[axis] + node(b).box.upper[axis];
-    });
+    std::nth_element(first, leaves_scratch_.begin() + middle, last,
+                     [&](int a, int b) { return twice_centre(a) < twice_centre(b); });
   }
   const int left = build(begin, middle);
   const int right = build(middle, end);
