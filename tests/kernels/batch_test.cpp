@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <string>
 #include <variant>
@@ -413,6 +414,68 @@ TEST(Batch, BoxGaps) {
                 expected)
           << "trial " << trial;
     }
+  });
+}
+
+// The pairs of two blocks below a limit against a plain filter on
+// gap_squared, for random pair masks (the last block partial), and their
+// gaps bit for bit against batch_gap_squared.
+TEST(Batch, BlockBoxGaps) {
+  std::mt19937_64 rng(kSeed + 1);
+  std::uniform_real_distribution<double> centre(-1.0, 1.0), half(0.0, 0.4);
+  std::vector<Aabb> boxes(45);
+  for (Aabb& b : boxes) {
+    const Eigen::Vector3d c(centre(rng), centre(rng), centre(rng));
+    const Eigen::Vector3d h(half(rng), half(rng), half(rng));
+    b = Aabb{c - h, c + h};
+  }
+  boxes[3] = Aabb{Eigen::Vector3d(2, 0, 0), Eigen::Vector3d(3, 1, 1)};  // touches boxes[12] at x = 3
+  boxes[12] = Aabb{Eigen::Vector3d(3, 0, 0), Eigen::Vector3d(4, 1, 1)};
+  AabbColumns columns;
+  for (const Aabb& b : boxes) columns.push_back(b);
+  const std::size_t blocks = (boxes.size() + kPairBlock - 1) / kPairBlock;
+  for_each_target([&] {
+    for (int trial = 0; trial < 40; ++trial) {
+      const double limit2 = trial == 0 ? std::numeric_limits<double>::infinity() : 0.02 * trial;
+      for (std::size_t rows = 0; rows < blocks; ++rows) {
+        for (std::size_t cols = rows; cols < blocks; ++cols) {
+          std::uint64_t pairs = 0;
+          for (std::size_t r = 0; r < kPairBlock; ++r) {
+            for (std::size_t c = 0; c < kPairBlock; ++c) {
+              const bool exists = kPairBlock * cols + c < boxes.size() && (rows < cols || r < c);
+              if (exists && rng() % 3 != 0) pairs |= std::uint64_t{1} << (kPairBlock * r + c);
+            }
+          }
+          double gaps[64];
+          std::uint8_t codes[64];
+          const std::size_t count = batch_block_gaps_below(columns, kPairBlock * rows, kPairBlock * cols, pairs,
+                                                           limit2, gaps, codes);
+          std::vector<int> expected;
+          for (int code = 0; code < 64; ++code) {
+            if (((pairs >> code) & 1u) == 0) continue;
+            const Aabb& a = boxes[kPairBlock * rows + static_cast<std::size_t>(code) / kPairBlock];
+            const Aabb& b = boxes[kPairBlock * cols + static_cast<std::size_t>(code) % kPairBlock];
+            if (gap_squared(a, b) < limit2) expected.push_back(code);
+          }
+          ASSERT_EQ(std::vector<int>(codes, codes + count), expected)
+              << "trial " << trial << ", blocks " << rows << ", " << cols;
+          for (std::size_t i = 0; i < count; ++i) {
+            const std::size_t a = kPairBlock * rows + codes[i] / kPairBlock;
+            const std::size_t b = kPairBlock * cols + codes[i] % kPairBlock;
+            double batch = 0.0;
+            batch_gap_squared(boxes[a], columns, b, b + 1, &batch);
+            ASSERT_EQ(gaps[i], batch) << a << ", " << b;
+          }
+        }
+      }
+    }
+    // The touching pair: a gap of exactly 0 is below any positive limit.
+    double gaps[64];
+    std::uint8_t codes[64];
+    const std::uint64_t touching = std::uint64_t{1} << (kPairBlock * 3 + 4);  // boxes 3 and 8 + 4
+    ASSERT_EQ(batch_block_gaps_below(columns, 0, kPairBlock, touching, 1e-300, gaps, codes), 1u);
+    EXPECT_EQ(gaps[0], 0.0);
+    EXPECT_EQ(batch_block_gaps_below(columns, 0, kPairBlock, touching, 0.0, gaps, codes), 0u);
   });
 }
 

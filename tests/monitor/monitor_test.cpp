@@ -13,6 +13,7 @@
 #include <tuple>
 #include <vector>
 
+#include "clearance/kernels/signed_distance.h"
 #include "clearance/robot/urdf_loader.h"
 #include "clearance/validation/large_robot.h"
 #include "support/expect_throw_naming.h"
@@ -321,9 +322,10 @@ TEST(Monitor, OracleAgreesOnHandModel) {
   EXPECT_NEAR(moved[static_cast<int>(PairClass::kArmArm)], 0.2 - 0.09, kHandTol);
 }
 
-// Two 30-link capsule arms: long runs of pairs sharing an element, the path
-// where the box gaps come from the batched kernels (closest_robot_pair),
-// against the oracle's every pair.
+// Two 30-link capsule arms: thousands of pairs, tested by blocks of
+// elements with the batched box gaps (closest_robot_pair), against the
+// oracle's every pair; each answer names elements of its class (the arm's
+// first in an arm-base pair) whose own distance it is.
 TEST(Monitor, GeneratedLargeRobotAgreesWithOracle) {
   validation::LargeRobotOptions options;
   options.arm_links = 30;
@@ -348,6 +350,20 @@ TEST(Monitor, GeneratedLargeRobotAgreesWithOracle) {
       } else {
         EXPECT_NEAR(got, want, 1e-12) << "trial " << trial << " class " << c;
       }
+      const MonitorPair pair = monitor.closest(static_cast<PairClass>(c));
+      if (!pair.found() || pair.b.kind != BodyKind::kLink) continue;
+      const int arm_a = monitor.arm_of_link(pair.a.link), arm_b = monitor.arm_of_link(pair.b.link);
+      if (c == static_cast<int>(PairClass::kArmBase)) {
+        EXPECT_TRUE(arm_a >= 0 && arm_b < 0) << "trial " << trial;
+      } else if (c == static_cast<int>(PairClass::kArmArm)) {
+        EXPECT_TRUE(arm_a >= 0 && arm_b >= 0 && arm_a != arm_b) << "trial " << trial;
+      } else {
+        EXPECT_EQ(arm_a, arm_b) << "trial " << trial;
+      }
+      const double own = signed_distance(monitor.element_shape(pair.a.link, pair.a.element),
+                                         monitor.element_shape(pair.b.link, pair.b.element))
+                             .distance;
+      EXPECT_EQ(own, pair.distance()) << "trial " << trial << " class " << c;
     }
   }
 }

@@ -767,6 +767,47 @@ std::size_t GapsBelow(const Aabb& box, const double* const* columns, std::size_t
   }
   return count;
 }
+// Row r of `pairs` (bits 8 r to 8 r + 7) pairs box row_first + r with the
+// boxes col_first to col_first + 7, tested N lanes at a time.
+std::size_t BlockGapsBelow(const double* const* columns, std::size_t row_first, std::size_t col_first,
+                           std::uint64_t pairs, double limit2, double* HWY_RESTRICT gaps,
+                           std::uint8_t* HWY_RESTRICT codes) {
+  const D d;
+  constexpr std::size_t kRow = kPairBlock;
+  const std::size_t N = std::min(hn::Lanes(d), kRow);
+  const std::uint64_t lanes = (std::uint64_t{1} << N) - 1;
+  const V limit = hn::Set(d, limit2);
+  std::size_t count = 0;
+  while (pairs != 0) {
+    const std::size_t r = static_cast<std::size_t>(__builtin_ctzll(pairs)) / kRow;
+    const std::uint64_t row = (pairs >> (kRow * r)) & 0xFFu;
+    pairs &= ~(std::uint64_t{0xFF} << (kRow * r));
+    BoxGaps lane;
+    for (int k = 0; k < 3; ++k) {
+      lane.lower[k] = hn::Set(d, columns[k][row_first + r]);
+      lane.upper[k] = hn::Set(d, columns[3 + k][row_first + r]);
+    }
+    lane.columns = columns;
+    for (std::size_t j = 0; j < kRow; j += N) {
+      std::uint64_t bits = (row >> j) & lanes;
+      if (bits == 0) continue;
+      const V g2 = lane(col_first + j);
+      std::uint8_t below[8] = {};
+      hn::StoreMaskBits(d, hn::Lt(g2, limit), below);
+      bits &= below[0];
+      if (bits == 0) continue;
+      HWY_ALIGN double values[HWY_MAX_BYTES / sizeof(double)];
+      hn::Store(g2, d, values);
+      do {
+        const std::size_t lane_index = static_cast<std::size_t>(__builtin_ctzll(bits));
+        bits &= bits - 1;
+        codes[count] = static_cast<std::uint8_t>(kRow * r + j + lane_index);
+        gaps[count++] = values[lane_index];
+      } while (bits != 0);
+    }
+  }
+  return count;
+}
 
 }  // namespace clearance::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
@@ -811,6 +852,7 @@ struct Table {
   decltype(&portable::CapsuleSpherePairDistances) capsule_sphere_pairs;
   decltype(&portable::GapSquared) gap_squared;
   decltype(&portable::GapsBelow) gaps_below;
+  decltype(&portable::BlockGapsBelow) block_gaps_below;
 };
 
 #define CLEARANCE_BATCH_TABLE(NS, NAME, RUNS)                                                                         \
@@ -818,7 +860,7 @@ struct Table {
     NAME, RUNS, &NS::SphereSphereDistances, &NS::CapsuleSphereDistances, &NS::BoxSphereDistances,                     \
         &NS::CapsuleCapsuleDistances, &NS::SphereSphereArgMin, &NS::CapsuleSphereArgMin, &NS::BoxSphereArgMin,        \
         &NS::CapsuleCapsuleArgMin, &NS::CapsuleBoxDistances, &NS::CapsuleBoxArgMin, &NS::CapsuleCapsulePairDistances, \
-        &NS::CapsuleSpherePairDistances, &NS::GapSquared, &NS::GapsBelow                                              \
+        &NS::CapsuleSpherePairDistances, &NS::GapSquared, &NS::GapsBelow, &NS::BlockGapsBelow                         \
   }
 
 struct CpuFeatures {
@@ -1050,6 +1092,13 @@ std::size_t batch_gaps_below(const Aabb& box, const AabbColumns& b, std::size_t 
   const double* columns[6];
   for (int k = 0; k < 6; ++k) columns[k] = b.column(k);
   return table().gaps_below(box, columns, begin, end, limit2, gaps, candidates);
+}
+
+std::size_t batch_block_gaps_below(const AabbColumns& b, std::size_t row_first, std::size_t col_first,
+                                   std::uint64_t pairs, double limit2, double* gaps, std::uint8_t* codes) noexcept {
+  const double* columns[6];
+  for (int k = 0; k < 6; ++k) columns[k] = b.column(k);
+  return table().block_gaps_below(columns, row_first, col_first, pairs, limit2, gaps, codes);
 }
 
 const char* batch_target_name() noexcept { return table().name; }

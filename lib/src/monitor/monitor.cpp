@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 #include <type_traits>
 #include <utility>
 #include <variant>
@@ -119,9 +120,6 @@ std::string common_prefix_name(const RobotModel& model, const std::vector<int>& 
 constexpr int kElementsPerGroup = 4;
 // Element gaps a leaf keeps between its two passes; larger groups recompute.
 constexpr std::size_t kCachedGaps = 64;
-/// Runs shorter than this test their pairs' boxes one by one (a batch call
-/// costs about as much as a few scalar tests).
-constexpr int kMinBatchedRun = 4;
 
 bool is_halfspace(const Shape& shape) noexcept { return std::holds_alternative<Halfspace>(shape); }
 
@@ -168,7 +166,8 @@ Monitor::Monitor(RobotModel model, MonitorOptions options) : model_(std::move(mo
   element_spheres_.resize(elements_.size());
   element_box_columns_.reserve(elements_.size());
   for (std::size_t e = 0; e < elements_.size(); ++e) element_box_columns_.push_back(Aabb{});
-  list_pair_runs();
+  element_block_boxes_.resize((elements_.size() + kPairBlock - 1) / kPairBlock);
+  list_block_pairs();
   update(model_.home_configuration(), BasePose{});
 }
 
@@ -279,37 +278,29 @@ void Monitor::list_pairs(const MonitorOptions& options) {
   }
 }
 
-void Monitor::list_pair_runs() {
-  pair_runs_.clear();
-  const auto other = [](const RobotPair& p, int pivot) { return p.a == pivot ? p.b : p.a; };
+void Monitor::list_block_pairs() {
+  block_pairs_.clear();
+  constexpr int kBlock = static_cast<int>(kPairBlock);
   for (int c = 0; c < kNumPairClasses; ++c) {
-    run_begin_[static_cast<std::size_t>(c)] = static_cast<int>(pair_runs_.size());
-    const int end = class_begin_[static_cast<std::size_t>(c) + 1];
-    for (int k = class_begin_[static_cast<std::size_t>(c)]; k < end;) {
+    block_pairs_begin_[static_cast<std::size_t>(c)] = static_cast<int>(block_pairs_.size());
+    const std::size_t first = block_pairs_.size();
+    for (int k = class_begin_[static_cast<std::size_t>(c)]; k < class_begin_[static_cast<std::size_t>(c) + 1]; ++k) {
       const RobotPair& p = robot_pairs_[static_cast<std::size_t>(k)];
-      // Pivot: the element the next pair shares (arm-base pairs list the
-      // arm's element first, so a run may share b).
-      int pivot = p.a;
-      if (k + 1 < end) {
-        const RobotPair& q = robot_pairs_[static_cast<std::size_t>(k) + 1];
-        if (q.a != p.a && (q.b == p.b || q.a == p.b)) pivot = p.b;
-      }
-      PairRun run{k, k + 1, pivot, other(p, pivot), other(p, pivot)};
-      // Others strictly increasing (the query merges them with the batch's
-      // candidates) and within kMaxRunSpan of the first.
-      while (run.end < end) {
-        const RobotPair& q = robot_pairs_[static_cast<std::size_t>(run.end)];
-        if (q.a != pivot && q.b != pivot) break;
-        const int o = other(q, pivot);
-        if (o <= run.last || o - run.first >= kMaxRunSpan) break;
-        run.last = o;
-        ++run.end;
-      }
-      pair_runs_.push_back(run);
-      k = run.end;
+      const int lo = std::min(p.a, p.b);
+      const int hi = std::max(p.a, p.b);
+      const int rows = lo / kBlock;
+      const int cols = hi / kBlock;
+      auto entry = std::find_if(block_pairs_.begin() + static_cast<std::ptrdiff_t>(first), block_pairs_.end(),
+                                [&](const BlockPairs& e) { return e.rows == rows && e.cols == cols; });
+      if (entry == block_pairs_.end()) entry = block_pairs_.insert(entry, BlockPairs{rows, cols, 0, 0});
+      const std::uint64_t bit = std::uint64_t{1} << (kBlock * (lo % kBlock) + hi % kBlock);
+      entry->pairs |= bit;
+      if (p.a > p.b) entry->swapped |= bit;
     }
+    std::sort(block_pairs_.begin() + static_cast<std::ptrdiff_t>(first), block_pairs_.end(),
+              [](const BlockPairs& x, const BlockPairs& y) { return std::tie(x.rows, x.cols) < std::tie(y.rows, y.cols); });
   }
-  run_begin_[kNumPairClasses] = static_cast<int>(pair_runs_.size());
+  block_pairs_begin_[kNumPairClasses] = static_cast<int>(block_pairs_.size());
 }
 
 // --- Obstacles.
@@ -541,6 +532,12 @@ void Monitor::place_elements() noexcept {
     group.box = Aabb{};
     for (int e : group.elements) group.box = group.box.merged(element_boxes_[static_cast<std::size_t>(e)]);
   };
+  for (std::size_t k = 0; k < element_block_boxes_.size(); ++k) {
+    Aabb block;
+    const std::size_t end = std::min(elements_.size(), kPairBlock * (k + 1));
+    for (std::size_t e = kPairBlock * k; e < end; ++e) block = block.merged(element_boxes_[e]);
+    element_block_boxes_[k] = block;
+  }
   for (ElementGroup& group : arm_groups_) fit(group);
   for (ElementGroup& group : base_groups_) fit(group);
 }
@@ -580,43 +577,36 @@ void Monitor::closest_robot_pair(PairClass pair_class, MonitorPair& best) const 
                                                    element_shapes_W_[static_cast<std::size_t>(p.b)]);
     if (r.distance < best.result.distance) best = robot_pair_result(p, r);
   };
-  // Robots with thousands of pairs spend most of this query on box tests:
-  // a run's gaps come from one batch call (one box against a contiguous
-  // range), which also lists the pairs below the bound at the call; each is
-  // then pruned as pair by pair, against the bound as it falls.
-  std::array<double, kMaxRunSpan + kBatchPadding> gaps;
-  std::array<std::uint16_t, kMaxRunSpan> candidates;
-  // Another pair of the run is a candidate while its gap squared is below
-  // the bound squared; for bounds whose square is not a normal number every
-  // pair is listed and the exact rule decides.
+  // Robots with thousands of pairs spend most of this query on box tests.
+  // Pairs go by blocks of elements: two blocks whose boxes are beyond the
+  // bound are skipped whole; otherwise one batch call lists their pairs
+  // below the bound at the call, and each is then pruned pair by pair,
+  // against the bound as it falls.
+  std::array<double, kPairBlock * kPairBlock> gaps;
+  std::array<std::uint8_t, kPairBlock * kPairBlock> codes;
+  // For bounds whose square is not a normal number every pair is listed and
+  // the exact rule decides.
   const auto limit2 = [&best] {
     const double bound = best.result.distance;
     return bound > 1e-150 ? bound * bound : std::numeric_limits<double>::infinity();
   };
-  for (int r = run_begin_[c]; r < run_begin_[c + 1]; ++r) {
-    const PairRun& run = pair_runs_[static_cast<std::size_t>(r)];
-    if (run.end - run.begin < kMinBatchedRun) {
-      for (int k = run.begin; k < run.end; ++k) {
-        const RobotPair& p = robot_pairs_[static_cast<std::size_t>(k)];
-        consider(p, gap_squared(element_boxes_[static_cast<std::size_t>(p.a)],
-                                element_boxes_[static_cast<std::size_t>(p.b)]));
-      }
+  for (int k = block_pairs_begin_[c]; k < block_pairs_begin_[c + 1]; ++k) {
+    const BlockPairs& blocks = block_pairs_[static_cast<std::size_t>(k)];
+    if (!may_be_closer_than(element_block_boxes_[static_cast<std::size_t>(blocks.rows)],
+                            element_block_boxes_[static_cast<std::size_t>(blocks.cols)], best.result.distance)) {
       continue;
     }
-    // Offsets o = other - first of the run's pairs, in order, pair k at o.
+    const int row_first = static_cast<int>(kPairBlock) * blocks.rows;
+    const int col_first = static_cast<int>(kPairBlock) * blocks.cols;
     const std::size_t count =
-        batch_gaps_below(element_boxes_[static_cast<std::size_t>(run.pivot)], element_box_columns_,
-                         static_cast<std::size_t>(run.first), static_cast<std::size_t>(run.last) + 1, limit2(),
-                         gaps.data(), candidates.data());
-    if (count == 0) continue;
-    // Pairs list their others in increasing order within a run, so the
-    // candidates are matched by a merge.
-    std::size_t next = 0;
-    for (int k = run.begin; k < run.end && next < count; ++k) {
-      const RobotPair& p = robot_pairs_[static_cast<std::size_t>(k)];
-      const int offset = (p.a == run.pivot ? p.b : p.a) - run.first;
-      while (next < count && candidates[next] < offset) ++next;
-      if (next < count && candidates[next] == offset) consider(p, gaps[static_cast<std::size_t>(offset)]);
+        batch_block_gaps_below(element_box_columns_, static_cast<std::size_t>(row_first),
+                               static_cast<std::size_t>(col_first), blocks.pairs, limit2(), gaps.data(), codes.data());
+    for (std::size_t i = 0; i < count; ++i) {
+      const int code = codes[i];
+      const int a = row_first + code / static_cast<int>(kPairBlock);
+      const int b = col_first + code % static_cast<int>(kPairBlock);
+      const bool swapped = ((blocks.swapped >> code) & 1u) != 0;
+      consider(RobotPair{swapped ? b : a, swapped ? a : b, pair_class}, gaps[i]);
     }
   }
 }

@@ -133,6 +133,18 @@ void batch_gap_squared(const Aabb& box, const AabbColumns& b, std::size_t begin,
 std::size_t batch_gaps_below(const Aabb& box, const AabbColumns& b, std::size_t begin, std::size_t end, double limit2,
                              double* gaps, std::uint16_t* candidates) noexcept;
 
+/// Boxes per side of a block pair (batch_block_gaps_below).
+inline constexpr std::size_t kPairBlock = 8;
+
+/// The pairs of two blocks of boxes whose squared gap is below `limit2`:
+/// bit kPairBlock r + c of `pairs` (r, c < kPairBlock) pairs b[row_first + r]
+/// with b[col_first + c], and only boxes below b.size() may be named. Lists
+/// the codes kPairBlock r + c of those below the limit, in increasing order,
+/// into codes and their gap_squared into gaps (at most 64 each; the same
+/// values as batch_gap_squared); returns how many.
+std::size_t batch_block_gaps_below(const AabbColumns& b, std::size_t row_first, std::size_t col_first,
+                                   std::uint64_t pairs, double limit2, double* gaps, std::uint8_t* codes) noexcept;
+
 /// The closest primitive of a batch: its index and the scalar kernel's
 /// answer for it (A the single shape, B the batch's primitive). An empty
 /// range gives index = size_t(-1) and distance +inf (other fields NaN).

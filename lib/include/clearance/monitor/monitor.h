@@ -368,7 +368,7 @@ class Monitor {
 
   void group_links(const MonitorOptions& options);
   void list_pairs(const MonitorOptions& options);
-  void list_pair_runs();
+  void list_block_pairs();
   void place_elements() noexcept;
   int slot_of(ObstacleHandle handle) const;
   Body element_body(int e) const noexcept;
@@ -395,17 +395,20 @@ class Monitor {
   std::vector<Shape> element_shapes_W_;
   std::vector<Aabb> element_boxes_;
   std::vector<BoundingSphere> element_spheres_;
-  AabbColumns element_box_columns_;     // element_boxes_, for batch_gap_squared
+  AabbColumns element_box_columns_;     // element_boxes_, for batch_block_gaps_below
   std::vector<RobotPair> robot_pairs_;  // sorted by class, then a, then b
-  /// A run of robot_pairs_ [begin, end) of one class sharing element
-  /// `pivot`, the others in [first, last] (fewer than kMaxRunSpan): one
-  /// batch of box gaps each.
-  struct PairRun {
-    int begin, end, pivot, first, last;
+  /// Robot pairs of one class between two blocks of kPairBlock elements,
+  /// rows <= cols: bit kPairBlock r + c of `pairs` is the pair of elements
+  /// kPairBlock rows + r and kPairBlock cols + c (r < c in a diagonal
+  /// block); of `swapped`, one listed with the second of those first
+  /// (arm-base pairs name the arm's element first).
+  struct BlockPairs {
+    int rows, cols;
+    std::uint64_t pairs, swapped;
   };
-  static constexpr int kMaxRunSpan = 256;
-  std::vector<PairRun> pair_runs_;                    // in robot_pairs_ order
-  std::array<int, kNumPairClasses + 1> run_begin_{};  // pair_runs_ of class c: [begin[c], begin[c + 1])
+  std::vector<BlockPairs> block_pairs_;                       // sorted by class, then rows, then cols
+  std::array<int, kNumPairClasses + 1> block_pairs_begin_{};  // block_pairs_ of class c: [begin[c], begin[c + 1])
+  std::vector<Aabb> element_block_boxes_;                     // block k: union of its elements' boxes
   std::array<int, kNumPairClasses + 1> class_begin_{};  // robot_pairs_ of class c: [begin[c], begin[c + 1])
   std::vector<ElementGroup> arm_groups_;
   std::vector<ElementGroup> base_groups_;
