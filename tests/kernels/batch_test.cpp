@@ -479,6 +479,41 @@ TEST(Batch, BlockBoxGaps) {
   });
 }
 
+// Sines and cosines against glibc's within 3 ULP, from tiny angles (exact
+// x and 1) through the vector range to beyond it (glibc's own values).
+TEST(Batch, SinCos) {
+  std::vector<double> x = {0.0, -0.0, 1e-300, -1e-20, 9.9e-9, 1e-8, 3.14159265358979323846, -1.5707963267948966,
+                           38999.9, -39000.0, 39000.5, 1e6, -1e15};
+  std::mt19937_64 rng(kSeed + 2);
+  std::uniform_real_distribution<double> turn(-10.0, 10.0), wide(-39000.0, 39000.0);
+  for (int i = 0; i < 20000; ++i) x.push_back(i % 2 == 0 ? turn(rng) : wide(rng));
+  const auto ulps = [](double got, double want) {
+    const double ulp = std::max(std::abs(std::nextafter(want, INFINITY) - want), std::numeric_limits<double>::denorm_min());
+    return std::abs(got - want) / ulp;
+  };
+  for_each_target([&] {
+    for (const std::size_t n : {x.size(), std::size_t{1}, std::size_t{5}}) {
+      std::vector<double> sine(n + 1, 7.0), cosine(n + 1, 7.0);
+      batch_sin_cos(x.data(), n, sine.data(), cosine.data());
+      for (std::size_t i = 0; i < n; ++i) {
+        ASSERT_LE(ulps(sine[i], std::sin(x[i])), 3.0) << "sin " << x[i];
+        ASSERT_LE(ulps(cosine[i], std::cos(x[i])), 3.0) << "cos " << x[i];
+        if (std::abs(x[i]) < 1e-8) {
+          EXPECT_EQ(sine[i], x[i]);
+          EXPECT_EQ(std::signbit(sine[i]), std::signbit(x[i]));
+          EXPECT_EQ(cosine[i], 1.0);
+        }
+        if (std::abs(x[i]) > 39000.0) {
+          EXPECT_EQ(sine[i], std::sin(x[i]));
+          EXPECT_EQ(cosine[i], std::cos(x[i]));
+        }
+      }
+      EXPECT_EQ(sine[n], 7.0) << "written past n";
+      EXPECT_EQ(cosine[n], 7.0) << "written past n";
+    }
+  });
+}
+
 // Hand-derived: unit spheres on the x axis at 0, 3, 10, -2.5; a capsule
 // along z from (0,0,0) to (0,0,2) of radius 0.5.
 TEST(Batch, HandDerived) {

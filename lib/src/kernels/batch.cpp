@@ -6,6 +6,7 @@
 #define HWY_TARGET_INCLUDE "kernels/batch.cpp"
 #include <hwy/foreach_target.h>  // must come before highway.h
 #include <hwy/highway.h>
+#include <hwy/contrib/math/math-inl.h>
 
 #ifndef CLEARANCE_BATCH_ONCE_
 #define CLEARANCE_BATCH_ONCE_
@@ -14,6 +15,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -809,6 +811,41 @@ std::size_t BlockGapsBelow(const double* const* columns, std::size_t row_first, 
   return count;
 }
 
+// Highway's Sin and Cos hold 3 ULP on [-kSinCosRange, kSinCosRange];
+// lanes beyond take std::sin and std::cos. Below kSinCosTiny, sin x = x and
+// cos x = 1 correctly rounded (x^2 / 2 < 2^-54), which Highway's Cos misses
+// by an ULP: joints at zero give exact identities.
+constexpr double kSinCosRange = 39000.0;
+constexpr double kSinCosTiny = 1e-8;
+void SinCos(const double* HWY_RESTRICT x, std::size_t n, double* HWY_RESTRICT sine, double* HWY_RESTRICT cosine) {
+  const D d;
+  const std::size_t N = hn::Lanes(d);
+  HWY_ALIGN double in[HWY_MAX_BYTES / sizeof(double)];
+  HWY_ALIGN double s[HWY_MAX_BYTES / sizeof(double)];
+  HWY_ALIGN double c[HWY_MAX_BYTES / sizeof(double)];
+  for (std::size_t i = 0; i < n; i += N) {
+    const std::size_t valid = std::min(N, n - i);
+    std::fill(in, in + N, 0.0);
+    std::copy(x + i, x + i + valid, in);
+    const V v = hn::Load(d, in);
+    hn::Store(hn::Sin(d, v), d, s);
+    hn::Store(hn::Cos(d, v), d, c);
+    for (std::size_t k = 0; k < valid; ++k) {
+      const double magnitude = std::abs(in[k]);
+      if (magnitude < kSinCosTiny) {
+        sine[i + k] = in[k];
+        cosine[i + k] = 1.0;
+      } else if (magnitude <= kSinCosRange) {
+        sine[i + k] = s[k];
+        cosine[i + k] = c[k];
+      } else {
+        sine[i + k] = std::sin(in[k]);
+        cosine[i + k] = std::cos(in[k]);
+      }
+    }
+  }
+}
+
 }  // namespace clearance::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -853,6 +890,7 @@ struct Table {
   decltype(&portable::GapSquared) gap_squared;
   decltype(&portable::GapsBelow) gaps_below;
   decltype(&portable::BlockGapsBelow) block_gaps_below;
+  decltype(&portable::SinCos) sin_cos;
 };
 
 #define CLEARANCE_BATCH_TABLE(NS, NAME, RUNS)                                                                         \
@@ -860,7 +898,7 @@ struct Table {
     NAME, RUNS, &NS::SphereSphereDistances, &NS::CapsuleSphereDistances, &NS::BoxSphereDistances,                     \
         &NS::CapsuleCapsuleDistances, &NS::SphereSphereArgMin, &NS::CapsuleSphereArgMin, &NS::BoxSphereArgMin,        \
         &NS::CapsuleCapsuleArgMin, &NS::CapsuleBoxDistances, &NS::CapsuleBoxArgMin, &NS::CapsuleCapsulePairDistances, \
-        &NS::CapsuleSpherePairDistances, &NS::GapSquared, &NS::GapsBelow, &NS::BlockGapsBelow                         \
+        &NS::CapsuleSpherePairDistances, &NS::GapSquared, &NS::GapsBelow, &NS::BlockGapsBelow, &NS::SinCos          \
   }
 
 struct CpuFeatures {
@@ -1099,6 +1137,10 @@ std::size_t batch_block_gaps_below(const AabbColumns& b, std::size_t row_first, 
   const double* columns[6];
   for (int k = 0; k < 6; ++k) columns[k] = b.column(k);
   return table().block_gaps_below(columns, row_first, col_first, pairs, limit2, gaps, codes);
+}
+
+void batch_sin_cos(const double* x, std::size_t n, double* sine, double* cosine) noexcept {
+  table().sin_cos(x, n, sine, cosine);
 }
 
 const char* batch_target_name() noexcept { return table().name; }

@@ -1,8 +1,12 @@
 #include "clearance/robot/kinematics.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include "clearance/kernels/batch.h"
 
 namespace clearance {
 namespace {
@@ -35,23 +39,33 @@ const char* kinematics_status_name(KinematicsStatus status) noexcept {
 
 namespace {
 
-// X's rotation R <- R R_axis(theta) for a unit axis. About +-x, +-y or +-z (nearly every
-// joint of a real robot) the product mixes two of R's columns, without
-// building the rotation: R Rz = [c x + s y, c y - s x, z],
-// R Rx = [x, c y + s z, c z - s y], R Ry = [c x - s z, y, s x + c z].
-void rotate_about_joint_axis(const Eigen::Vector3d& axis, double theta, Eigen::Isometry3d& X) noexcept {
+// X's rotation R <- R R_axis(theta) for a unit axis, given c = cos(theta)
+// and s = sin(theta). About +-x, +-y or +-z (nearly every joint of a real
+// robot) the product mixes two of R's columns, without building the
+// rotation: R Rz = [c x + s y, c y - s x, z], R Rx = [x, c y + s z, c z - s y],
+// R Ry = [c x - s z, y, s x + c z].
+void rotate_about_joint_axis(const Eigen::Vector3d& axis, double c, double s, Eigen::Isometry3d& X) noexcept {
   auto R = X.linear();
   int along = -1;
   if (axis.y() == 0.0 && axis.z() == 0.0) along = 0;
   if (axis.x() == 0.0 && axis.z() == 0.0) along = 1;
   if (axis.x() == 0.0 && axis.y() == 0.0) along = 2;
   if (along < 0) {
-    X.linear() = X.linear() * Eigen::AngleAxisd(theta, axis).toRotationMatrix();
+    // Rodrigues: c I + s [axis]x + (1 - c) axis axis^T.
+    const Eigen::Vector3d sin_axis = s * axis;
+    const Eigen::Vector3d cos1_axis = (1.0 - c) * axis;
+    Eigen::Matrix3d R_axis;
+    R_axis.diagonal() = cos1_axis.cwiseProduct(axis).array() + c;
+    R_axis(0, 1) = cos1_axis.x() * axis.y() - sin_axis.z();
+    R_axis(1, 0) = cos1_axis.x() * axis.y() + sin_axis.z();
+    R_axis(0, 2) = cos1_axis.x() * axis.z() + sin_axis.y();
+    R_axis(2, 0) = cos1_axis.x() * axis.z() - sin_axis.y();
+    R_axis(1, 2) = cos1_axis.y() * axis.z() - sin_axis.x();
+    R_axis(2, 1) = cos1_axis.y() * axis.z() + sin_axis.x();
+    X.linear() = X.linear() * R_axis;
     return;
   }
-  const double angle = axis[along] > 0.0 ? theta : -theta;
-  const double c = std::cos(angle);
-  const double s = std::sin(angle);
+  if (axis[along] < 0.0) s = -s;  // about -axis: sin(-theta)
   // Columns (u, v) mixed as u' = c u + s v, v' = c v - s u, the third kept.
   const int u = (along + 1) % 3;
   const int v = (along + 2) % 3;
@@ -60,6 +74,9 @@ void rotate_about_joint_axis(const Eigen::Vector3d& axis, double theta, Eigen::I
   R.col(u) = c * col_u + s * col_v;
   R.col(v) = c * col_v - s * col_u;
 }
+
+// Joints whose sines and cosines are computed together (batch_sin_cos).
+constexpr std::size_t kJointChunk = 64;
 
 }  // namespace
 
@@ -77,8 +94,19 @@ KinematicsStatus forward_kinematics(const RobotModel& model, RobotState& state, 
 
   state.X_WL[0] = X_W0;
   const auto& joints = model.joints();
+  std::array<double, kJointChunk> angle, sine, cosine;
   for (std::size_t j = 0; j < joints.size(); ++j) {
     const Joint& joint = joints[j];
+    const std::size_t k = j % kJointChunk;
+    if (k == 0) {
+      const std::size_t count = std::min(kJointChunk, joints.size() - j);
+      for (std::size_t i = 0; i < count; ++i) {
+        const Joint& next = joints[j + i];
+        const bool revolute = next.type == JointType::kRevolute || next.type == JointType::kContinuous;
+        angle[i] = revolute ? q[next.q_index] : 0.0;
+      }
+      batch_sin_cos(angle.data(), count, sine.data(), cosine.data());
+    }
     // X_WC = X_WP * X_PJ * X_JC(q), with X_JC a rotation about or a
     // translation along axis_J.
     // Written in place: a link's parent comes before it (RobotModel), so the
@@ -95,7 +123,7 @@ KinematicsStatus forward_kinematics(const RobotModel& model, RobotState& state, 
     switch (joint.type) {
       case JointType::kRevolute:
       case JointType::kContinuous:
-        rotate_about_joint_axis(joint.axis_J, q[joint.q_index], X_WJ);
+        rotate_about_joint_axis(joint.axis_J, cosine[k], sine[k], X_WJ);
         break;
       case JointType::kPrismatic:
         X_WJ.translation() += X_WJ.linear() * (q[joint.q_index] * joint.axis_J);

@@ -145,6 +145,12 @@ inline constexpr std::size_t kPairBlock = 8;
 std::size_t batch_block_gaps_below(const AabbColumns& b, std::size_t row_first, std::size_t col_first,
                                    std::uint64_t pairs, double limit2, double* gaps, std::uint8_t* codes) noexcept;
 
+/// sine[i] = sin(x[i]), cosine[i] = cos(x[i]) for i < n (radians), within
+/// 3 ULP of the exact values: glibc's std::sin and std::cos beyond
+/// |x| = 39000, and exactly x and 1 below |x| = 1e-8 (so sin 0 = 0 and
+/// cos 0 = 1). Finite x only.
+void batch_sin_cos(const double* x, std::size_t n, double* sine, double* cosine) noexcept;
+
 /// The closest primitive of a batch: its index and the scalar kernel's
 /// answer for it (A the single shape, B the batch's primitive). An empty
 /// range gives index = size_t(-1) and distance +inf (other fields NaN).

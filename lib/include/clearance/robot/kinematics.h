@@ -28,6 +28,8 @@ const char* kinematics_status_name(KinematicsStatus status) noexcept;
 /// the first overload). q: one value per movable joint (rad or m), in model
 /// order. Values outside the limits are used as given (see
 /// joints_out_of_limits). On any status but kOk the state is left unchanged.
+/// Joint angles' sines and cosines come from batch_sin_cos (within 3 ULP;
+/// a joint at 0 rad is exactly the identity).
 KinematicsStatus forward_kinematics(const RobotModel& model, RobotState& state,
                                     const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
 KinematicsStatus forward_kinematics(const RobotModel& model, RobotState& state, const Eigen::Isometry3d& X_W0,
