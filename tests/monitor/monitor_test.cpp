@@ -517,6 +517,83 @@ TEST(Monitor, BroadPhaseEqualsEveryPair) {
   std::cout << "scenes " << scenes << ", pairs in ranges compared " << compared << "\n";
 }
 
+bool same_body(const Body& x, const Body& y) {
+  return x.kind == y.kind && x.link == y.link && x.element == y.element && x.obstacle == y.obstacle &&
+         x.obstacle_set == y.obstacle_set && x.set_element == y.set_element;
+}
+
+// Bit for bit the same pair and result, NaN fields included.
+bool same_answer(const MonitorPair& x, const MonitorPair& y) {
+  const auto same = [](double u, double v) { return u == v || (std::isnan(u) && std::isnan(v)); };
+  const auto same3 = [&](const Vector3d& u, const Vector3d& v) {
+    return same(u.x(), v.x()) && same(u.y(), v.y()) && same(u.z(), v.z());
+  };
+  return x.pair_class == y.pair_class && same_body(x.a, y.a) && same_body(x.b, y.b) &&
+         same(x.result.distance, y.result.distance) && same3(x.result.p_WA, y.result.p_WA) &&
+         same3(x.result.p_WB, y.result.p_WB) && same3(x.result.n_AB_W, y.result.n_AB_W);
+}
+
+// Each minimum query starts from its class's last answer: a monitor queried
+// all along gives exactly the answers of one never queried before, through
+// small and large motions and obstacles moved, removed and added (their
+// slots shift).
+TEST(Monitor, AnswersDoNotDependOnEarlierQueries) {
+  validation::LargeRobotOptions large;
+  large.arm_links = 20;
+  large.joint_limit = 0.8;
+  testing::TempDir dir;
+  for (const std::string& path : {robot_path("dual_arm_box.urdf"), dir.write("large.urdf", validation::large_robot_urdf(large))}) {
+    SCOPED_TRACE(path);
+    Monitor warm(load_urdf(path));
+    Monitor twin = warm;  // the same edits and updates, never queried
+    std::mt19937_64 rng(20261222);
+    const Vector3d centre(0, 0, 0.7);
+    for (int i = 0; i < 150; ++i) {
+      const Shape s = random_obstacle(rng, centre, 1.2);
+      warm.add_obstacle(s);
+      twin.add_obstacle(s);
+    }
+    warm.add_obstacle(Halfspace(Vector3d::UnitZ(), -0.02));
+    twin.add_obstacle(Halfspace(Vector3d::UnitZ(), -0.02));
+    Eigen::VectorXd q = testing::random_q(warm.model(), rng);
+    std::normal_distribution<double> step(0.0, 0.02);
+    for (int cycle = 0; cycle < 120; ++cycle) {
+      SCOPED_TRACE("cycle " + std::to_string(cycle));
+      if (cycle % 10 == 0) {
+        q = testing::random_q(warm.model(), rng);
+      } else {
+        for (int i = 0; i < q.size(); ++i) q[i] += step(rng);
+      }
+      const BasePose base{0.01 * cycle, 0.0, 0.02 * cycle};
+      ASSERT_EQ(warm.update(q, base), KinematicsStatus::kOk);
+      ASSERT_EQ(twin.update(q, base), KinematicsStatus::kOk);
+      if (cycle % 7 == 3) {
+        const ObstacleHandle gone = warm.obstacle_handles()[static_cast<std::size_t>(cycle) % 5];
+        warm.remove_obstacle(gone);
+        twin.remove_obstacle(gone);
+        const Shape s = random_obstacle(rng, centre, 1.2);
+        warm.add_obstacle(s);
+        twin.add_obstacle(s);
+      }
+      if (cycle % 5 == 1) {
+        const ObstacleHandle moved = warm.obstacle_handles()[static_cast<std::size_t>(cycle) % 11];
+        const Shape s = random_obstacle(rng, centre, 1.2);
+        warm.move_obstacle(moved, s);
+        twin.move_obstacle(moved, s);
+      }
+      const Monitor cold = twin;
+      const ClassMinimums got = warm.closest_by_class();
+      const ClassMinimums want = cold.closest_by_class();
+      for (int c = 0; c < kNumPairClasses; ++c) {
+        EXPECT_TRUE(same_answer(got[static_cast<std::size_t>(c)], want[static_cast<std::size_t>(c)]))
+            << pair_class_name(static_cast<PairClass>(c)) << ": " << got[static_cast<std::size_t>(c)].distance()
+            << " against " << want[static_cast<std::size_t>(c)].distance();
+      }
+      EXPECT_TRUE(same_answer(warm.closest(), Monitor(twin).closest()));
+    }
+  }
+}
+
 // Queries on a const monitor from several threads give the single-thread answers.
 TEST(Monitor, ConcurrentQueries) {
   Monitor m(load_urdf(robot_path("dual_arm_box.urdf")));

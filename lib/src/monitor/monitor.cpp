@@ -538,6 +538,9 @@ void Monitor::place_elements() noexcept {
     for (std::size_t e = kPairBlock * k; e < end; ++e) block = block.merged(element_boxes_[e]);
     element_block_boxes_[k] = block;
   }
+  Aabb all;
+  for (const Aabb& block : element_block_boxes_) all = all.merged(block);
+  robot_extent_ = element_block_boxes_.empty() ? 0.0 : std::max(all.lower.cwiseAbs().maxCoeff(), all.upper.cwiseAbs().maxCoeff());
   for (ElementGroup& group : arm_groups_) fit(group);
   for (ElementGroup& group : base_groups_) fit(group);
 }
@@ -822,7 +825,59 @@ void Monitor::closest_set_element(const std::vector<ElementGroup>& groups, PairC
   }
 }
 
+// A box gap or ball bound rounds to within about 1e-10 m of the distance it
+// bounds, and a kernel's distance is exact to 1e-12 of the pair's scale
+// (2e5 m at most for shapes in the valid range, shapes.h): the hint's bound
+// is padded past both, so that it never prunes the answer.
+constexpr double kHintSlack = 1e-6;
+constexpr double kHintSlackPerMetre = 1e-11;
+
+double Monitor::hint_bound(PairClass pair_class) const noexcept {
+  int a = 0, b = 0;
+  if (!hints_[static_cast<std::size_t>(pair_class)].get(a, b)) return std::numeric_limits<double>::infinity();
+  const Shape& shape_a = element_shapes_W_[static_cast<std::size_t>(a)];
+  double distance = 0.0;
+  if (pair_class == PairClass::kArmObstacle || pair_class == PairClass::kBaseObstacle) {
+    // Slots move as obstacles come and go; any obstacle gives a bound.
+    if (b >= static_cast<int>(obstacles_.size())) return std::numeric_limits<double>::infinity();
+    distance = signed_distance(shape_a, obstacles_[static_cast<std::size_t>(b)]).distance;
+  } else {
+    distance = signed_distance(shape_a, element_shapes_W_[static_cast<std::size_t>(b)]).distance;
+  }
+  return distance + kHintSlack + kHintSlackPerMetre * robot_extent_;
+}
+
+void Monitor::keep_hint(PairClass pair_class, const MonitorPair& answer) const noexcept {
+  if (!answer.found() || answer.pair_class != pair_class) return;
+  const int a = first_element_of_link_[static_cast<std::size_t>(answer.a.link)] + answer.a.element;
+  PairHint& hint = hints_[static_cast<std::size_t>(pair_class)];
+  if (answer.b.kind == BodyKind::kLink) {
+    hint.set(a, first_element_of_link_[static_cast<std::size_t>(answer.b.link)] + answer.b.element);
+  } else if (answer.b.kind == BodyKind::kObstacle) {
+    hint.set(a, handle_entries_[static_cast<std::size_t>(answer.b.obstacle.id)].slot);
+  }
+  // A set element keeps the last hint: still a pair of the class.
+}
+
+// The last answer's pair, evaluated anew, bounds the search from its start:
+// a pair whose lower bound exceeds it cannot be the closest. The answer is
+// the one found without it (the first closest pair in the search's order
+// is never pruned), only found sooner.
 void Monitor::closest_of_class(PairClass pair_class, MonitorPair& best) const noexcept {
+  const double bound = hint_bound(pair_class);
+  if (bound < best.result.distance) {
+    MonitorPair bounded;
+    bounded.result.distance = bound;
+    search_class(pair_class, bounded);
+    // Found unless the hint's pair left the class (it cannot).
+    if (bounded.found()) best = bounded;
+  } else {
+    search_class(pair_class, best);
+  }
+  keep_hint(pair_class, best);
+}
+
+void Monitor::search_class(PairClass pair_class, MonitorPair& best) const noexcept {
   switch (pair_class) {
     case PairClass::kArmObstacle:
       closest_obstacle(arm_groups_, pair_class, best);

@@ -47,8 +47,12 @@
 // Broad phase: obstacles other than half-spaces live in a dynamic AABB tree
 // (monitor/aabb_tree.h) of boxes grown by MonitorOptions::obstacle_box_margin;
 // a query descends it by branch and bound (minimum) or pruning (range), and
-// tests each obstacle's tight box before its kernel. Results are those of
-// checking every pair. Adding, moving or removing one obstacle costs
+// tests each obstacle's tight box before its kernel. Robot pairs go by
+// blocks of eight elements, skipped whole when their boxes are beyond the
+// bound. Each minimum query (closest, closest_by_class) first evaluates
+// its class's last answer and searches within that distance: a robot that
+// moves little between updates is answered sooner. Results are those of
+// checking every pair, whatever was queried before. Adding, moving or removing one obstacle costs
 // O(log n) at worst (balanced by rotations, never rebuilt), and a move that
 // stays inside its grown box O(1).
 //
@@ -68,6 +72,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -383,6 +388,42 @@ class Monitor {
                         MonitorPair& best) const noexcept;
   // The closest pair of one class, if strictly closer than best.distance.
   void closest_of_class(PairClass pair_class, MonitorPair& best) const noexcept;
+  void search_class(PairClass pair_class, MonitorPair& best) const noexcept;
+  // The distance of class c's hint pair, padded by the rounding slack
+  // (+inf without a hint); then the hint is the answer's pair.
+  double hint_bound(PairClass pair_class) const noexcept;
+  void keep_hint(PairClass pair_class, const MonitorPair& answer) const noexcept;
+
+  /// A pair of element indices a, b (obstacle classes: element a and
+  /// obstacle slot b), or none. Written by concurrent queries: relaxed
+  /// atomics, since any value read names a pair.
+  class PairHint {
+   public:
+    PairHint() = default;
+    PairHint(const PairHint& other) noexcept : packed_(other.packed_.load(std::memory_order_relaxed)) {}
+    PairHint& operator=(const PairHint& other) noexcept {
+      packed_.store(other.packed_.load(std::memory_order_relaxed), std::memory_order_relaxed);
+      return *this;
+    }
+    /// False when none.
+    bool get(int& a, int& b) const noexcept {
+      const std::uint64_t v = packed_.load(std::memory_order_relaxed);
+      if (v == kNone) return false;
+      a = static_cast<int>(v >> 32);
+      b = static_cast<int>(v & 0xFFFFFFFFu);
+      return true;
+    }
+    void set(int a, int b) noexcept {
+      packed_.store(static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32 | static_cast<std::uint32_t>(b),
+                    std::memory_order_relaxed);
+    }
+
+   private:
+    static constexpr std::uint64_t kNone = ~std::uint64_t{0};
+    std::atomic<std::uint64_t> packed_{kNone};
+  };
+  mutable std::array<PairHint, kNumPairClasses> hints_;
+  double robot_extent_ = 0.0;  // largest |coordinate| of the elements' boxes (m)
   void closest_robot_pair(PairClass pair_class, MonitorPair& best) const noexcept;
 
   RobotModel model_;
