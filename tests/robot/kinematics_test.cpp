@@ -267,6 +267,38 @@ TEST(Kinematics, PlanarArmHandDerived) {
   EXPECT_LE((state.X_WL[3].translation() - (p_expected + X_W0.translation())).norm(), 1e-15);
 }
 
+// What the model derives for forward kinematics, by hand: the planar arm's
+// joints have unrotated origins and axes along +z, +z and +x (given as
+// (2, 0, 0)); one rotated origin, a -y axis and a skew axis changed in.
+TEST(Kinematics, JointMotionsHandDerived) {
+  const RobotModel planar = planar_arm(0.4, 0.3);
+  ASSERT_EQ(planar.joint_motions().size(), 3u);
+  for (int j = 0; j < 3; ++j) {
+    const JointMotion& m = planar.joint_motions()[static_cast<std::size_t>(j)];
+    EXPECT_FALSE(m.origin_rotated) << j;
+    EXPECT_EQ(m.axis_along, j == 2 ? 0 : 2) << j;
+    EXPECT_FALSE(m.axis_negative) << j;
+  }
+  std::vector<Link> links = planar.links();
+  std::vector<Joint> joints = planar.joints();
+  joints[0].X_PJ.linear() = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()).matrix();
+  joints[1].axis_J = Eigen::Vector3d(0.0, -3.0, 0.0);
+  joints[2].axis_J = Eigen::Vector3d(0.6, 0.0, 0.8);
+  const RobotModel changed("changed", links, joints);
+  const std::vector<JointMotion>& m = changed.joint_motions();
+  EXPECT_TRUE(m[0].origin_rotated);
+  EXPECT_EQ(m[1].axis_along, 1);
+  EXPECT_TRUE(m[1].axis_negative);
+  EXPECT_EQ(m[2].axis_along, -1);
+  // The -y joint turns the other way from +y: q about -y is -q about +y.
+  RobotState state(changed);
+  const Eigen::Vector3d q(0.0, 0.5, 0.0);
+  ASSERT_EQ(forward_kinematics(changed, state, q), KinematicsStatus::kOk);
+  const Eigen::Matrix3d expected = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()).matrix() *
+                                   Eigen::AngleAxisd(-0.5, Eigen::Vector3d::UnitY()).matrix();
+  EXPECT_LE(rotation_angle(state.X_WL[2].linear(), expected), 1e-15);
+}
+
 TEST(Kinematics, BadInputReportedThroughStatus) {
   const RobotModel model = planar_arm(0.4, 0.3);
   RobotState state(model);

@@ -11,9 +11,16 @@
 namespace clearance {
 namespace {
 
+// Every entry finite: x * 0 is 0 for finite x and NaN otherwise, so one sum
+// without branches tells (allFinite branches on every entry).
+template <class Derived>
+bool all_finite(const Eigen::DenseBase<Derived>& m) noexcept {
+  return (m.derived().array() * 0.0).sum() == 0.0;
+}
+
 KinematicsStatus check_q(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
   if (q.size() != model.num_positions()) return KinematicsStatus::kWrongJointCount;
-  if (!q.allFinite()) return KinematicsStatus::kNonFiniteJoint;
+  if (!all_finite(q)) return KinematicsStatus::kNonFiniteJoint;
   return KinematicsStatus::kOk;
 }
 
@@ -44,12 +51,10 @@ namespace {
 // robot) the product mixes two of R's columns, without building the
 // rotation: R Rz = [c x + s y, c y - s x, z], R Rx = [x, c y + s z, c z - s y],
 // R Ry = [c x - s z, y, s x + c z].
-void rotate_about_joint_axis(const Eigen::Vector3d& axis, double c, double s, Eigen::Isometry3d& X) noexcept {
+void rotate_about_joint_axis(const Eigen::Vector3d& axis, const JointMotion& motion, double c, double s,
+                             Eigen::Isometry3d& X) noexcept {
   auto R = X.linear();
-  int along = -1;
-  if (axis.y() == 0.0 && axis.z() == 0.0) along = 0;
-  if (axis.x() == 0.0 && axis.z() == 0.0) along = 1;
-  if (axis.x() == 0.0 && axis.y() == 0.0) along = 2;
+  const int along = motion.axis_along;
   if (along < 0) {
     // Rodrigues: c I + s [axis]x + (1 - c) axis axis^T.
     const Eigen::Vector3d sin_axis = s * axis;
@@ -65,7 +70,7 @@ void rotate_about_joint_axis(const Eigen::Vector3d& axis, double c, double s, Ei
     X.linear() = X.linear() * R_axis;
     return;
   }
-  if (axis[along] < 0.0) s = -s;  // about -axis: sin(-theta)
+  if (motion.axis_negative) s = -s;  // about -axis: sin(-theta)
   // Columns (u, v) mixed as u' = c u + s v, v' = c v - s u, the third kept.
   const int u = (along + 1) % 3;
   const int v = (along + 2) % 3;
@@ -88,7 +93,7 @@ KinematicsStatus forward_kinematics(const RobotModel& model, RobotState& state,
 KinematicsStatus forward_kinematics(const RobotModel& model, RobotState& state, const Eigen::Isometry3d& X_W0,
                                     const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
   if (state.X_WL.size() != static_cast<std::size_t>(model.num_links())) return KinematicsStatus::kWrongOutputSize;
-  if (!X_W0.matrix().allFinite()) return KinematicsStatus::kNonFinitePose;
+  if (!all_finite(X_W0.matrix())) return KinematicsStatus::kNonFinitePose;
   const KinematicsStatus status = check_q(model, q);
   if (status != KinematicsStatus::kOk) return status;
 
@@ -113,7 +118,8 @@ KinematicsStatus forward_kinematics(const RobotModel& model, RobotState& state, 
     // parent's pose is final and never the child's slot.
     Eigen::Isometry3d& X_WJ = state.X_WL[static_cast<std::size_t>(joint.child_link)];
     const Eigen::Isometry3d& X_WP = state.X_WL[static_cast<std::size_t>(joint.parent_link)];
-    if (joint.X_PJ.linear() == Eigen::Matrix3d::Identity()) {
+    const JointMotion& motion = model.joint_motions()[j];
+    if (!motion.origin_rotated) {
       // An origin without rpy (most of a chain's): the rotation is the parent's.
       X_WJ.linear() = X_WP.linear();
       X_WJ.translation() = X_WP.translation() + X_WP.linear() * joint.X_PJ.translation();
@@ -123,7 +129,7 @@ KinematicsStatus forward_kinematics(const RobotModel& model, RobotState& state, 
     switch (joint.type) {
       case JointType::kRevolute:
       case JointType::kContinuous:
-        rotate_about_joint_axis(joint.axis_J, cosine[k], sine[k], X_WJ);
+        rotate_about_joint_axis(joint.axis_J, motion, cosine[k], sine[k], X_WJ);
         break;
       case JointType::kPrismatic:
         X_WJ.translation() += X_WJ.linear() * (q[joint.q_index] * joint.axis_J);

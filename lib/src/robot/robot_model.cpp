@@ -131,6 +131,18 @@ RobotModel::RobotModel(std::string name, std::vector<Link> links, std::vector<Jo
     joint.q_index = static_cast<int>(q_joints_.size());
     q_joints_.push_back(static_cast<int>(j));
   }
+  for (const Joint& joint : joints_) {
+    JointMotion motion;
+    motion.origin_rotated = joint.X_PJ.linear() != Eigen::Matrix3d::Identity();
+    const Eigen::Vector3d& axis = joint.axis_J;
+    for (int k = 0; k < 3; ++k) {
+      if (axis[(k + 1) % 3] == 0.0 && axis[(k + 2) % 3] == 0.0) {
+        motion.axis_along = k;
+        motion.axis_negative = axis[k] < 0.0;
+      }
+    }
+    joint_motions_.push_back(motion);
+  }
   find_adjacent_pairs();
   for (const auto& [a, b] : extra_disabled_pairs) {
     if (a < 0 || b < 0 || a >= num_links() || b >= num_links() || a == b) {

@@ -45,6 +45,17 @@ struct Joint {
   int q_index = -1;
 };
 
+/// How forward kinematics applies a joint, derived from it once by
+/// RobotModel (RobotModel::joint_motions).
+struct JointMotion {
+  /// X_PJ has a rotation; without one the child takes the parent's.
+  bool origin_rotated = false;
+  /// 0, 1 or 2 when axis_J is +-x, +-y or +-z exactly; -1 otherwise.
+  int axis_along = -1;
+  /// axis_J points along -x, -y or -z.
+  bool axis_negative = false;
+};
+
 /// Where a collision shape came from, and how tight its fit is.
 enum class GeometrySource { kSphere, kBox, kCylinder, kMesh, kDirect };
 
@@ -122,6 +133,8 @@ class RobotModel {
   int num_positions() const noexcept { return static_cast<int>(q_joints_.size()); }
   /// Joint index of q[i].
   int joint_of_position(int i) const noexcept { return q_joints_[static_cast<std::size_t>(i)]; }
+  /// One per joint, in joint order.
+  const std::vector<JointMotion>& joint_motions() const noexcept { return joint_motions_; }
 
   /// Index of the link named `name`, or -1.
   int find_link(const std::string& name) const noexcept;
@@ -160,6 +173,7 @@ class RobotModel {
   std::vector<Link> links_;
   std::vector<Joint> joints_;
   std::vector<int> q_joints_;
+  std::vector<JointMotion> joint_motions_;
   void find_adjacent_pairs();
 
   std::vector<int> rigid_body_;
