@@ -335,9 +335,11 @@ TEST(Monitor, GeneratedLargeRobotAgreesWithOracle) {
   const std::vector<int> arms = testing::arms_by_prefix(model, {"left_", "right_"});
   Monitor monitor(model);
   ASSERT_GT(monitor.num_robot_pairs(), 1500);
-  const std::vector<Shape> obstacles = {Sphere(Vector3d(0.3, 0.4, 1.2), 0.1), Sphere(Vector3d(-0.2, -0.5, 1.0), 0.05)};
-  for (const Shape& o : obstacles) monitor.add_obstacle(o);
+  std::vector<Shape> obstacles = {Sphere(Vector3d(0.3, 0.4, 1.2), 0.1), Sphere(Vector3d(-0.2, -0.5, 1.0), 0.05)};
   std::mt19937_64 rng(20261218);
+  // More element groups than a leaf tests one by one (batched group boxes).
+  for (int i = 0; i < 40; ++i) obstacles.push_back(random_obstacle(rng, Vector3d(0, 0, 1.0), 1.0));
+  for (const Shape& o : obstacles) monitor.add_obstacle(o);
   for (int trial = 0; trial < 40; ++trial) {
     const Eigen::VectorXd q = testing::random_q(model, rng);
     ASSERT_EQ(monitor.update(q, BasePose{}), KinematicsStatus::kOk);
@@ -364,6 +366,50 @@ TEST(Monitor, GeneratedLargeRobotAgreesWithOracle) {
                                          monitor.element_shape(pair.b.link, pair.b.element))
                              .distance;
       EXPECT_EQ(own, pair.distance()) << "trial " << trial << " class " << c;
+    }
+  }
+}
+
+// Arms of 1,100 links each: more element groups (550) than an obstacle
+// leaf lists on its stack, so the leaves test the groups pass by pass; the
+// obstacle classes against every element-obstacle pair, and a robot class
+// against every robot pair.
+TEST(Monitor, HugeRobotAgreesWithEveryPair) {
+  validation::LargeRobotOptions options;
+  options.arm_links = 1100;
+  options.joint_limit = 0.05;
+  testing::TempDir dir;
+  Monitor monitor(load_urdf(dir.write("huge.urdf", validation::large_robot_urdf(options))));
+  std::mt19937_64 rng(20261223);
+  std::vector<Shape> obstacles;
+  for (int i = 0; i < 30; ++i) obstacles.push_back(random_obstacle(rng, Vector3d(0, 0, 1.0), 2.0));
+  for (const Shape& o : obstacles) monitor.add_obstacle(o);
+  for (int trial = 0; trial < 2; ++trial) {
+    ASSERT_EQ(monitor.update(testing::random_q(monitor.model(), rng), BasePose{0.1 * trial, 0.0, 0.2}),
+              KinematicsStatus::kOk);
+    std::array<double, kNumPairClasses> want;
+    want.fill(std::numeric_limits<double>::infinity());
+    const std::vector<Shape>& shapes = monitor.element_shapes();
+    int e = 0;
+    for (int l = 0; l < monitor.model().num_links(); ++l) {
+      for (std::size_t k = 0; k < monitor.model().links()[static_cast<std::size_t>(l)].collisions.size(); ++k, ++e) {
+        const PairClass c = monitor.arm_of_link(l) >= 0 ? PairClass::kArmObstacle : PairClass::kBaseObstacle;
+        for (const Shape& o : obstacles) {
+          double& w = want[static_cast<std::size_t>(c)];
+          w = std::min(w, signed_distance(shapes[static_cast<std::size_t>(e)], o).distance);
+        }
+      }
+    }
+    for (const RobotElementPair& p : monitor.robot_element_pairs()) {
+      if (p.pair_class != PairClass::kArmArm) continue;
+      double& w = want[static_cast<std::size_t>(PairClass::kArmArm)];
+      w = std::min(w, signed_distance(monitor.element_shape(p.a.link, p.a.element),
+                                      monitor.element_shape(p.b.link, p.b.element))
+                          .distance);
+    }
+    for (const PairClass c : {PairClass::kArmObstacle, PairClass::kBaseObstacle, PairClass::kArmArm}) {
+      EXPECT_EQ(monitor.closest(c).distance(), want[static_cast<std::size_t>(c)])
+          << "trial " << trial << " " << pair_class_name(c);
     }
   }
 }

@@ -120,6 +120,10 @@ std::string common_prefix_name(const RobotModel& model, const std::vector<int>& 
 constexpr int kElementsPerGroup = 4;
 // Element gaps a leaf keeps between its two passes; larger groups recompute.
 constexpr std::size_t kCachedGaps = 64;
+// Groups whose boxes an obstacle leaf tests by one batch call, above this
+// many; at most kMaxListedGroups (the list lives on the stack).
+constexpr std::size_t kMinBatchedGroups = 8;
+constexpr std::size_t kMaxListedGroups = 512;
 
 bool is_halfspace(const Shape& shape) noexcept { return std::holds_alternative<Halfspace>(shape); }
 
@@ -167,6 +171,8 @@ Monitor::Monitor(RobotModel model, MonitorOptions options) : model_(std::move(mo
   element_box_columns_.reserve(elements_.size());
   for (std::size_t e = 0; e < elements_.size(); ++e) element_box_columns_.push_back(Aabb{});
   element_block_boxes_.resize((elements_.size() + kPairBlock - 1) / kPairBlock);
+  for (std::size_t g = 0; g < arm_groups_.size(); ++g) arm_group_boxes_.push_back(Aabb{});
+  for (std::size_t g = 0; g < base_groups_.size(); ++g) base_group_boxes_.push_back(Aabb{});
   list_block_pairs();
   update(model_.home_configuration(), BasePose{});
 }
@@ -281,24 +287,31 @@ void Monitor::list_pairs(const MonitorOptions& options) {
 void Monitor::list_block_pairs() {
   block_pairs_.clear();
   constexpr int kBlock = static_cast<int>(kPairBlock);
+  // Each pair as a one-bit entry, sorted and merged: O(P log P) for P pairs.
+  std::vector<BlockPairs> bits;
   for (int c = 0; c < kNumPairClasses; ++c) {
     block_pairs_begin_[static_cast<std::size_t>(c)] = static_cast<int>(block_pairs_.size());
-    const std::size_t first = block_pairs_.size();
+    bits.clear();
     for (int k = class_begin_[static_cast<std::size_t>(c)]; k < class_begin_[static_cast<std::size_t>(c) + 1]; ++k) {
       const RobotPair& p = robot_pairs_[static_cast<std::size_t>(k)];
       const int lo = std::min(p.a, p.b);
       const int hi = std::max(p.a, p.b);
-      const int rows = lo / kBlock;
-      const int cols = hi / kBlock;
-      auto entry = std::find_if(block_pairs_.begin() + static_cast<std::ptrdiff_t>(first), block_pairs_.end(),
-                                [&](const BlockPairs& e) { return e.rows == rows && e.cols == cols; });
-      if (entry == block_pairs_.end()) entry = block_pairs_.insert(entry, BlockPairs{rows, cols, 0, 0});
       const std::uint64_t bit = std::uint64_t{1} << (kBlock * (lo % kBlock) + hi % kBlock);
-      entry->pairs |= bit;
-      if (p.a > p.b) entry->swapped |= bit;
+      bits.push_back({lo / kBlock, hi / kBlock, bit, p.a > p.b ? bit : 0});
     }
-    std::sort(block_pairs_.begin() + static_cast<std::ptrdiff_t>(first), block_pairs_.end(),
-              [](const BlockPairs& x, const BlockPairs& y) { return std::tie(x.rows, x.cols) < std::tie(y.rows, y.cols); });
+    std::sort(bits.begin(), bits.end(), [](const BlockPairs& x, const BlockPairs& y) {
+      return std::tie(x.rows, x.cols) < std::tie(y.rows, y.cols);
+    });
+    for (const BlockPairs& entry : bits) {
+      const bool same = static_cast<int>(block_pairs_.size()) > block_pairs_begin_[static_cast<std::size_t>(c)] &&
+                        block_pairs_.back().rows == entry.rows && block_pairs_.back().cols == entry.cols;
+      if (!same) {
+        block_pairs_.push_back(entry);
+      } else {
+        block_pairs_.back().pairs |= entry.pairs;
+        block_pairs_.back().swapped |= entry.swapped;
+      }
+    }
   }
   block_pairs_begin_[kNumPairClasses] = static_cast<int>(block_pairs_.size());
 }
@@ -541,8 +554,14 @@ void Monitor::place_elements() noexcept {
   Aabb all;
   for (const Aabb& block : element_block_boxes_) all = all.merged(block);
   robot_extent_ = element_block_boxes_.empty() ? 0.0 : std::max(all.lower.cwiseAbs().maxCoeff(), all.upper.cwiseAbs().maxCoeff());
-  for (ElementGroup& group : arm_groups_) fit(group);
-  for (ElementGroup& group : base_groups_) fit(group);
+  for (std::size_t g = 0; g < arm_groups_.size(); ++g) {
+    fit(arm_groups_[g]);
+    arm_group_boxes_.set(g, arm_groups_[g].box);
+  }
+  for (std::size_t g = 0; g < base_groups_.size(); ++g) {
+    fit(base_groups_[g]);
+    base_group_boxes_.set(g, base_groups_[g].box);
+  }
 }
 
 // --- Queries.
@@ -637,8 +656,8 @@ void Monitor::closest_obstacle(int e, PairClass pair_class, MonitorPair& best) c
   closest_set_element(e, pair_class, best);
 }
 
-void Monitor::closest_obstacle(const std::vector<ElementGroup>& groups, PairClass pair_class,
-                               MonitorPair& best) const noexcept {
+void Monitor::closest_obstacle(const std::vector<ElementGroup>& groups, const AabbColumns& group_boxes,
+                               PairClass pair_class, MonitorPair& best) const noexcept {
   auto consider = [&](int slot) {
     const std::size_t s = static_cast<std::size_t>(slot);
     auto evaluate = [&](int e) {
@@ -658,38 +677,67 @@ void Monitor::closest_obstacle(const std::vector<ElementGroup>& groups, PairClas
         best.result = r;
       }
     };
+    // The groups whose boxes are within the bound, listed once for both
+    // passes (by one batch call when there are many); beyond the list's room
+    // each pass tests them against the same bound.
+    const Aabb& obstacle_box = obstacle_boxes_[s];
+    const double first_pass_bound = best.result.distance;
+    const bool listed = groups.size() <= kMaxListedGroups;
+    std::array<std::uint16_t, kMaxListedGroups> near_groups;
+    std::size_t near_count = 0;
+    if (listed && groups.size() > kMinBatchedGroups) {
+      std::array<double, kMaxListedGroups + kBatchPadding> group_gaps;
+      const double limit2 = first_pass_bound > 1e-150 ? first_pass_bound * first_pass_bound
+                                                      : std::numeric_limits<double>::infinity();
+      const std::size_t count = batch_gaps_below(obstacle_box, group_boxes, 0, groups.size(), limit2,
+                                                 group_gaps.data(), near_groups.data());
+      for (std::size_t i = 0; i < count; ++i) {
+        if (gap_may_be_closer_than(group_gaps[near_groups[i]], first_pass_bound)) {
+          near_groups[near_count++] = near_groups[i];
+        }
+      }
+    } else if (listed) {
+      for (std::size_t g = 0; g < groups.size(); ++g) {
+        if (may_be_closer_than(groups[g].box, obstacle_box, first_pass_bound)) {
+          near_groups[near_count++] = static_cast<std::uint16_t>(g);
+        }
+      }
+    }
+    const auto for_each_near_group = [&](const auto& visit) {
+      if (listed) {
+        for (std::size_t i = 0; i < near_count; ++i) visit(groups[near_groups[i]]);
+      } else {
+        for (const ElementGroup& group : groups) {
+          if (may_be_closer_than(group.box, obstacle_box, first_pass_bound)) visit(group);
+        }
+      }
+    };
     // The element whose box is nearest first: it sets the bound the others
     // are pruned against. Gaps are kept for the second pass when they fit.
     std::array<double, kCachedGaps> gaps;
     std::size_t n = 0;
     int first = -1;
     double first_gap2 = std::numeric_limits<double>::infinity();
-    for (const ElementGroup& group : groups) {
-      if (!may_be_closer_than(group.box, obstacle_boxes_[s], best.result.distance)) continue;
+    for_each_near_group([&](const ElementGroup& group) {
       for (int e : group.elements) {
-        const double g2 = gap_squared(element_boxes_[static_cast<std::size_t>(e)], obstacle_boxes_[s]);
+        const double g2 = gap_squared(element_boxes_[static_cast<std::size_t>(e)], obstacle_box);
         if (n < kCachedGaps) gaps[n++] = g2;
         if (g2 < first_gap2) {
           first_gap2 = g2;
           first = e;
         }
       }
-    }
+    });
     if (first < 0 || !gap_may_be_closer_than(first_gap2, best.result.distance)) return;
-    // The second pass walks the groups the first one did, so that the kept
-    // gaps line up: it tests the group boxes against the first pass's bound.
-    const double first_pass_bound = best.result.distance;
     evaluate(first);
     std::size_t k = 0;
-    for (const ElementGroup& group : groups) {
-      if (!may_be_closer_than(group.box, obstacle_boxes_[s], first_pass_bound)) continue;
+    for_each_near_group([&](const ElementGroup& group) {
       for (int e : group.elements) {
-        const double g2 =
-            k < n ? gaps[k] : gap_squared(element_boxes_[static_cast<std::size_t>(e)], obstacle_boxes_[s]);
+        const double g2 = k < n ? gaps[k] : gap_squared(element_boxes_[static_cast<std::size_t>(e)], obstacle_box);
         ++k;
         if (e != first && gap_may_be_closer_than(g2, best.result.distance)) evaluate(e);
       }
-    }
+    });
   };
   for (int slot : halfspace_slots_) consider(slot);
   // Nodes are bounded by the union of the groups (one box test per node);
@@ -880,10 +928,10 @@ void Monitor::closest_of_class(PairClass pair_class, MonitorPair& best) const no
 void Monitor::search_class(PairClass pair_class, MonitorPair& best) const noexcept {
   switch (pair_class) {
     case PairClass::kArmObstacle:
-      closest_obstacle(arm_groups_, pair_class, best);
+      closest_obstacle(arm_groups_, arm_group_boxes_, pair_class, best);
       break;
     case PairClass::kBaseObstacle:
-      closest_obstacle(base_groups_, pair_class, best);
+      closest_obstacle(base_groups_, base_group_boxes_, pair_class, best);
       break;
     default:
       closest_robot_pair(pair_class, best);

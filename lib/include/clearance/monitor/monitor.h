@@ -384,8 +384,8 @@ class Monitor {
   // tree, pruned against the group's box, elements tested at the leaves.
   // One descent of the obstacle tree for all of `groups`, a node's bound
   // being its nearest group box; elements are tested at the leaves.
-  void closest_obstacle(const std::vector<ElementGroup>& groups, PairClass pair_class,
-                        MonitorPair& best) const noexcept;
+  void closest_obstacle(const std::vector<ElementGroup>& groups, const AabbColumns& group_boxes,
+                        PairClass pair_class, MonitorPair& best) const noexcept;
   // The closest pair of one class, if strictly closer than best.distance.
   void closest_of_class(PairClass pair_class, MonitorPair& best) const noexcept;
   void search_class(PairClass pair_class, MonitorPair& best) const noexcept;
@@ -453,6 +453,8 @@ class Monitor {
   std::array<int, kNumPairClasses + 1> class_begin_{};  // robot_pairs_ of class c: [begin[c], begin[c + 1])
   std::vector<ElementGroup> arm_groups_;
   std::vector<ElementGroup> base_groups_;
+  AabbColumns arm_group_boxes_;   // arm_groups_[g].box
+  AabbColumns base_group_boxes_;  // base_groups_[g].box
 
   // Obstacles, dense: slot i holds obstacles_[i] named obstacle_handles_[i].
   std::vector<Shape> obstacles_;
