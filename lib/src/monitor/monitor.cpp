@@ -597,7 +597,13 @@ void Monitor::closest_robot_pair(PairClass pair_class, MonitorPair& best) const 
     }
     const SignedDistanceResult r = signed_distance(element_shapes_W_[static_cast<std::size_t>(p.a)],
                                                    element_shapes_W_[static_cast<std::size_t>(p.b)]);
-    if (r.distance < best.result.distance) best = robot_pair_result(p, r);
+    if (r.distance < best.result.distance) {
+      // Field by field: no temporary MonitorPair built and then copied.
+      best.pair_class = p.pair_class;
+      best.a = element_body(p.a);
+      best.b = element_body(p.b);
+      best.result = r;
+    }
   };
   // Robots with thousands of pairs spend most of this query on box tests.
   // Pairs go by blocks of elements: two blocks whose boxes are beyond the
