@@ -10,7 +10,9 @@
 // pose) and a query compared with the oracle: closest_by_class, closest,
 // closest_per_link, and pairs_within with OutCapacity::kFixed (a small
 // capacity, so truncation is exercised). Any disagreement beyond kTolerance
-// is a finding.
+// is a finding, and so is any difference, bit for bit, between the class
+// minima and those of a twin monitor given the same operations but never
+// queried (queries start from the last answers: they must not change them).
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -83,6 +85,22 @@ clearance::Shape decode_obstacle(ByteReader& in) {
   }
 }
 
+bool same_body(const clearance::Body& x, const clearance::Body& y) {
+  return x.kind == y.kind && x.link == y.link && x.element == y.element && x.obstacle == y.obstacle &&
+         x.obstacle_set == y.obstacle_set && x.set_element == y.set_element;
+}
+
+// The same pair and result, bit for bit (NaN fields of a missing pair alike).
+bool same_answer(const clearance::MonitorPair& x, const clearance::MonitorPair& y) {
+  const auto same = [](double u, double v) { return u == v || (std::isnan(u) && std::isnan(v)); };
+  const auto same3 = [&](const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
+    return same(u.x(), v.x()) && same(u.y(), v.y()) && same(u.z(), v.z());
+  };
+  return x.pair_class == y.pair_class && same_body(x.a, y.a) && same_body(x.b, y.b) &&
+         same(x.result.distance, y.result.distance) && same3(x.result.p_WA, y.result.p_WA) &&
+         same3(x.result.p_WB, y.result.p_WB) && same3(x.result.n_AB_W, y.result.n_AB_W);
+}
+
 bool near(double have, double want) {
   if (std::isinf(want) || std::isinf(have)) return have == want;
   return std::abs(have - want) <= kTolerance;
@@ -97,6 +115,7 @@ std::string number(double v) {
 
 struct Scene {
   clearance::Monitor monitor{model()};
+  clearance::Monitor twin{model()};  // the same operations, never queried
   std::vector<clearance::ObstacleHandle> handles;  // in the order they were added, live ones
   std::vector<clearance::Shape> shapes;            // handles[i]'s shape
   Eigen::VectorXd q = model().home_configuration();
@@ -134,6 +153,15 @@ struct Scene {
         model(), arms(), q, clearance::testing::oracle_base_pose(base.x, base.y, base.yaw), shapes);
     const auto want = clearance::testing::oracle_minimums(oracle);
     const clearance::ClassMinimums have = monitor.closest_by_class();
+    const clearance::Monitor cold = twin;
+    const clearance::ClassMinimums fresh = cold.closest_by_class();
+    for (int c = 0; c < clearance::kNumPairClasses; ++c) {
+      if (!same_answer(have[static_cast<std::size_t>(c)], fresh[static_cast<std::size_t>(c)])) {
+        finding(std::string("closest_by_class ") + clearance::pair_class_name(static_cast<clearance::PairClass>(c)) +
+                ": a never-queried twin answers " + number(fresh[static_cast<std::size_t>(c)].distance()) +
+                ", the monitor " + number(have[static_cast<std::size_t>(c)].distance()) + "; " + describe_scene());
+      }
+    }
     double overall = std::numeric_limits<double>::infinity();
     for (int c = 0; c < clearance::kNumPairClasses; ++c) {
       const auto i = static_cast<std::size_t>(c);
@@ -216,6 +244,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         }
         if (static_cast<int>(scene.handles.size()) >= kMaxObstacles) break;
         scene.handles.push_back(scene.monitor.add_obstacle(shape));
+        if (scene.twin.add_obstacle(shape) != scene.handles.back()) finding("the twin's obstacle handle differs");
         scene.shapes.push_back(shape);
         break;
       }
@@ -229,6 +258,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           break;
         }
         scene.monitor.move_obstacle(scene.handles[i], shape);
+        scene.twin.move_obstacle(scene.handles[i], shape);
         scene.shapes[i] = shape;
         break;
       }
@@ -236,6 +266,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (scene.handles.empty()) break;
         const std::size_t i = in.u8() % scene.handles.size();
         scene.monitor.remove_obstacle(scene.handles[i]);
+        scene.twin.remove_obstacle(scene.handles[i]);
         scene.handles.erase(scene.handles.begin() + static_cast<std::ptrdiff_t>(i));
         scene.shapes.erase(scene.shapes.begin() + static_cast<std::ptrdiff_t>(i));
         break;
@@ -253,6 +284,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         }
         const clearance::BasePose base{in.bounded(2.0, false), in.bounded(2.0, false), in.bounded(4.0, false)};
         const clearance::KinematicsStatus status = scene.monitor.update(q, base);
+        if (scene.twin.update(q, base) != status) finding("the twin's update status differs");
         const bool finite = q.allFinite();
         if ((status == clearance::KinematicsStatus::kOk) != finite) {
           finding(std::string("update(): status ") + (finite ? "not ok for finite q" : "ok for a NaN in q"));

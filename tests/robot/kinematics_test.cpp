@@ -299,6 +299,20 @@ TEST(Kinematics, JointMotionsHandDerived) {
   EXPECT_LE(rotation_angle(state.X_WL[2].linear(), expected), 1e-15);
 }
 
+// Two arms of three links on a torso (validation/large_robot.h): joints
+// torso 0, left 1-3, right 4-6; by depth the arms alternate.
+TEST(Kinematics, JointsByDepthHandDerived) {
+  validation::LargeRobotOptions options;
+  options.arm_links = 3;
+  testing::TempDir dir;
+  const RobotModel model = load_urdf(dir.write("two_arms.urdf", validation::large_robot_urdf(options)));
+  ASSERT_EQ(model.num_joints(), 7);
+  ASSERT_EQ(model.joints()[1].name, "left_joint_0");
+  ASSERT_EQ(model.joints()[4].name, "right_joint_0");
+  EXPECT_EQ(model.joints_by_depth(), (std::vector<int>{0, 1, 4, 2, 5, 3, 6}));
+  EXPECT_EQ(planar_arm(0.4, 0.3).joints_by_depth(), (std::vector<int>{0, 1, 2}));
+}
+
 TEST(Kinematics, BadInputReportedThroughStatus) {
   const RobotModel model = planar_arm(0.4, 0.3);
   RobotState state(model);

@@ -1111,13 +1111,6 @@ BatchClosest batch_closest(const Capsule& a, const BoxColumns& b, std::size_t be
   return closest_of(a, b, begin, end, table().capsule_box_min(a, soa(b), begin, end));
 }
 
-void AabbColumns::set(std::size_t i, const Aabb& box) noexcept {
-  for (int k = 0; k < 3; ++k) {
-    at(k, i) = box.lower[k];
-    at(3 + k, i) = box.upper[k];
-  }
-}
-
 void batch_gap_squared(const Aabb& box, const AabbColumns& b, std::size_t begin, std::size_t end,
                        double* out) noexcept {
   const double* columns[6];

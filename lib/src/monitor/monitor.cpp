@@ -168,6 +168,13 @@ Monitor::Monitor(RobotModel model, MonitorOptions options) : model_(std::move(mo
   element_shapes_W_.resize(elements_.size());
   element_boxes_.resize(elements_.size());
   element_spheres_.resize(elements_.size());
+  // A ball's radius is the same in every pose (the square root of
+  // bounding_sphere_of, once): place_elements moves only its centre.
+  for (std::size_t e = 0; e < elements_.size(); ++e) {
+    const Link& link = model_.links()[static_cast<std::size_t>(elements_[e].link)];
+    element_spheres_[e].radius =
+        bounding_sphere_of(link.collisions[static_cast<std::size_t>(elements_[e].element)].shape_L).radius;
+  }
   element_box_columns_.reserve(elements_.size());
   for (std::size_t e = 0; e < elements_.size(); ++e) element_box_columns_.push_back(Aabb{});
   element_block_boxes_.resize((elements_.size() + kPairBlock - 1) / kPairBlock);
@@ -536,7 +543,7 @@ void Monitor::place_elements() noexcept {
           if (shape_W == nullptr) shape_W = &element_shapes_W_[e].template emplace<T>(shape_L);
           *shape_W = transformed(X_WL, shape_L);
           element_boxes_[e] = aabb_of(*shape_W);
-          element_spheres_[e] = bounding_sphere_of(*shape_W);
+          element_spheres_[e].centre = bounding_sphere_centre(*shape_W);
         },
         link.collisions[static_cast<std::size_t>(el.element)].shape_L);
     element_box_columns_.set(e, element_boxes_[e]);

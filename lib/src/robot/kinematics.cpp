@@ -99,14 +99,18 @@ KinematicsStatus forward_kinematics(const RobotModel& model, RobotState& state, 
 
   state.X_WL[0] = X_W0;
   const auto& joints = model.joints();
+  // By depth: the joints of one depth on separate chains (two arms) are
+  // independent, so their products overlap instead of waiting on one chain.
+  const std::vector<int>& order = model.joints_by_depth();
   std::array<double, kJointChunk> angle, sine, cosine;
-  for (std::size_t j = 0; j < joints.size(); ++j) {
+  for (std::size_t n = 0; n < order.size(); ++n) {
+    const std::size_t j = static_cast<std::size_t>(order[n]);
     const Joint& joint = joints[j];
-    const std::size_t k = j % kJointChunk;
+    const std::size_t k = n % kJointChunk;
     if (k == 0) {
-      const std::size_t count = std::min(kJointChunk, joints.size() - j);
+      const std::size_t count = std::min(kJointChunk, order.size() - n);
       for (std::size_t i = 0; i < count; ++i) {
-        const Joint& next = joints[j + i];
+        const Joint& next = joints[static_cast<std::size_t>(order[n + i])];
         const bool revolute = next.type == JointType::kRevolute || next.type == JointType::kContinuous;
         angle[i] = revolute ? q[next.q_index] : 0.0;
       }
@@ -114,8 +118,8 @@ KinematicsStatus forward_kinematics(const RobotModel& model, RobotState& state, 
     }
     // X_WC = X_WP * X_PJ * X_JC(q), with X_JC a rotation about or a
     // translation along axis_J.
-    // Written in place: a link's parent comes before it (RobotModel), so the
-    // parent's pose is final and never the child's slot.
+    // Written in place: a link's parent is shallower, so its pose is final
+    // and never the child's slot.
     Eigen::Isometry3d& X_WJ = state.X_WL[static_cast<std::size_t>(joint.child_link)];
     const Eigen::Isometry3d& X_WP = state.X_WL[static_cast<std::size_t>(joint.parent_link)];
     const JointMotion& motion = model.joint_motions()[j];

@@ -143,6 +143,17 @@ RobotModel::RobotModel(std::string name, std::vector<Link> links, std::vector<Jo
     }
     joint_motions_.push_back(motion);
   }
+  // Parents come first (the ordering above), so depths fill in one pass.
+  std::vector<int> depth(links_.size(), 0);
+  for (const Joint& joint : joints_) {
+    depth[static_cast<std::size_t>(joint.child_link)] = depth[static_cast<std::size_t>(joint.parent_link)] + 1;
+  }
+  joints_by_depth_.resize(joints_.size());
+  for (std::size_t j = 0; j < joints_.size(); ++j) joints_by_depth_[j] = static_cast<int>(j);
+  std::stable_sort(joints_by_depth_.begin(), joints_by_depth_.end(), [&](int x, int y) {
+    return depth[static_cast<std::size_t>(joints_[static_cast<std::size_t>(x)].child_link)] <
+           depth[static_cast<std::size_t>(joints_[static_cast<std::size_t>(y)].child_link)];
+  });
   find_adjacent_pairs();
   for (const auto& [a, b] : extra_disabled_pairs) {
     if (a < 0 || b < 0 || a >= num_links() || b >= num_links() || a == b) {

@@ -19,16 +19,26 @@ struct BoundingSphere {
   double radius = 0.0;
 };
 
+/// The centre of bounding_sphere_of(s) (m, world frame). A rigid motion
+/// moves it with the shape and leaves the radius as it was, so a moving
+/// shape's radius can be computed once.
+inline Eigen::Vector3d bounding_sphere_centre(const Sphere& s) noexcept { return s.p_WC; }
+inline Eigen::Vector3d bounding_sphere_centre(const Capsule& s) noexcept { return 0.5 * (s.p_WP + s.p_WQ); }
+inline Eigen::Vector3d bounding_sphere_centre(const Box& s) noexcept { return s.X_WB.translation(); }
+inline Eigen::Vector3d bounding_sphere_centre(const Halfspace&) noexcept { return Eigen::Vector3d::Zero(); }
+
 /// A ball holding `shape` (not the least one for boxes: centre and half
 /// diagonal).
 BoundingSphere bounding_sphere_of(const Shape& shape) noexcept;
-inline BoundingSphere bounding_sphere_of(const Sphere& s) noexcept { return {s.p_WC, s.radius}; }
+inline BoundingSphere bounding_sphere_of(const Sphere& s) noexcept { return {bounding_sphere_centre(s), s.radius}; }
 inline BoundingSphere bounding_sphere_of(const Capsule& s) noexcept {
-  return {0.5 * (s.p_WP + s.p_WQ), 0.5 * (s.p_WQ - s.p_WP).norm() + s.radius};
+  return {bounding_sphere_centre(s), 0.5 * (s.p_WQ - s.p_WP).norm() + s.radius};
 }
-inline BoundingSphere bounding_sphere_of(const Box& s) noexcept { return {s.X_WB.translation(), s.half_extents.norm()}; }
-inline BoundingSphere bounding_sphere_of(const Halfspace&) noexcept {
-  return {Eigen::Vector3d::Zero(), std::numeric_limits<double>::infinity()};
+inline BoundingSphere bounding_sphere_of(const Box& s) noexcept {
+  return {bounding_sphere_centre(s), s.half_extents.norm()};
+}
+inline BoundingSphere bounding_sphere_of(const Halfspace& s) noexcept {
+  return {bounding_sphere_centre(s), std::numeric_limits<double>::infinity()};
 }
 
 /// True when two shapes inside the balls may be at a signed distance

@@ -116,8 +116,14 @@ class BoxColumns : public ColumnStore<15> {
 class AabbColumns : public ColumnStore<6> {
  public:
   void push_back(const Aabb& box) { set(append(), box); }
-  /// Overwrites box i < size().
-  void set(std::size_t i, const Aabb& box) noexcept;
+  /// Overwrites box i < size() (inline: the monitor writes every element's
+  /// box on each update).
+  void set(std::size_t i, const Aabb& box) noexcept {
+    for (int k = 0; k < 3; ++k) {
+      at(k, i) = box.lower[k];
+      at(3 + k, i) = box.upper[k];
+    }
+  }
 };
 
 /// out[i - begin] = gap_squared(box, b[i]) (geometry/aabb.h) for i in

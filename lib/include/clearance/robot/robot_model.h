@@ -135,6 +135,10 @@ class RobotModel {
   int joint_of_position(int i) const noexcept { return q_joints_[static_cast<std::size_t>(i)]; }
   /// One per joint, in joint order.
   const std::vector<JointMotion>& joint_motions() const noexcept { return joint_motions_; }
+  /// Every joint index once, by the depth of its child link (the root's
+  /// children first), joint order within a depth: each joint after its
+  /// parent link's.
+  const std::vector<int>& joints_by_depth() const noexcept { return joints_by_depth_; }
 
   /// Index of the link named `name`, or -1.
   int find_link(const std::string& name) const noexcept;
@@ -174,6 +178,7 @@ class RobotModel {
   std::vector<Joint> joints_;
   std::vector<int> q_joints_;
   std::vector<JointMotion> joint_motions_;
+  std::vector<int> joints_by_depth_;
   void find_adjacent_pairs();
 
   std::vector<int> rigid_body_;
