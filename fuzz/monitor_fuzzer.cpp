@@ -29,6 +29,7 @@
 #include "clearance/monitor/monitor.h"
 #include "clearance/robot/urdf_loader.h"
 #include "fuzz_support.h"
+#include "support/monitor_answers.h"
 #include "support/monitor_oracle.h"
 
 namespace {
@@ -85,22 +86,6 @@ clearance::Shape decode_obstacle(ByteReader& in) {
   }
 }
 
-bool same_body(const clearance::Body& x, const clearance::Body& y) {
-  return x.kind == y.kind && x.link == y.link && x.element == y.element && x.obstacle == y.obstacle &&
-         x.obstacle_set == y.obstacle_set && x.set_element == y.set_element;
-}
-
-// The same pair and result, bit for bit (NaN fields of a missing pair alike).
-bool same_answer(const clearance::MonitorPair& x, const clearance::MonitorPair& y) {
-  const auto same = [](double u, double v) { return u == v || (std::isnan(u) && std::isnan(v)); };
-  const auto same3 = [&](const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
-    return same(u.x(), v.x()) && same(u.y(), v.y()) && same(u.z(), v.z());
-  };
-  return x.pair_class == y.pair_class && same_body(x.a, y.a) && same_body(x.b, y.b) &&
-         same(x.result.distance, y.result.distance) && same3(x.result.p_WA, y.result.p_WA) &&
-         same3(x.result.p_WB, y.result.p_WB) && same3(x.result.n_AB_W, y.result.n_AB_W);
-}
-
 bool near(double have, double want) {
   if (std::isinf(want) || std::isinf(have)) return have == want;
   return std::abs(have - want) <= kTolerance;
@@ -115,7 +100,7 @@ std::string number(double v) {
 
 struct Scene {
   clearance::Monitor monitor{model()};
-  clearance::Monitor twin{model()};  // the same operations, never queried
+  clearance::Monitor twin{model()};                // the same operations, never queried
   std::vector<clearance::ObstacleHandle> handles;  // in the order they were added, live ones
   std::vector<clearance::Shape> shapes;            // handles[i]'s shape
   Eigen::VectorXd q = model().home_configuration();
@@ -156,7 +141,7 @@ struct Scene {
     const clearance::Monitor cold = twin;
     const clearance::ClassMinimums fresh = cold.closest_by_class();
     for (int c = 0; c < clearance::kNumPairClasses; ++c) {
-      if (!same_answer(have[static_cast<std::size_t>(c)], fresh[static_cast<std::size_t>(c)])) {
+      if (!clearance::testing::same_answer(have[static_cast<std::size_t>(c)], fresh[static_cast<std::size_t>(c)])) {
         finding(std::string("closest_by_class ") + clearance::pair_class_name(static_cast<clearance::PairClass>(c)) +
                 ": a never-queried twin answers " + number(fresh[static_cast<std::size_t>(c)].distance()) +
                 ", the monitor " + number(have[static_cast<std::size_t>(c)].distance()) + "; " + describe_scene());

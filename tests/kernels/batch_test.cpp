@@ -448,8 +448,8 @@ TEST(Batch, BlockBoxGaps) {
           }
           double gaps[64];
           std::uint8_t codes[64];
-          const std::size_t count = batch_block_gaps_below(columns, kPairBlock * rows, kPairBlock * cols, pairs,
-                                                           limit2, gaps, codes);
+          const std::size_t count =
+              batch_block_gaps_below(columns, kPairBlock * rows, kPairBlock * cols, pairs, limit2, gaps, codes);
           std::vector<int> expected;
           for (int code = 0; code < 64; ++code) {
             if (((pairs >> code) & 1u) == 0) continue;
@@ -482,13 +482,15 @@ TEST(Batch, BlockBoxGaps) {
 // Sines and cosines against glibc's within 3 ULP, from tiny angles (exact
 // x and 1) through the vector range to beyond it (glibc's own values).
 TEST(Batch, SinCos) {
-  std::vector<double> x = {0.0, -0.0, 1e-300, -1e-20, 9.9e-9, 1e-8, 3.14159265358979323846, -1.5707963267948966,
-                           38999.9, -39000.0, 39000.5, 1e6, -1e15};
+  std::vector<double> x = {
+      0.0,     -0.0,     1e-300,  -1e-20, 9.9e-9, 1e-8, 3.14159265358979323846, -1.5707963267948966,
+      38999.9, -39000.0, 39000.5, 1e6,    -1e15};
   std::mt19937_64 rng(kSeed + 2);
   std::uniform_real_distribution<double> turn(-10.0, 10.0), wide(-39000.0, 39000.0);
   for (int i = 0; i < 20000; ++i) x.push_back(i % 2 == 0 ? turn(rng) : wide(rng));
   const auto ulps = [](double got, double want) {
-    const double ulp = std::max(std::abs(std::nextafter(want, INFINITY) - want), std::numeric_limits<double>::denorm_min());
+    const double ulp =
+        std::max(std::abs(std::nextafter(want, INFINITY) - want), std::numeric_limits<double>::denorm_min());
     return std::abs(got - want) / ulp;
   };
   for_each_target([&] {

@@ -17,6 +17,7 @@
 #include "clearance/robot/urdf_loader.h"
 #include "clearance/validation/large_robot.h"
 #include "support/expect_throw_naming.h"
+#include "support/monitor_answers.h"
 #include "support/monitor_oracle.h"
 #include "support/monitor_scenes.h"
 #include "support/robot_configurations.h"
@@ -28,6 +29,7 @@ namespace {
 using Eigen::Vector3d;
 using testing::expect_throw_naming;
 using testing::random_obstacle;
+using testing::same_answer;
 
 constexpr double kPi = 3.14159265358979323846;
 // Hand-derived distances go through a few rotations and square roots.
@@ -403,9 +405,9 @@ TEST(Monitor, HugeRobotAgreesWithEveryPair) {
     for (const RobotElementPair& p : monitor.robot_element_pairs()) {
       if (p.pair_class != PairClass::kArmArm) continue;
       double& w = want[static_cast<std::size_t>(PairClass::kArmArm)];
-      w = std::min(w, signed_distance(monitor.element_shape(p.a.link, p.a.element),
-                                      monitor.element_shape(p.b.link, p.b.element))
-                          .distance);
+      w = std::min(
+          w, signed_distance(monitor.element_shape(p.a.link, p.a.element), monitor.element_shape(p.b.link, p.b.element))
+                 .distance);
     }
     for (const PairClass c : {PairClass::kArmObstacle, PairClass::kBaseObstacle, PairClass::kArmArm}) {
       EXPECT_EQ(monitor.closest(c).distance(), want[static_cast<std::size_t>(c)])
@@ -563,22 +565,6 @@ TEST(Monitor, BroadPhaseEqualsEveryPair) {
   std::cout << "scenes " << scenes << ", pairs in ranges compared " << compared << "\n";
 }
 
-bool same_body(const Body& x, const Body& y) {
-  return x.kind == y.kind && x.link == y.link && x.element == y.element && x.obstacle == y.obstacle &&
-         x.obstacle_set == y.obstacle_set && x.set_element == y.set_element;
-}
-
-// Bit for bit the same pair and result, NaN fields included.
-bool same_answer(const MonitorPair& x, const MonitorPair& y) {
-  const auto same = [](double u, double v) { return u == v || (std::isnan(u) && std::isnan(v)); };
-  const auto same3 = [&](const Vector3d& u, const Vector3d& v) {
-    return same(u.x(), v.x()) && same(u.y(), v.y()) && same(u.z(), v.z());
-  };
-  return x.pair_class == y.pair_class && same_body(x.a, y.a) && same_body(x.b, y.b) &&
-         same(x.result.distance, y.result.distance) && same3(x.result.p_WA, y.result.p_WA) &&
-         same3(x.result.p_WB, y.result.p_WB) && same3(x.result.n_AB_W, y.result.n_AB_W);
-}
-
 // Each minimum query starts from its class's last answer: a monitor queried
 // all along gives exactly the answers of one never queried before, through
 // small and large motions and obstacles moved, removed and added (their
@@ -588,7 +574,8 @@ TEST(Monitor, AnswersDoNotDependOnEarlierQueries) {
   large.arm_links = 20;
   large.joint_limit = 0.8;
   testing::TempDir dir;
-  for (const std::string& path : {robot_path("dual_arm_box.urdf"), dir.write("large.urdf", validation::large_robot_urdf(large))}) {
+  for (const std::string& path :
+       {robot_path("dual_arm_box.urdf"), dir.write("large.urdf", validation::large_robot_urdf(large))}) {
     SCOPED_TRACE(path);
     Monitor warm(load_urdf(path));
     Monitor twin = warm;  // the same edits and updates, never queried

@@ -4,16 +4,22 @@
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "kernels/batch.cpp"
+// The order matters: foreach_target, highway, then the math functions.
+// clang-format off
 #include <hwy/foreach_target.h>  // must come before highway.h
 #include <hwy/highway.h>
 #include <hwy/contrib/math/math-inl.h>
+// clang-format on
 
 #ifndef CLEARANCE_BATCH_ONCE_
 #define CLEARANCE_BATCH_ONCE_
 
+#include "clearance/kernels/batch.h"
+
 #include <cpuid.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -23,7 +29,6 @@
 #include <limits>
 #include <utility>
 
-#include "clearance/kernels/batch.h"
 #include "clearance/kernels/signed_distance.h"
 #include "kernels/geometry_primitives.h"
 
@@ -770,7 +775,9 @@ std::size_t GapsBelow(const Aabb& box, const double* const* columns, std::size_t
   return count;
 }
 // Row r of `pairs` (bits 8 r to 8 r + 7) pairs box row_first + r with the
-// boxes col_first to col_first + 7, tested N lanes at a time.
+// boxes col_first to col_first + 7, tested N lanes at a time. The row's box
+// is broadcast from the columns here: through MakeBoxGaps (not inlined) and
+// an Aabb, LargeRobotLoop/clearance/100 ran 11.6-11.8 us instead of 7.8.
 std::size_t BlockGapsBelow(const double* const* columns, std::size_t row_first, std::size_t col_first,
                            std::uint64_t pairs, double limit2, double* HWY_RESTRICT gaps,
                            std::uint8_t* HWY_RESTRICT codes) {
@@ -898,7 +905,7 @@ struct Table {
     NAME, RUNS, &NS::SphereSphereDistances, &NS::CapsuleSphereDistances, &NS::BoxSphereDistances,                     \
         &NS::CapsuleCapsuleDistances, &NS::SphereSphereArgMin, &NS::CapsuleSphereArgMin, &NS::BoxSphereArgMin,        \
         &NS::CapsuleCapsuleArgMin, &NS::CapsuleBoxDistances, &NS::CapsuleBoxArgMin, &NS::CapsuleCapsulePairDistances, \
-        &NS::CapsuleSpherePairDistances, &NS::GapSquared, &NS::GapsBelow, &NS::BlockGapsBelow, &NS::SinCos          \
+        &NS::CapsuleSpherePairDistances, &NS::GapSquared, &NS::GapsBelow, &NS::BlockGapsBelow, &NS::SinCos            \
   }
 
 struct CpuFeatures {
@@ -991,6 +998,12 @@ bd::CapsuleSoA soa(const CapsuleColumns& c) {
   bd::CapsuleSoA out{};
   for (int k = 0; k < 7; ++k) out.c[k] = c.column(k);
   return out;
+}
+// The six columns' pointers, as the box-gap loops take them.
+std::array<const double*, 6> columns_of(const AabbColumns& b) noexcept {
+  std::array<const double*, 6> columns;
+  for (int k = 0; k < 6; ++k) columns[static_cast<std::size_t>(k)] = b.column(k);
+  return columns;
 }
 bd::BoxSoA soa(const BoxColumns& b) {
   bd::BoxSoA out{};
@@ -1113,23 +1126,17 @@ BatchClosest batch_closest(const Capsule& a, const BoxColumns& b, std::size_t be
 
 void batch_gap_squared(const Aabb& box, const AabbColumns& b, std::size_t begin, std::size_t end,
                        double* out) noexcept {
-  const double* columns[6];
-  for (int k = 0; k < 6; ++k) columns[k] = b.column(k);
-  table().gap_squared(box, columns, begin, end, out);
+  table().gap_squared(box, columns_of(b).data(), begin, end, out);
 }
 
 std::size_t batch_gaps_below(const Aabb& box, const AabbColumns& b, std::size_t begin, std::size_t end, double limit2,
                              double* gaps, std::uint16_t* candidates) noexcept {
-  const double* columns[6];
-  for (int k = 0; k < 6; ++k) columns[k] = b.column(k);
-  return table().gaps_below(box, columns, begin, end, limit2, gaps, candidates);
+  return table().gaps_below(box, columns_of(b).data(), begin, end, limit2, gaps, candidates);
 }
 
 std::size_t batch_block_gaps_below(const AabbColumns& b, std::size_t row_first, std::size_t col_first,
                                    std::uint64_t pairs, double limit2, double* gaps, std::uint8_t* codes) noexcept {
-  const double* columns[6];
-  for (int k = 0; k < 6; ++k) columns[k] = b.column(k);
-  return table().block_gaps_below(columns, row_first, col_first, pairs, limit2, gaps, codes);
+  return table().block_gaps_below(columns_of(b).data(), row_first, col_first, pairs, limit2, gaps, codes);
 }
 
 void batch_sin_cos(const double* x, std::size_t n, double* sine, double* cosine) noexcept {

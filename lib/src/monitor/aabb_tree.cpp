@@ -373,9 +373,7 @@ int AabbTree::build(int begin, int end) noexcept {
   const double extent = centres.upper[axis] - lo;
   const double scale = extent > 0.0 ? kSahBins / extent : 0.0;
   const auto twice_centre = [&](int id) { return node(id).box.lower[axis] + node(id).box.upper[axis]; };
-  const auto bin_of = [&](int id) {
-    return std::min(kSahBins - 1, static_cast<int>((twice_centre(id) - lo) * scale));
-  };
+  const auto bin_of = [&](int id) { return std::min(kSahBins - 1, static_cast<int>((twice_centre(id) - lo) * scale)); };
 
   const int h = ceil_log2(n);
   const int most = 1 << (h - 1);
@@ -418,8 +416,8 @@ int AabbTree::build(int begin, int end) noexcept {
   auto last = leaves_scratch_.begin() + end;
   int middle = begin + n / 2;
   if (best_bin >= 0) {
-    middle = begin + static_cast<int>(std::partition(first, last, [&](int id) { return bin_of(id) <= best_bin; }) -
-                                      first);
+    middle =
+        begin + static_cast<int>(std::partition(first, last, [&](int id) { return bin_of(id) <= best_bin; }) - first);
   } else {
     std::nth_element(first, leaves_scratch_.begin() + middle, last,
                      [&](int a, int b) { return twice_centre(a) < twice_centre(b); });

@@ -121,7 +121,8 @@ constexpr int kElementsPerGroup = 4;
 // Element gaps a leaf keeps between its two passes; larger groups recompute.
 constexpr std::size_t kCachedGaps = 64;
 // Groups whose boxes an obstacle leaf tests by one batch call, above this
-// many; at most kMaxListedGroups (the list lives on the stack).
+// many (the mobile manipulator's few groups ran 3-4% slower batched); at
+// most kMaxListedGroups (the list lives on the stack).
 constexpr std::size_t kMinBatchedGroups = 8;
 constexpr std::size_t kMaxListedGroups = 512;
 
@@ -560,7 +561,8 @@ void Monitor::place_elements() noexcept {
   }
   Aabb all;
   for (const Aabb& block : element_block_boxes_) all = all.merged(block);
-  robot_extent_ = element_block_boxes_.empty() ? 0.0 : std::max(all.lower.cwiseAbs().maxCoeff(), all.upper.cwiseAbs().maxCoeff());
+  robot_extent_ =
+      element_block_boxes_.empty() ? 0.0 : std::max(all.lower.cwiseAbs().maxCoeff(), all.upper.cwiseAbs().maxCoeff());
   for (std::size_t g = 0; g < arm_groups_.size(); ++g) {
     fit(arm_groups_[g]);
     arm_group_boxes_.set(g, arm_groups_[g].box);
@@ -700,10 +702,10 @@ void Monitor::closest_obstacle(const std::vector<ElementGroup>& groups, const Aa
     std::size_t near_count = 0;
     if (listed && groups.size() > kMinBatchedGroups) {
       std::array<double, kMaxListedGroups + kBatchPadding> group_gaps;
-      const double limit2 = first_pass_bound > 1e-150 ? first_pass_bound * first_pass_bound
-                                                      : std::numeric_limits<double>::infinity();
-      const std::size_t count = batch_gaps_below(obstacle_box, group_boxes, 0, groups.size(), limit2,
-                                                 group_gaps.data(), near_groups.data());
+      const double limit2 =
+          first_pass_bound > 1e-150 ? first_pass_bound * first_pass_bound : std::numeric_limits<double>::infinity();
+      const std::size_t count =
+          batch_gaps_below(obstacle_box, group_boxes, 0, groups.size(), limit2, group_gaps.data(), near_groups.data());
       for (std::size_t i = 0; i < count; ++i) {
         if (gap_may_be_closer_than(group_gaps[near_groups[i]], first_pass_bound)) {
           near_groups[near_count++] = near_groups[i];

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <unordered_set>
 
@@ -149,7 +150,7 @@ RobotModel::RobotModel(std::string name, std::vector<Link> links, std::vector<Jo
     depth[static_cast<std::size_t>(joint.child_link)] = depth[static_cast<std::size_t>(joint.parent_link)] + 1;
   }
   joints_by_depth_.resize(joints_.size());
-  for (std::size_t j = 0; j < joints_.size(); ++j) joints_by_depth_[j] = static_cast<int>(j);
+  std::iota(joints_by_depth_.begin(), joints_by_depth_.end(), 0);
   std::stable_sort(joints_by_depth_.begin(), joints_by_depth_.end(), [&](int x, int y) {
     return depth[static_cast<std::size_t>(joints_[static_cast<std::size_t>(x)].child_link)] <
            depth[static_cast<std::size_t>(joints_[static_cast<std::size_t>(y)].child_link)];

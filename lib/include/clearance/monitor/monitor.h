@@ -52,9 +52,9 @@
 // bound. Each minimum query (closest, closest_by_class) first evaluates
 // its class's last answer and searches within that distance: a robot that
 // moves little between updates is answered sooner. Results are those of
-// checking every pair, whatever was queried before. Adding, moving or removing one obstacle costs
-// O(log n) at worst (balanced by rotations, never rebuilt), and a move that
-// stays inside its grown box O(1).
+// checking every pair, whatever was queried before. Adding, moving or
+// removing one obstacle costs O(log n) at worst (balanced by rotations,
+// never rebuilt), and a move that stays inside its grown box O(1).
 //
 // Obstacle sets: point clouds (perception/point_cloud.h) and shape sets
 // (monitor/shape_set.h: an OctoMap's voxel boxes, a tracker's frame) are
@@ -384,8 +384,8 @@ class Monitor {
   // tree, pruned against the group's box, elements tested at the leaves.
   // One descent of the obstacle tree for all of `groups`, a node's bound
   // being its nearest group box; elements are tested at the leaves.
-  void closest_obstacle(const std::vector<ElementGroup>& groups, const AabbColumns& group_boxes,
-                        PairClass pair_class, MonitorPair& best) const noexcept;
+  void closest_obstacle(const std::vector<ElementGroup>& groups, const AabbColumns& group_boxes, PairClass pair_class,
+                        MonitorPair& best) const noexcept;
   // The closest pair of one class, if strictly closer than best.distance.
   void closest_of_class(PairClass pair_class, MonitorPair& best) const noexcept;
   void search_class(PairClass pair_class, MonitorPair& best) const noexcept;
@@ -394,36 +394,6 @@ class Monitor {
   double hint_bound(PairClass pair_class) const noexcept;
   void keep_hint(PairClass pair_class, const MonitorPair& answer) const noexcept;
 
-  /// A pair of element indices a, b (obstacle classes: element a and
-  /// obstacle slot b), or none. Written by concurrent queries: relaxed
-  /// atomics, since any value read names a pair.
-  class PairHint {
-   public:
-    PairHint() = default;
-    PairHint(const PairHint& other) noexcept : packed_(other.packed_.load(std::memory_order_relaxed)) {}
-    PairHint& operator=(const PairHint& other) noexcept {
-      packed_.store(other.packed_.load(std::memory_order_relaxed), std::memory_order_relaxed);
-      return *this;
-    }
-    /// False when none.
-    bool get(int& a, int& b) const noexcept {
-      const std::uint64_t v = packed_.load(std::memory_order_relaxed);
-      if (v == kNone) return false;
-      a = static_cast<int>(v >> 32);
-      b = static_cast<int>(v & 0xFFFFFFFFu);
-      return true;
-    }
-    void set(int a, int b) noexcept {
-      packed_.store(static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32 | static_cast<std::uint32_t>(b),
-                    std::memory_order_relaxed);
-    }
-
-   private:
-    static constexpr std::uint64_t kNone = ~std::uint64_t{0};
-    std::atomic<std::uint64_t> packed_{kNone};
-  };
-  mutable std::array<PairHint, kNumPairClasses> hints_;
-  double robot_extent_ = 0.0;  // largest |coordinate| of the elements' boxes (m)
   void closest_robot_pair(PairClass pair_class, MonitorPair& best) const noexcept;
 
   RobotModel model_;
@@ -455,6 +425,37 @@ class Monitor {
   std::vector<ElementGroup> base_groups_;
   AabbColumns arm_group_boxes_;   // arm_groups_[g].box
   AabbColumns base_group_boxes_;  // base_groups_[g].box
+
+  /// A pair of element indices a, b (obstacle classes: element a and
+  /// obstacle slot b), or none. Written by concurrent queries: relaxed
+  /// atomics, since any value read names a pair.
+  class PairHint {
+   public:
+    PairHint() = default;
+    PairHint(const PairHint& other) noexcept : packed_(other.packed_.load(std::memory_order_relaxed)) {}
+    PairHint& operator=(const PairHint& other) noexcept {
+      packed_.store(other.packed_.load(std::memory_order_relaxed), std::memory_order_relaxed);
+      return *this;
+    }
+    /// False when none.
+    bool get(int& a, int& b) const noexcept {
+      const std::uint64_t v = packed_.load(std::memory_order_relaxed);
+      if (v == kNone) return false;
+      a = static_cast<int>(v >> 32);
+      b = static_cast<int>(v & 0xFFFFFFFFu);
+      return true;
+    }
+    void set(int a, int b) noexcept {
+      packed_.store(static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32 | static_cast<std::uint32_t>(b),
+                    std::memory_order_relaxed);
+    }
+
+   private:
+    static constexpr std::uint64_t kNone = ~std::uint64_t{0};
+    std::atomic<std::uint64_t> packed_{kNone};
+  };
+  mutable std::array<PairHint, kNumPairClasses> hints_;
+  double robot_extent_ = 0.0;  // largest |coordinate| of the elements' boxes (m)
 
   // Obstacles, dense: slot i holds obstacles_[i] named obstacle_handles_[i].
   std::vector<Shape> obstacles_;
