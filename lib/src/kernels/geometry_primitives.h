@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "clearance/geometry/shapes.h"
 #include "clearance/kernels/signed_distance_result.h"
 
 namespace clearance::detail {
@@ -32,6 +33,24 @@ constexpr double kCapsuleBoxTouchTolerance = 1e-13;
 /// A length below this fraction of the magnitude of the coordinates that
 /// produced it is rounding noise: points that close count as coincident.
 constexpr double kCoincidentRelative = 1e-14;
+
+/// Squared lengths above this are never coincident in the valid range
+/// (coordinates within ±kMaxCoordinate, shapes.h): a kernel tests them
+/// against kCoincidentRelative · coordinates only below it, which saves
+/// finding the largest coordinate on the common path.
+constexpr double kNeverCoincidentSquared =
+    (kCoincidentRelative * kMaxCoordinate) * (kCoincidentRelative * kMaxCoordinate);
+
+/// Whether a closest-point offset of squared length `offset_squared` and
+/// length `offset_norm` is long enough to give a normal: above the rounding
+/// of the coordinates that produced it (the largest magnitude among the
+/// points, computed only when needed) and normalisable.
+template <class... Points>
+inline bool offset_gives_normal(double offset_norm, double offset_squared, const Points&... points) noexcept {
+  if (offset_squared > kNeverCoincidentSquared) return true;
+  const double coordinates = std::max({points.cwiseAbs().maxCoeff()...});
+  return offset_norm > kCoincidentRelative * coordinates && offset_squared > kNormalisableSquaredNorm;
+}
 
 /// v with its component along `axis` removed (axis non-zero): exactly the
 /// direction a closest-point offset must have at a segment's interior point,
