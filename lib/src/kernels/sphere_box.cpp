@@ -5,7 +5,7 @@
 namespace clearance {
 
 SignedDistanceResult signed_distance(const Sphere& a, const Box& b) noexcept {
-  const Eigen::Matrix3d& R_WB = b.X_WB.linear();
+  const auto R_WB = b.X_WB.linear();
   const Eigen::Vector3d& h = b.half_extents;
   const Eigen::Vector3d p_BC = R_WB.transpose() * (a.p_WC - b.X_WB.translation());
   const Eigen::Vector3d p_BClosest = detail::clamp_to_box(p_BC, h);
@@ -18,34 +18,32 @@ SignedDistanceResult signed_distance(const Sphere& a, const Box& b) noexcept {
     // chain of dependent steps (the kernel is latency-bound).
     const Eigen::Vector3d d_W = R_WB * d_B;
     const Eigen::Vector3d n_AB_W = d_W * detail::inverse_of_root(centre_distance, squared_distance);
-    const Eigen::Vector3d p_WB = b.X_WB * p_BClosest;
+    // The closest point as the centre plus the rotated offset rather than
+    // X_WB · p_BClosest: one rotation fewer, and the same rounding (both are
+    // off by ~1e-16 of the coordinates).
+    const Eigen::Vector3d p_WB = a.p_WC + d_W;
     const Eigen::Vector3d p_WA = a.p_WC + a.radius * n_AB_W;
     return detail::make_result(centre_distance - a.radius, p_WA, p_WB, n_AB_W);
   }
   // Centre inside or on the surface. Distance to the face on the centre's
   // side of each axis (the + side when the centre is on the mid-plane).
-  Eigen::Vector3d side;
-  Eigen::Vector3d face_distance;
-  for (int i = 0; i < 3; ++i) {
-    side[i] = p_BC[i] < 0.0 ? -1.0 : 1.0;
-    face_distance[i] = std::max(0.0, h[i] - std::abs(p_BC[i]));
-  }
-  int nearest = 0;
-  for (int i = 1; i < 3; ++i) {
-    if (face_distance[i] < face_distance[nearest]) nearest = i;
-  }
+  const Eigen::Vector3d face_distance = (h - p_BC.cwiseAbs()).cwiseMax(0.0);
+  // The nearest face, the lowest axis on a tie; selects, not branches: the
+  // axis is data.
+  int nearest = face_distance[1] < face_distance[0] ? 1 : 0;
+  nearest = face_distance[2] < face_distance[nearest] ? 2 : nearest;
   const double depth_of_centre = face_distance[nearest];
-  Eigen::Vector3d outward_B = Eigen::Vector3d::Zero();
+  Eigen::Vector3d outward_W;
   if (depth_of_centre > 0.0) {
-    outward_B[nearest] = side[nearest];
+    outward_W = std::copysign(1.0, p_BC[nearest] + 0.0) * R_WB.col(nearest);
   } else {
     // On the surface: mean of the outward normals of the faces through the centre.
+    Eigen::Vector3d outward_B = Eigen::Vector3d::Zero();
     for (int i = 0; i < 3; ++i) {
-      if (face_distance[i] == 0.0) outward_B[i] = side[i];
+      if (face_distance[i] == 0.0) outward_B[i] = p_BC[i] < 0.0 ? -1.0 : 1.0;
     }
-    outward_B.normalize();
+    outward_W = R_WB * outward_B.normalized();
   }
-  const Eigen::Vector3d outward_W = R_WB * outward_B;
   const Eigen::Vector3d p_WB = a.p_WC + depth_of_centre * outward_W;
   const Eigen::Vector3d p_WA = a.p_WC - a.radius * outward_W;
   return detail::make_result(-(depth_of_centre + a.radius), p_WA, p_WB, -outward_W);
