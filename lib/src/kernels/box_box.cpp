@@ -776,10 +776,95 @@ inline bool certified(const CandidatePair& c, const Vector3d& a, const Vector3d&
 // equals that axis's separation, a lower bound, so it is optimal with no
 // check; (3) a few more projection rounds. Else the full enumeration (~2% of
 // random separated pairs; in the benchmark pool 59% stop at the first guess).
+// The alternating projections' state: the pair, which projection comes
+// next, the steps taken and whether the pair is certified.
+struct Alternation {
+  CandidatePair c;
+  bool onto_b = false;
+  int step = 0;
+  bool found = false;
+};
+
+inline void alternate(const Matrix3d& R, const Vector3d& t, const Vector3d& a, const Vector3d& b, double tolerance,
+                      int steps, Alternation* s) noexcept {
+  for (; s->step < steps && !s->found; ++s->step, s->onto_b = !s->onto_b) {
+    if (s->onto_b) {
+      project_onto_b(R, t, b, &s->c);
+    } else {
+      project_onto_a(R, t, a, &s->c);
+    }
+    s->found = certified(s->c, a, b, tolerance);
+  }
+}
+
+// closest_separated once its first guess and two alternation steps are not
+// certified: the support edges of the most separating cross axis, more
+// projection rounds, else the enumeration.
+[[gnu::noinline]] void closest_separated_rest(const Matrix3d& R, const Vector3d& t, const Vector3d& a,
+                                              const Vector3d& b, const BestAxis& best, bool edges_examined,
+                                              double scale, bool tied_support, Alternation* s, Vector3d* q_A,
+                                              Vector3d* q_B, Vector3d* u_A) noexcept {
+  // The most separating cross axis and its support edges.
+  double sep = -best.overlap;
+  int best_i = -1;
+  int best_j = -1;
+  Vector3d n_edge = best.n_A;
+  double sin_sq = 0.0;
+  if (edges_examined) {
+    if (best.kind == AxisKind::kEdge) {
+      best_i = best.i;
+      best_j = best.j;
+      sin_sq = R(next(best_i), best_j) * R(next(best_i), best_j) + R(prev(best_i), best_j) * R(prev(best_i), best_j);
+    }
+  } else {
+    for_each_edge_axis([&](auto I, auto J) {
+      constexpr int i = decltype(I)::value;
+      constexpr int j = decltype(J)::value;
+      if (a[i] == 0.0 || b[j] == 0.0) return;  // a zero-length edge is a vertex
+      const EdgeAxis axis = edge_axis<i, j>(R, t, a, b);
+      const double raw = axis.raw_overlap;
+      // sep(u) = −raw / |u| > sep ⇔ raw < 0 and raw² > sep² |u|².
+      if (axis.norm_sq <= kMinEdgeAxisSquaredNorm || raw >= 0.0 || raw * raw <= sep * sep * axis.norm_sq) {
+        return;
+      }
+      const double inv_norm = 1.0 / std::sqrt(axis.norm_sq);
+      sep = -raw * inv_norm;
+      best_i = i;
+      best_j = j;
+      sin_sq = axis.norm_sq;
+      n_edge = edge_normal(axis, i, inv_norm);
+    });
+  }
+  if (best_i >= 0) {
+    const EdgeCrossing crossing = support_edge_crossing(R, t, a, b, best_i, best_j, n_edge, sin_sq);
+    if (crossing.usable && crossing.interior) {
+      *q_A = crossing.p_A;
+      *q_B = crossing.p_B;
+      *u_A = crossing.p_B - crossing.p_A;
+      return;
+    }
+  }
+  alternate(R, t, a, b, kCertificateTolerance * scale, 2 * kProjectionRounds, s);
+  if (s->found) {
+    // As in closest_separated.
+    if (tied_support || s->step > 0) {
+      project_onto_b(R, t, b, &s->c);
+      project_onto_a(R, t, a, &s->c);
+    }
+    *q_A = s->c.p_A;
+    *q_B = t + R * s->c.q;
+    *u_A = s->c.u;
+    return;
+  }
+  closest_by_enumeration(R, t, a, b, kPruneSlack * scale, q_A, q_B);
+  *u_A = *q_B - *q_A;
+}
+
 void closest_separated(const Matrix3d& R, const Vector3d& t, const Vector3d& a, const Vector3d& b, const BestAxis& best,
                        bool edges_examined, double scale, Vector3d* q_A, Vector3d* q_B, Vector3d* u_A) noexcept {
   const double tolerance = kCertificateTolerance * scale;
-  CandidatePair c;
+  Alternation s;
+  CandidatePair& c = s.c;
   // A support set wider than a vertex (an axis of the box perpendicular to
   // n to kSupportTie) makes the vertex an arbitrary end of it. The
   // certificate bounds the distance, not the witnesses: far apart, a witness
@@ -803,82 +888,27 @@ void closest_separated(const Matrix3d& R, const Vector3d& t, const Vector3d& a, 
     }
     project_onto_a(R, t, a, &c);
   }
-  bool found = certified(c, a, b, tolerance);
+  s.found = certified(c, a, b, tolerance);
   // Alternate, starting with the projection not done first: a round or
   // two settles most vertex–edge and edge–vertex pairs.
-  bool onto_b = best.kind != AxisKind::kFaceB;
-  int step = 0;
-  auto alternate = [&](int steps) {
-    for (; step < steps && !found; ++step, onto_b = !onto_b) {
-      if (onto_b) {
-        project_onto_b(R, t, b, &c);
-      } else {
-        project_onto_a(R, t, a, &c);
-      }
-      found = certified(c, a, b, tolerance);
-    }
-  };
-  alternate(2);
-  if (!found) {
-    // The most separating cross axis and its support edges.
-    double sep = -best.overlap;
-    int best_i = -1;
-    int best_j = -1;
-    Vector3d n_edge = best.n_A;
-    double sin_sq = 0.0;
-    if (edges_examined) {
-      if (best.kind == AxisKind::kEdge) {
-        best_i = best.i;
-        best_j = best.j;
-        sin_sq = R(next(best_i), best_j) * R(next(best_i), best_j) + R(prev(best_i), best_j) * R(prev(best_i), best_j);
-      }
-    } else {
-      for_each_edge_axis([&](auto I, auto J) {
-        constexpr int i = decltype(I)::value;
-        constexpr int j = decltype(J)::value;
-        if (a[i] == 0.0 || b[j] == 0.0) return;  // a zero-length edge is a vertex
-        const EdgeAxis axis = edge_axis<i, j>(R, t, a, b);
-        const double raw = axis.raw_overlap;
-        // sep(u) = −raw / |u| > sep ⇔ raw < 0 and raw² > sep² |u|².
-        if (axis.norm_sq <= kMinEdgeAxisSquaredNorm || raw >= 0.0 || raw * raw <= sep * sep * axis.norm_sq) {
-          return;
-        }
-        const double inv_norm = 1.0 / std::sqrt(axis.norm_sq);
-        sep = -raw * inv_norm;
-        best_i = i;
-        best_j = j;
-        sin_sq = axis.norm_sq;
-        n_edge = edge_normal(axis, i, inv_norm);
-      });
-    }
-    if (best_i >= 0) {
-      const EdgeCrossing crossing = support_edge_crossing(R, t, a, b, best_i, best_j, n_edge, sin_sq);
-      if (crossing.usable && crossing.interior) {
-        *q_A = crossing.p_A;
-        *q_B = crossing.p_B;
-        *u_A = crossing.p_B - crossing.p_A;
-        return;
-      }
-    }
-    alternate(2 * kProjectionRounds);
-  }
-  if (found) {
-    // A certified pair from a tied support set, or from the alternation
-    // (whose last projection leaves the other point lagging): one more
-    // projection onto B and back lands on the closest point of the edge or
-    // face it lies on (kernels_fuzzer found witnesses 1.2e-7 m off along an
-    // edge 4.9e-4 rad from parallel, the distance right).
-    if (tied_support || step > 0) {
-      project_onto_b(R, t, b, &c);
-      project_onto_a(R, t, a, &c);
-    }
-    *q_A = c.p_A;
-    *q_B = t + R * c.q;
-    *u_A = c.u;  // free of the rounding of the far-apart witnesses
+  s.onto_b = best.kind != AxisKind::kFaceB;
+  alternate(R, t, a, b, tolerance, 2, &s);
+  if (!s.found) {
+    closest_separated_rest(R, t, a, b, best, edges_examined, scale, tied_support, &s, q_A, q_B, u_A);
     return;
   }
-  closest_by_enumeration(R, t, a, b, kPruneSlack * scale, q_A, q_B);
-  *u_A = *q_B - *q_A;
+  // A certified pair from a tied support set, or from the alternation
+  // (whose last projection leaves the other point lagging): one more
+  // projection onto B and back lands on the closest point of the edge or
+  // face it lies on (kernels_fuzzer found witnesses 1.2e-7 m off along an
+  // edge 4.9e-4 rad from parallel, the distance right).
+  if (tied_support || s.step > 0) {
+    project_onto_b(R, t, b, &c);
+    project_onto_a(R, t, a, &c);
+  }
+  *q_A = c.p_A;
+  *q_B = t + R * c.q;
+  *u_A = c.u;  // free of the rounding of the far-apart witnesses
 }
 
 // Separated boxes whose best axis is a face and whose other box's support
@@ -916,49 +946,45 @@ bool separated_faces_parallel(const Matrix3d& R, const Vector3d& t, const Vector
   return true;
 }
 
-}  // namespace
+// Row k of M x as Eigen's 3x3 matrix-vector product sums it (rows 0 and 1
+// in one packet, left to right; row 2 by its scalar reduction, p0 + (p1 +
+// p2)), so that the scalar fast path reproduces the other paths bit for bit.
+inline double row_times(const double (&m)[3][3], int k, const double (&x)[3]) noexcept {
+  const double p0 = m[k][0] * x[0];
+  const double p1 = m[k][1] * x[1];
+  const double p2 = m[k][2] * x[2];
+  return k < 2 ? (p0 + p1) + p2 : p0 + (p1 + p2);
+}
 
-SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcept {
-  // Everything below is in A's frame: B's axes are the columns of R and its
-  // centre is t.
-  const Matrix3d R_WA = box_a.X_WB.linear();
-  const Vector3d p_WAo = box_a.X_WB.translation();
-  const Matrix3d R = R_WA.transpose() * box_b.X_WB.linear();
-  const Vector3d t = R_WA.transpose() * (box_b.X_WB.translation() - p_WAo);
-  const Vector3d& a = box_a.half_extents;
-  const Vector3d& b = box_b.half_extents;
-  const Matrix3d abs_R = R.cwiseAbs();
-  const double scale = a.sum() + b.sum() + t.cwiseAbs().sum();
-  const double contact_gap = kContactTolerance * scale;
-
-  // --- 1. Separating axes. overlap(u) = h_A(u) + h_B(u) − |t · u| is how far
-  // B must move along ±u to clear A; it is negative when u separates.
+// What the face axes leave for the other paths: B's pose in A's frame, the
+// scale and the best face axis.
+struct FacePass {
+  Matrix3d R_WA;
+  Vector3d p_WAo;
+  Matrix3d R;
+  Vector3d t;
+  Matrix3d abs_R;
+  Vector3d t_B;
+  double scale;
+  double contact_gap;
   BestAxis best;
-  for (int i = 0; i < 3; ++i) {
-    const double r_b = b.dot(abs_R.row(i));
-    const double overlap = a[i] + r_b - std::abs(t[i]);
-    if (overlap < best.overlap) {
-      best.overlap = overlap;
-      best.kind = AxisKind::kFaceA;
-      best.i = i;
-    }
-  }
-  const Vector3d t_B = R.transpose() * t;  // B's centre on B's axes
-  for (int j = 0; j < 3; ++j) {
-    const double r_a = a.dot(abs_R.col(j));
-    const double overlap = b[j] + r_a - std::abs(t_B[j]);
-    if (overlap < best.overlap) {
-      best.overlap = overlap;
-      best.kind = AxisKind::kFaceB;
-      best.j = j;
-    }
-  }
-  // The best face's normal, built once.
-  if (best.kind == AxisKind::kFaceA) {
-    best.n_A = Vector3d::Unit(best.i) * sign_of(t[best.i]);
-  } else {
-    best.n_A = R.col(best.j) * sign_of(t_B[best.j]);
-  }
+};
+
+// The cases signed_distance's scalar paths leave: separated along a face
+// with a tied support set, separated along an edge axis, and the contacts
+// that common_contact does not take. Out of line, so that the common cases
+// stay short functions.
+[[gnu::noinline]] SignedDistanceResult general_case(const FacePass& pass, const Vector3d& a,
+                                                    const Vector3d& b) noexcept {
+  const Matrix3d& R_WA = pass.R_WA;
+  const Vector3d& p_WAo = pass.p_WAo;
+  const Matrix3d& R = pass.R;
+  const Vector3d& t = pass.t;
+  const Matrix3d& abs_R = pass.abs_R;
+  const Vector3d& t_B = pass.t_B;
+  const double scale = pass.scale;
+  const double contact_gap = pass.contact_gap;
+  BestAxis best = pass.best;
   const bool edges_examined = -best.overlap <= contact_gap;
   EdgeAxisTable table;  // filled when edges_examined
   if (edges_examined) {
@@ -1108,6 +1134,357 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
   result.p_WB = R_WA * q_B + p_WAo;
   result.n_AB_W = R_WA * n_A;
   return result;
+}
+
+// The contacts of overlapping or touching boxes in their common forms, on
+// the scalars of signed_distance and in the operation order of the Eigen
+// code in general_case, so that the answer is the same bit for bit: the 15
+// axes as edge_axis_table and its selection, then a face axis whose other
+// box has a single support vertex over the face (face_contact with no tied
+// axis), or an edge axis whose support edges cross inside both
+// (support_edge_crossing, usable and interior). Returns false, writing
+// nothing, for every other case (general_case answers it).
+[[gnu::noinline]] bool common_contact(const double (&R_WA)[3][3], const double* p_WAo, const double (&R)[3][3],
+                                      const double (&abs_R)[3][3], const double (&t)[3], const double (&t_B)[3],
+                                      const double* a, const double* b, double scale, BestAxis best,
+                                      SignedDistanceResult* result) noexcept {
+  // edge_axis_table.
+  double R_sq[3][3];
+  double cross_abs[3][3];  // |(c_k × c_{k+1})[i]|
+  for (int i = 0; i < 3; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      R_sq[i][k] = R[i][k] * R[i][k];
+      const int i1 = next(i);
+      const int i2 = prev(i);
+      const int k1 = next(k);
+      cross_abs[i][k] = std::abs(R[i1][k] * R[i2][k1] - R[i2][k] * R[i1][k1]);
+    }
+  }
+  double threshold = best.overlap - kAxisTieTolerance * scale;
+  double threshold_sq = signed_square(threshold);
+  double best_inv_norm = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const int i1 = next(i);
+    const int i2 = prev(i);
+    for (int j = 0; j < 3; ++j) {
+      const int j2 = prev(j);
+      const double h_a = a[i1] * abs_R[i2][j] + a[i2] * abs_R[i1][j];
+      const double h_b = b[next(j)] * cross_abs[i][j] + b[j2] * cross_abs[i][j2];
+      const double t_u = R[i1][j] * t[i2] - R[i2][j] * t[i1];
+      const double raw = h_a + h_b - std::abs(t_u);
+      const double norm_sq = R_sq[i2][j] + R_sq[i1][j];
+      if ((raw >= 0.0) & (raw * raw >= threshold_sq * norm_sq)) continue;
+      if (norm_sq <= kMinEdgeAxisSquaredNorm) continue;
+      const double inv_norm = 1.0 / std::sqrt(norm_sq);
+      const double overlap = raw * inv_norm;
+      if (overlap < threshold) {
+        threshold = overlap;
+        threshold_sq = signed_square(overlap);
+        best.overlap = overlap;
+        best.kind = AxisKind::kEdge;
+        best.i = i;
+        best.j = j;
+        best_inv_norm = inv_norm;
+      }
+    }
+  }
+  const double depth = best.overlap;
+  if (-depth > kContactTolerance * scale) return false;  // separated along an edge axis
+  double q_A[3];
+  double q_B[3];
+  double n_A[3];
+  if (best.kind == AxisKind::kEdge) {
+    const int i = best.i;
+    const int j = best.j;
+    const int i1 = next(i);
+    const int i2 = prev(i);
+    const int j1 = next(j);
+    const int j2 = prev(j);
+    // edge_axis_normal, then support_edge_crossing.
+    const double t_u = R[i1][j] * t[i2] - R[i2][j] * t[i1];
+    const double n_scale = best_inv_norm * sign_of(t_u);
+    n_A[i] = 0.0;
+    n_A[i1] = -R[i2][j] * n_scale;
+    n_A[i2] = R[i1][j] * n_scale;
+    const double sin_sq = R[i1][j] * R[i1][j] + R[i2][j] * R[i2][j];
+    const double g1 = R[0][j1] * n_A[0] + R[1][j1] * n_A[1] + R[2][j1] * n_A[2];
+    const double g2 = R[0][j2] * n_A[0] + R[1][j2] * n_A[1] + R[2][j2] * n_A[2];
+    if (sin_sq < kMinCrossingSinSquared || std::abs(n_A[i1]) <= kSupportTie || std::abs(n_A[i2]) <= kSupportTie ||
+        std::abs(g1) <= kSupportTie || std::abs(g2) <= kSupportTie) {
+      return false;
+    }
+    double p0[3];
+    p0[i] = 0.0;
+    p0[i1] = std::copysign(a[i1], n_A[i1]);
+    p0[i2] = std::copysign(a[i2], n_A[i2]);
+    const double b1 = std::copysign(b[j1], g1);
+    const double b2 = std::copysign(b[j2], g2);
+    double w[3];
+    for (int k = 0; k < 3; ++k) w[k] = p0[k] - (t[k] - R[k][j1] * b1 - R[k][j2] * b2);
+    const double w_c = w[0] * R[0][j] + w[1] * R[1][j] + w[2] * R[2][j];
+    const double cos_t = R[i][j];
+    const double s = (cos_t * w_c - w[i]) / sin_sq;
+    const double tau = (w_c - cos_t * w[i]) / sin_sq;
+    if (!((std::abs(s) <= a[i]) & (std::abs(tau) <= b[j]))) return false;
+    for (int k = 0; k < 3; ++k) q_A[k] = p0[k];
+    q_A[i] = std::min(a[i], std::max(-a[i], s));
+    for (int k = 0; k < 3; ++k) q_B[k] = q_A[k] - depth * n_A[k];
+  } else {
+    // face_contact with reference A (p_ri = t, R_ri = R) or B (p_ri = −t_B,
+    // R_ri = R^T), for an incident support vertex over the face.
+    const bool face_a = best.kind == AxisKind::kFaceA;
+    const int axis = face_a ? best.i : best.j;
+    const double face_sign = sign_of(face_a ? t[axis] : t_B[axis]);
+    const double sign = face_a ? face_sign : -face_sign;  // the reference face's outward normal
+    const double* h_ref = face_a ? a : b;
+    const double* h_inc = face_a ? b : a;
+    double p_ri[3];
+    double R_ri[3][3];
+    for (int r = 0; r < 3; ++r) {
+      p_ri[r] = face_a ? t[r] : -t_B[r];
+      for (int c = 0; c < 3; ++c) R_ri[r][c] = face_a ? R[r][c] : R[c][r];
+    }
+    const double tie_height = kSupportTieHeight * ((h_ref[0] + h_ref[1] + h_ref[2]) + (h_inc[0] + h_inc[1] + h_inc[2]) +
+                                                   (std::abs(p_ri[0]) + std::abs(p_ri[1]) + std::abs(p_ri[2])));
+    double centre[3] = {p_ri[0], p_ri[1], p_ri[2]};
+    for (int k = 0; k < 3; ++k) {
+      if (h_inc[k] == 0.0) continue;
+      const double g = -sign * R_ri[axis][k];
+      if (std::abs(g) <= kSupportTie || std::abs(g) * h_inc[k] <= tie_height) return false;  // an edge or a face
+      const double s = std::copysign(1.0, g);
+      for (int r = 0; r < 3; ++r) centre[r] += s * (R_ri[r][k] * h_inc[k]);
+    }
+    const int u = next(axis);
+    const int v = prev(axis);
+    if (!(std::abs(centre[u]) <= h_ref[u] && std::abs(centre[v]) <= h_ref[v])) return false;  // not over the face
+    double q_ref[3];
+    q_ref[axis] = sign * h_ref[axis];
+    q_ref[u] = centre[u];
+    q_ref[v] = centre[v];
+    if (face_a) {
+      for (int k = 0; k < 3; ++k) {
+        n_A[k] = k == axis ? face_sign : 0.0;
+        q_A[k] = q_ref[k];
+        q_B[k] = q_A[k] - depth * n_A[k];
+      }
+    } else {
+      for (int k = 0; k < 3; ++k) {
+        n_A[k] = R[k][axis] * face_sign;
+        q_B[k] = t[k] + row_times(R, k, q_ref);
+        q_A[k] = q_B[k] + depth * n_A[k];
+      }
+    }
+  }
+  result->distance = 0.0 - depth;  // no −0
+  for (int r = 0; r < 3; ++r) {
+    result->p_WA[r] = row_times(R_WA, r, q_A) + p_WAo[r];
+    result->p_WB[r] = row_times(R_WA, r, q_B) + p_WAo[r];
+    result->n_AB_W[r] = row_times(R_WA, r, n_A);
+  }
+  return true;
+}
+
+}  // namespace
+
+SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcept {
+  // Everything below is in A's frame: B's axes are the columns of R and its
+  // centre is t. Written on scalars, in the operation order of the Eigen
+  // expressions the other paths use (dot products summed left to right), so
+  // every path sees the same R, t and overlaps bit for bit. (Separated pairs
+  // certified at the first guess took 68 ns with the Eigen code, 45 so.)
+  const auto& X_A = box_a.X_WB.matrix();
+  const auto& X_B = box_b.X_WB.matrix();
+  const double* A = X_A.data();  // column-major 4x4: (r, c) at 4c + r
+  const double* B = X_B.data();
+  const double* a = box_a.half_extents.data();
+  const double* b = box_b.half_extents.data();
+  double R_WA[3][3];
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) R_WA[r][c] = A[4 * c + r];
+  }
+  double R[3][3];
+  double t[3];
+  const double d[3] = {B[12] - A[12], B[13] - A[13], B[14] - A[14]};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j)
+      R[i][j] = A[4 * i] * B[4 * j] + A[4 * i + 1] * B[4 * j + 1] + A[4 * i + 2] * B[4 * j + 2];
+    t[i] = A[4 * i] * d[0] + A[4 * i + 1] * d[1] + A[4 * i + 2] * d[2];
+  }
+  double abs_R[3][3];
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) abs_R[i][j] = std::abs(R[i][j]);
+  }
+  const double scale = (a[0] + a[1] + a[2]) + (b[0] + b[1] + b[2]) + (std::abs(t[0]) + std::abs(t[1]) + std::abs(t[2]));
+  const double contact_gap = kContactTolerance * scale;
+
+  // --- 1. Separating axes. overlap(u) = h_A(u) + h_B(u) − |t · u| is how far
+  // B must move along ±u to clear A; it is negative when u separates.
+  BestAxis best;
+  for (int i = 0; i < 3; ++i) {
+    const double r_b = b[0] * abs_R[i][0] + (b[1] * abs_R[i][1] + b[2] * abs_R[i][2]);  // as Eigen's strided dot
+    const double overlap = a[i] + r_b - std::abs(t[i]);
+    if (overlap < best.overlap) {
+      best.overlap = overlap;
+      best.kind = AxisKind::kFaceA;
+      best.i = i;
+    }
+  }
+  double t_B[3];  // B's centre on B's axes
+  for (int j = 0; j < 3; ++j) {
+    t_B[j] = R[0][j] * t[0] + R[1][j] * t[1] + R[2][j] * t[2];
+    const double r_a = a[0] * abs_R[0][j] + a[1] * abs_R[1][j] + a[2] * abs_R[2][j];
+    const double overlap = b[j] + r_a - std::abs(t_B[j]);
+    if (overlap < best.overlap) {
+      best.overlap = overlap;
+      best.kind = AxisKind::kFaceB;
+      best.j = j;
+    }
+  }
+  const bool face_a = best.kind == AxisKind::kFaceA;
+  const double face_sign = sign_of(face_a ? t[best.i] : t_B[best.j]);
+
+  // Separated along the best face, beyond the contact tolerance, with the
+  // other box's support along it a single vertex (no axis tied, as in
+  // separated_faces_parallel's first test): the first guess of
+  // closest_separated, the support vertex projected onto the face's box, is
+  // certified for most such pairs and is then the answer, computed here as
+  // project_onto_a / project_onto_b and certified() do.
+  if (-best.overlap > contact_gap) {
+    const double tie_height = kSupportTieHeight * scale;
+    bool tied = false;
+    for (int k = 0; k < 3; ++k) {
+      const double g = face_a ? R[best.i][k] : R[k][best.j];
+      tied |= std::abs(g) <= kSupportTie || std::abs(g) * (face_a ? b[k] : a[k]) <= tie_height;
+    }
+    if (!tied) {
+      // The pair as in CandidatePair; p_B = t + R q is formed when needed.
+      double p_A[3];
+      double q[3];
+      double u[3];
+      double v[3];
+      const auto onto_a = [&] {  // project_onto_a
+        for (int k = 0; k < 3; ++k) {
+          const double p_B = t[k] + row_times(R, k, q);
+          p_A[k] = std::min(std::max(p_B, -a[k]), a[k]);
+          u[k] = p_B - p_A[k];
+        }
+        for (int k = 0; k < 3; ++k) v[k] = R[0][k] * u[0] + R[1][k] * u[1] + R[2][k] * u[2];
+      };
+      const auto onto_b = [&] {  // project_onto_b
+        const double w[3] = {p_A[0] - t[0], p_A[1] - t[1], p_A[2] - t[2]};
+        for (int k = 0; k < 3; ++k) {
+          const double x = R[0][k] * w[0] + R[1][k] * w[1] + R[2][k] * w[2];
+          q[k] = std::min(std::max(x, -b[k]), b[k]);
+          v[k] = q[k] - x;
+        }
+        for (int k = 0; k < 3; ++k) u[k] = row_times(R, k, v);
+      };
+      const double tolerance = kCertificateTolerance * scale;
+      double u_sq = 0.0;
+      const auto certified_now = [&] {  // certified()
+        const double gap = ((std::abs(u[0]) * a[0] + std::abs(u[1]) * a[1] + std::abs(u[2]) * a[2]) -
+                            (u[0] * p_A[0] + u[1] * p_A[1] + u[2] * p_A[2])) +
+                           ((std::abs(v[0]) * b[0] + std::abs(v[1]) * b[1] + std::abs(v[2]) * b[2]) +
+                            (v[0] * q[0] + v[1] * q[1] + v[2] * q[2]));
+        u_sq = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+        return u_sq > 0.0 && (gap <= 0.0 || gap * gap <= tolerance * tolerance * u_sq);
+      };
+      if (face_a) {
+        // B's support vertex along −n, n = face_sign · e_i, onto A.
+        for (int k = 0; k < 3; ++k) q[k] = R[best.i][k] * face_sign > 0.0 ? -b[k] : b[k];
+        onto_a();
+      } else {
+        // A's support vertex along n = face_sign · c_j, onto B.
+        for (int k = 0; k < 3; ++k) p_A[k] = R[k][best.j] * face_sign < 0.0 ? -a[k] : a[k];
+        onto_b();
+      }
+      bool found = certified_now();
+      // closest_separated's two alternation steps, then, once certified,
+      // its extra projection each way after a step.
+      bool next_onto_b = face_a;
+      int step = 0;
+      for (; step < 2 && !found; ++step, next_onto_b = !next_onto_b) {
+        if (next_onto_b) {
+          onto_b();
+        } else {
+          onto_a();
+        }
+        found = certified_now();
+      }
+      if (found) {
+        if (step > 0) {
+          onto_b();
+          onto_a();
+          u_sq = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+        }
+        double p_B[3];
+        for (int k = 0; k < 3; ++k) p_B[k] = t[k] + row_times(R, k, q);
+        SignedDistanceResult result;
+        const double distance = std::sqrt(u_sq);
+        result.distance = distance;
+        // distance >= the separation > contact_gap, far above rounding.
+        const double n[3] = {u[0] / distance, u[1] / distance, u[2] / distance};
+        for (int r = 0; r < 3; ++r) {
+          result.p_WA[r] = row_times(R_WA, r, p_A) + A[12 + r];
+          result.p_WB[r] = row_times(R_WA, r, p_B) + A[12 + r];
+          result.n_AB_W[r] = row_times(R_WA, r, n);
+        }
+        return result;
+      }
+      // Not certified yet: the rest of closest_separated, from this state.
+      Matrix3d R_m;
+      Vector3d t_m;
+      Alternation s;
+      for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) R_m(i, j) = R[i][j];
+        t_m[i] = t[i];
+        s.c.p_A[i] = p_A[i];
+        s.c.q[i] = q[i];
+        s.c.u[i] = u[i];
+        s.c.v[i] = v[i];
+      }
+      s.onto_b = next_onto_b;
+      s.step = step;
+      best.n_A = face_a ? Vector3d(Vector3d::Unit(best.i) * face_sign) : Vector3d(R_m.col(best.j) * face_sign);
+      Vector3d q_A;
+      Vector3d q_B;
+      Vector3d diff;
+      closest_separated_rest(R_m, t_m, box_a.half_extents, box_b.half_extents, best, false, scale, false, &s, &q_A,
+                             &q_B, &diff);
+      SignedDistanceResult result;
+      const double distance = diff.norm();
+      result.distance = distance;
+      const Vector3d n_A = distance > 0.0 ? Vector3d(diff / distance) : best.n_A;
+      const Matrix3d R_WA_m = box_a.X_WB.linear();
+      result.p_WA = R_WA_m * q_A + box_a.X_WB.translation();
+      result.p_WB = R_WA_m * q_B + box_a.X_WB.translation();
+      result.n_AB_W = R_WA_m * n_A;
+      return result;
+    }
+  }
+
+  if (-best.overlap <= contact_gap) {
+    SignedDistanceResult result;
+    if (common_contact(R_WA, A + 12, R, abs_R, t, t_B, a, b, scale, best, &result)) return result;
+  }
+
+  FacePass pass;
+  pass.R_WA = box_a.X_WB.linear();
+  pass.p_WAo = box_a.X_WB.translation();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      pass.R(i, j) = R[i][j];
+      pass.abs_R(i, j) = abs_R[i][j];
+    }
+    pass.t[i] = t[i];
+    pass.t_B[i] = t_B[i];
+  }
+  pass.scale = scale;
+  pass.contact_gap = contact_gap;
+  // The best face's normal, built once.
+  best.n_A = face_a ? Vector3d(Vector3d::Unit(best.i) * face_sign) : Vector3d(pass.R.col(best.j) * face_sign);
+  pass.best = best;
+  return general_case(pass, box_a.half_extents, box_b.half_extents);
 }
 
 }  // namespace clearance
