@@ -27,9 +27,9 @@ Eigen::Vector3d crossing_normal(const Capsule& a, const Capsule& b, const Eigen:
   return Eigen::Vector3d::UnitZ();
 }
 
-}  // namespace
-
-SignedDistanceResult signed_distance(const Capsule& a, const Capsule& b) noexcept {
+// Any cores, zero-length and parallel ones included (Ericson 5.1.9 as
+// closest_points_segment_segment runs it).
+SignedDistanceResult any_cores(const Capsule& a, const Capsule& b) noexcept {
   const detail::SegmentSegmentClosest closest = detail::closest_points_segment_segment(a.p_WP, a.p_WQ, b.p_WP, b.p_WQ);
   const Eigen::Vector3d d_a = a.p_WQ - a.p_WP;
   const Eigen::Vector3d d_b = b.p_WQ - b.p_WP;
@@ -78,6 +78,79 @@ SignedDistanceResult signed_distance(const Capsule& a, const Capsule& b) noexcep
   const Eigen::Vector3d p_WA = closest.c1 + a.radius * n;
   const Eigen::Vector3d p_WB = closest.c2 - b.radius * n;
   return detail::make_result(core_distance - a.radius - b.radius, p_WA, p_WB, n);
+}
+
+}  // namespace
+
+SignedDistanceResult signed_distance(const Capsule& a, const Capsule& b) noexcept {
+  const Eigen::Vector3d d_a = a.p_WQ - a.p_WP;
+  const Eigen::Vector3d d_b = b.p_WQ - b.p_WP;
+  const double length_a = d_a.squaredNorm();
+  const double length_b = d_b.squaredNorm();
+  const Eigen::Vector3d plane_normal = d_a.cross(d_b);
+  const double sin2_scaled = plane_normal.squaredNorm();
+  const double lengths_squared = length_a * length_b;
+  // Cores of comparable length that are not parallel (the common case) take
+  // the path below; the rest, any_cores.
+  if (!(sin2_scaled > detail::kParallelSinSquared * lengths_squared && sin2_scaled > detail::kNormalisableSquaredNorm &&
+        length_a > detail::kSquaredEpsilon * length_b && length_b > detail::kSquaredEpsilon * length_a)) {
+    return any_cores(a, b);
+  }
+  // Ericson 5.1.9's general case, with s of the lines' closest points from
+  // cross products as closest_points_segment_segment computes it (its
+  // comment says why), and one reciprocal of |d_a × d_b|² that also serves
+  // the projection onto the common normal below.
+  const Eigen::Vector3d r = a.p_WP - b.p_WP;
+  const double f = d_b.dot(r);
+  const double c = d_a.dot(r);
+  const double b_dot = d_a.dot(d_b);
+  const double inv_sin2_scaled = 1.0 / sin2_scaled;
+  double s = detail::clamp01((b.p_WP - a.p_WP).cross(d_b).dot(plane_normal) * inv_sin2_scaled);
+  const double t_nom = b_dot * s + f;
+  double t;
+  if (t_nom < 0.0) {
+    t = 0.0;
+    s = detail::clamp01(-c / length_a);
+  } else if (t_nom > length_b) {
+    t = 1.0;
+    s = detail::clamp01((b_dot - c) / length_a);
+  } else {
+    t = t_nom / length_b;
+  }
+  const Eigen::Vector3d c_a = a.p_WP + s * d_a;
+  const Eigen::Vector3d c_b = b.p_WP + t * d_b;
+  const Eigen::Vector3d d = c_b - c_a;
+  // As in any_cores: the offset is perpendicular to each core at an interior
+  // point, imposed so that the witnesses stay on the surfaces; with both
+  // interior, the better of the common normal (known to ε / sinθ) and the
+  // offset's own direction (ε · coordinates / |offset|).
+  Eigen::Vector3d offset = d;
+  const bool interior_a = s > 0.0 && s < 1.0;
+  const bool interior_b = t > 0.0 && t < 1.0;
+  if (interior_a && interior_b) {
+    const double coordinates = std::max({a.p_WP.cwiseAbs().maxCoeff(), a.p_WQ.cwiseAbs().maxCoeff(),
+                                         b.p_WP.cwiseAbs().maxCoeff(), b.p_WQ.cwiseAbs().maxCoeff()});
+    if (d.squaredNorm() * lengths_squared < sin2_scaled * coordinates * coordinates) {
+      offset = (d.dot(plane_normal) * inv_sin2_scaled) * plane_normal;
+    }
+  } else if (interior_a) {
+    offset = d - (d.dot(d_a) / length_a) * d_a;
+  } else if (interior_b) {
+    offset = d - (d.dot(d_b) / length_b) * d_b;
+  }
+  // |offset| is the distance between the cores (what was dropped is
+  // rounding): one square root.
+  const double offset_squared = offset.squaredNorm();
+  const double offset_norm = std::sqrt(offset_squared);
+  Eigen::Vector3d n;
+  if (detail::offset_gives_normal(offset_norm, offset_squared, a.p_WP, a.p_WQ, b.p_WP, b.p_WQ)) {
+    n = offset * detail::inverse_of_root(offset_norm, offset_squared);
+  } else {
+    n = crossing_normal(a, b, plane_normal, false);
+  }
+  const Eigen::Vector3d p_WA = c_a + a.radius * n;
+  const Eigen::Vector3d p_WB = c_b - b.radius * n;
+  return detail::make_result(offset_norm - a.radius - b.radius, p_WA, p_WB, n);
 }
 
 }  // namespace clearance
