@@ -798,50 +798,53 @@ inline void alternate(const Matrix3d& R, const Vector3d& t, const Vector3d& a, c
 }
 
 // closest_separated once its first guess and two alternation steps are not
-// certified: the support edges of the most separating cross axis, more
+// certified: the support edges of the most separating cross axis (unless
+// `edges_tried`: the caller found they do not cross inside both), more
 // projection rounds, else the enumeration.
 [[gnu::noinline]] void closest_separated_rest(const Matrix3d& R, const Vector3d& t, const Vector3d& a,
                                               const Vector3d& b, const BestAxis& best, bool edges_examined,
-                                              double scale, bool tied_support, Alternation* s, Vector3d* q_A,
-                                              Vector3d* q_B, Vector3d* u_A) noexcept {
-  // The most separating cross axis and its support edges.
-  double sep = -best.overlap;
-  int best_i = -1;
-  int best_j = -1;
-  Vector3d n_edge = best.n_A;
-  double sin_sq = 0.0;
-  if (edges_examined) {
-    if (best.kind == AxisKind::kEdge) {
-      best_i = best.i;
-      best_j = best.j;
-      sin_sq = R(next(best_i), best_j) * R(next(best_i), best_j) + R(prev(best_i), best_j) * R(prev(best_i), best_j);
+                                              bool edges_tried, double scale, bool tied_support, Alternation* s,
+                                              Vector3d* q_A, Vector3d* q_B, Vector3d* u_A) noexcept {
+  if (!edges_tried) {
+    // The most separating cross axis and its support edges.
+    double sep = -best.overlap;
+    int best_i = -1;
+    int best_j = -1;
+    Vector3d n_edge = best.n_A;
+    double sin_sq = 0.0;
+    if (edges_examined) {
+      if (best.kind == AxisKind::kEdge) {
+        best_i = best.i;
+        best_j = best.j;
+        sin_sq = R(next(best_i), best_j) * R(next(best_i), best_j) + R(prev(best_i), best_j) * R(prev(best_i), best_j);
+      }
+    } else {
+      for_each_edge_axis([&](auto I, auto J) {
+        constexpr int i = decltype(I)::value;
+        constexpr int j = decltype(J)::value;
+        if (a[i] == 0.0 || b[j] == 0.0) return;  // a zero-length edge is a vertex
+        const EdgeAxis axis = edge_axis<i, j>(R, t, a, b);
+        const double raw = axis.raw_overlap;
+        // sep(u) = −raw / |u| > sep ⇔ raw < 0 and raw² > sep² |u|².
+        if (axis.norm_sq <= kMinEdgeAxisSquaredNorm || raw >= 0.0 || raw * raw <= sep * sep * axis.norm_sq) {
+          return;
+        }
+        const double inv_norm = 1.0 / std::sqrt(axis.norm_sq);
+        sep = -raw * inv_norm;
+        best_i = i;
+        best_j = j;
+        sin_sq = axis.norm_sq;
+        n_edge = edge_normal(axis, i, inv_norm);
+      });
     }
-  } else {
-    for_each_edge_axis([&](auto I, auto J) {
-      constexpr int i = decltype(I)::value;
-      constexpr int j = decltype(J)::value;
-      if (a[i] == 0.0 || b[j] == 0.0) return;  // a zero-length edge is a vertex
-      const EdgeAxis axis = edge_axis<i, j>(R, t, a, b);
-      const double raw = axis.raw_overlap;
-      // sep(u) = −raw / |u| > sep ⇔ raw < 0 and raw² > sep² |u|².
-      if (axis.norm_sq <= kMinEdgeAxisSquaredNorm || raw >= 0.0 || raw * raw <= sep * sep * axis.norm_sq) {
+    if (best_i >= 0) {
+      const EdgeCrossing crossing = support_edge_crossing(R, t, a, b, best_i, best_j, n_edge, sin_sq);
+      if (crossing.usable && crossing.interior) {
+        *q_A = crossing.p_A;
+        *q_B = crossing.p_B;
+        *u_A = crossing.p_B - crossing.p_A;
         return;
       }
-      const double inv_norm = 1.0 / std::sqrt(axis.norm_sq);
-      sep = -raw * inv_norm;
-      best_i = i;
-      best_j = j;
-      sin_sq = axis.norm_sq;
-      n_edge = edge_normal(axis, i, inv_norm);
-    });
-  }
-  if (best_i >= 0) {
-    const EdgeCrossing crossing = support_edge_crossing(R, t, a, b, best_i, best_j, n_edge, sin_sq);
-    if (crossing.usable && crossing.interior) {
-      *q_A = crossing.p_A;
-      *q_B = crossing.p_B;
-      *u_A = crossing.p_B - crossing.p_A;
-      return;
     }
   }
   alternate(R, t, a, b, kCertificateTolerance * scale, 2 * kProjectionRounds, s);
@@ -894,7 +897,7 @@ void closest_separated(const Matrix3d& R, const Vector3d& t, const Vector3d& a, 
   s.onto_b = best.kind != AxisKind::kFaceB;
   alternate(R, t, a, b, tolerance, 2, &s);
   if (!s.found) {
-    closest_separated_rest(R, t, a, b, best, edges_examined, scale, tied_support, &s, q_A, q_B, u_A);
+    closest_separated_rest(R, t, a, b, best, edges_examined, false, scale, tied_support, &s, q_A, q_B, u_A);
     return;
   }
   // A certified pair from a tied support set, or from the alternation
@@ -1136,6 +1139,43 @@ struct FacePass {
   return result;
 }
 
+// support_edge_crossing on the scalars of signed_distance, in the same
+// operation order: true when the crossing is usable and interior, with its
+// points in p_A and p_B.
+inline bool support_edges_cross(const double (&R)[3][3], const double (&t)[3], const double* a, const double* b, int i,
+                                int j, const double (&n_A)[3], double sin_sq, double (&p_A)[3],
+                                double (&p_B)[3]) noexcept {
+  const int i1 = next(i);
+  const int i2 = prev(i);
+  const int j1 = next(j);
+  const int j2 = prev(j);
+  const double g1 = R[0][j1] * n_A[0] + R[1][j1] * n_A[1] + R[2][j1] * n_A[2];
+  const double g2 = R[0][j2] * n_A[0] + R[1][j2] * n_A[1] + R[2][j2] * n_A[2];
+  if (sin_sq < kMinCrossingSinSquared || std::abs(n_A[i1]) <= kSupportTie || std::abs(n_A[i2]) <= kSupportTie ||
+      std::abs(g1) <= kSupportTie || std::abs(g2) <= kSupportTie) {
+    return false;
+  }
+  p_A[i] = 0.0;
+  p_A[i1] = std::copysign(a[i1], n_A[i1]);
+  p_A[i2] = std::copysign(a[i2], n_A[i2]);
+  const double b1 = std::copysign(b[j1], g1);
+  const double b2 = std::copysign(b[j2], g2);
+  double m[3];
+  double w[3];
+  for (int k = 0; k < 3; ++k) {
+    m[k] = t[k] - R[k][j1] * b1 - R[k][j2] * b2;
+    w[k] = p_A[k] - m[k];
+  }
+  const double w_c = w[0] * R[0][j] + w[1] * R[1][j] + w[2] * R[2][j];
+  const double cos_t = R[i][j];
+  const double s = (cos_t * w_c - w[i]) / sin_sq;
+  const double tau = (w_c - cos_t * w[i]) / sin_sq;
+  if (!((std::abs(s) <= a[i]) & (std::abs(tau) <= b[j]))) return false;
+  p_A[i] = s;
+  for (int k = 0; k < 3; ++k) p_B[k] = m[k] + tau * R[k][j];
+  return true;
+}
+
 // The contacts of overlapping or touching boxes in their common forms, on
 // the scalars of signed_distance and in the operation order of the Eigen
 // code in general_case, so that the answer is the same bit for bit: the 15
@@ -1149,45 +1189,44 @@ struct FacePass {
                                       const double* a, const double* b, double scale, BestAxis best,
                                       SignedDistanceResult* result) noexcept {
   // edge_axis_table.
-  double R_sq[3][3];
   double cross_abs[3][3];  // |(c_k × c_{k+1})[i]|
-  for (int i = 0; i < 3; ++i) {
-    for (int k = 0; k < 3; ++k) {
-      R_sq[i][k] = R[i][k] * R[i][k];
-      const int i1 = next(i);
-      const int i2 = prev(i);
-      const int k1 = next(k);
-      cross_abs[i][k] = std::abs(R[i1][k] * R[i2][k1] - R[i2][k] * R[i1][k1]);
-    }
-  }
+  for_each_edge_axis([&](auto I, auto K) {
+    constexpr int i = decltype(I)::value;
+    constexpr int k = decltype(K)::value;
+    constexpr int i1 = (i + 1) % 3;
+    constexpr int i2 = (i + 2) % 3;
+    constexpr int k1 = (k + 1) % 3;
+    cross_abs[i][k] = std::abs(R[i1][k] * R[i2][k1] - R[i2][k] * R[i1][k1]);
+  });
   double threshold = best.overlap - kAxisTieTolerance * scale;
   double threshold_sq = signed_square(threshold);
   double best_inv_norm = 0.0;
-  for (int i = 0; i < 3; ++i) {
-    const int i1 = next(i);
-    const int i2 = prev(i);
-    for (int j = 0; j < 3; ++j) {
-      const int j2 = prev(j);
-      const double h_a = a[i1] * abs_R[i2][j] + a[i2] * abs_R[i1][j];
-      const double h_b = b[next(j)] * cross_abs[i][j] + b[j2] * cross_abs[i][j2];
-      const double t_u = R[i1][j] * t[i2] - R[i2][j] * t[i1];
-      const double raw = h_a + h_b - std::abs(t_u);
-      const double norm_sq = R_sq[i2][j] + R_sq[i1][j];
-      if ((raw >= 0.0) & (raw * raw >= threshold_sq * norm_sq)) continue;
-      if (norm_sq <= kMinEdgeAxisSquaredNorm) continue;
-      const double inv_norm = 1.0 / std::sqrt(norm_sq);
-      const double overlap = raw * inv_norm;
-      if (overlap < threshold) {
-        threshold = overlap;
-        threshold_sq = signed_square(overlap);
-        best.overlap = overlap;
-        best.kind = AxisKind::kEdge;
-        best.i = i;
-        best.j = j;
-        best_inv_norm = inv_norm;
-      }
+  for_each_edge_axis([&](auto I, auto J) {
+    constexpr int i = decltype(I)::value;
+    constexpr int j = decltype(J)::value;
+    constexpr int i1 = (i + 1) % 3;
+    constexpr int i2 = (i + 2) % 3;
+    constexpr int j1 = (j + 1) % 3;
+    constexpr int j2 = (j + 2) % 3;
+    const double h_a = a[i1] * abs_R[i2][j] + a[i2] * abs_R[i1][j];
+    const double h_b = b[j1] * cross_abs[i][j] + b[j2] * cross_abs[i][j2];
+    const double t_u = R[i1][j] * t[i2] - R[i2][j] * t[i1];
+    const double raw = h_a + h_b - std::abs(t_u);
+    const double norm_sq = R[i2][j] * R[i2][j] + R[i1][j] * R[i1][j];
+    if ((raw >= 0.0) & (raw * raw >= threshold_sq * norm_sq)) return;
+    if (norm_sq <= kMinEdgeAxisSquaredNorm) return;
+    const double inv_norm = 1.0 / std::sqrt(norm_sq);
+    const double overlap = raw * inv_norm;
+    if (overlap < threshold) {
+      threshold = overlap;
+      threshold_sq = signed_square(overlap);
+      best.overlap = overlap;
+      best.kind = AxisKind::kEdge;
+      best.i = i;
+      best.j = j;
+      best_inv_norm = inv_norm;
     }
-  }
+  });
   const double depth = best.overlap;
   if (-depth > kContactTolerance * scale) return false;  // separated along an edge axis
   double q_A[3];
@@ -1198,8 +1237,6 @@ struct FacePass {
     const int j = best.j;
     const int i1 = next(i);
     const int i2 = prev(i);
-    const int j1 = next(j);
-    const int j2 = prev(j);
     // edge_axis_normal, then support_edge_crossing.
     const double t_u = R[i1][j] * t[i2] - R[i2][j] * t[i1];
     const double n_scale = best_inv_norm * sign_of(t_u);
@@ -1207,27 +1244,8 @@ struct FacePass {
     n_A[i1] = -R[i2][j] * n_scale;
     n_A[i2] = R[i1][j] * n_scale;
     const double sin_sq = R[i1][j] * R[i1][j] + R[i2][j] * R[i2][j];
-    const double g1 = R[0][j1] * n_A[0] + R[1][j1] * n_A[1] + R[2][j1] * n_A[2];
-    const double g2 = R[0][j2] * n_A[0] + R[1][j2] * n_A[1] + R[2][j2] * n_A[2];
-    if (sin_sq < kMinCrossingSinSquared || std::abs(n_A[i1]) <= kSupportTie || std::abs(n_A[i2]) <= kSupportTie ||
-        std::abs(g1) <= kSupportTie || std::abs(g2) <= kSupportTie) {
-      return false;
-    }
-    double p0[3];
-    p0[i] = 0.0;
-    p0[i1] = std::copysign(a[i1], n_A[i1]);
-    p0[i2] = std::copysign(a[i2], n_A[i2]);
-    const double b1 = std::copysign(b[j1], g1);
-    const double b2 = std::copysign(b[j2], g2);
-    double w[3];
-    for (int k = 0; k < 3; ++k) w[k] = p0[k] - (t[k] - R[k][j1] * b1 - R[k][j2] * b2);
-    const double w_c = w[0] * R[0][j] + w[1] * R[1][j] + w[2] * R[2][j];
-    const double cos_t = R[i][j];
-    const double s = (cos_t * w_c - w[i]) / sin_sq;
-    const double tau = (w_c - cos_t * w[i]) / sin_sq;
-    if (!((std::abs(s) <= a[i]) & (std::abs(tau) <= b[j]))) return false;
-    for (int k = 0; k < 3; ++k) q_A[k] = p0[k];
-    q_A[i] = std::min(a[i], std::max(-a[i], s));
+    double p_B[3];
+    if (!support_edges_cross(R, t, a, b, i, j, n_A, sin_sq, q_A, p_B)) return false;
     for (int k = 0; k < 3; ++k) q_B[k] = q_A[k] - depth * n_A[k];
   } else {
     // face_contact with reference A (p_ri = t, R_ri = R) or B (p_ri = −t_B,
@@ -1319,27 +1337,35 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
 
   // --- 1. Separating axes. overlap(u) = h_A(u) + h_B(u) − |t · u| is how far
   // B must move along ±u to clear A; it is negative when u separates.
-  BestAxis best;
+  // The minimum by selects, not branches (the winner is data: branches on it
+  // mispredict); first wins on ties, and best.i / best.j end as the loops of
+  // general_case leave them.
+  double best_overlap = std::numeric_limits<double>::infinity();
+  int best_i = 0;
   for (int i = 0; i < 3; ++i) {
     const double r_b = b[0] * abs_R[i][0] + (b[1] * abs_R[i][1] + b[2] * abs_R[i][2]);  // as Eigen's strided dot
     const double overlap = a[i] + r_b - std::abs(t[i]);
-    if (overlap < best.overlap) {
-      best.overlap = overlap;
-      best.kind = AxisKind::kFaceA;
-      best.i = i;
-    }
+    const bool better = overlap < best_overlap;
+    best_overlap = better ? overlap : best_overlap;
+    best_i = better ? i : best_i;
   }
   double t_B[3];  // B's centre on B's axes
+  int best_j = 0;
+  bool face_b = false;
   for (int j = 0; j < 3; ++j) {
     t_B[j] = R[0][j] * t[0] + R[1][j] * t[1] + R[2][j] * t[2];
     const double r_a = a[0] * abs_R[0][j] + a[1] * abs_R[1][j] + a[2] * abs_R[2][j];
     const double overlap = b[j] + r_a - std::abs(t_B[j]);
-    if (overlap < best.overlap) {
-      best.overlap = overlap;
-      best.kind = AxisKind::kFaceB;
-      best.j = j;
-    }
+    const bool better = overlap < best_overlap;
+    best_overlap = better ? overlap : best_overlap;
+    best_j = better ? j : best_j;
+    face_b = face_b || better;
   }
+  BestAxis best;
+  best.overlap = best_overlap;
+  best.kind = face_b ? AxisKind::kFaceB : AxisKind::kFaceA;
+  best.i = best_i;
+  best.j = best_j;
   const bool face_a = best.kind == AxisKind::kFaceA;
   const double face_sign = sign_of(face_a ? t[best.i] : t_B[best.j]);
 
@@ -1431,6 +1457,55 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
         }
         return result;
       }
+      // closest_separated_rest's first try: the support edges of the most
+      // separating cross axis (edge_axis), when they cross inside both.
+      double sep = -best.overlap;
+      int best_i = -1;
+      int best_j = -1;
+      double sin_sq = 0.0;
+      double n_edge[3];
+      for_each_edge_axis([&](auto I, auto J) {
+        constexpr int i = decltype(I)::value;
+        constexpr int j = decltype(J)::value;
+        constexpr int i1 = (i + 1) % 3;
+        constexpr int i2 = (i + 2) % 3;
+        constexpr int j1 = (j + 1) % 3;
+        constexpr int j2 = (j + 2) % 3;
+        if (a[i] == 0.0 || b[j] == 0.0) return;  // a zero-length edge is a vertex
+        const double u1 = -R[i2][j];
+        const double u2 = R[i1][j];
+        const double norm_sq = u1 * u1 + u2 * u2;
+        const double h_a = a[i1] * std::abs(u1) + a[i2] * std::abs(u2);
+        const double h_b =
+            b[j1] * std::abs(u1 * R[i1][j1] + u2 * R[i2][j1]) + b[j2] * std::abs(u1 * R[i1][j2] + u2 * R[i2][j2]);
+        const double t_u = u1 * t[i1] + u2 * t[i2];
+        const double raw = h_a + h_b - std::abs(t_u);
+        if (norm_sq <= kMinEdgeAxisSquaredNorm || raw >= 0.0 || raw * raw <= sep * sep * norm_sq) return;
+        const double inv_norm = 1.0 / std::sqrt(norm_sq);
+        sep = -raw * inv_norm;
+        best_i = i;
+        best_j = j;
+        sin_sq = norm_sq;
+        const double n_scale = inv_norm * sign_of(t_u);  // edge_normal
+        n_edge[i] = 0.0;
+        n_edge[i1] = u1 * n_scale;
+        n_edge[i2] = u2 * n_scale;
+      });
+      double p_B[3];
+      if (best_i >= 0 && support_edges_cross(R, t, a, b, best_i, best_j, n_edge, sin_sq, p_A, p_B)) {
+        for (int k = 0; k < 3; ++k) u[k] = p_B[k] - p_A[k];
+        SignedDistanceResult result;
+        const double distance = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+        result.distance = distance;
+        // distance >= the separation > contact_gap, far above rounding.
+        const double n[3] = {u[0] / distance, u[1] / distance, u[2] / distance};
+        for (int r = 0; r < 3; ++r) {
+          result.p_WA[r] = row_times(R_WA, r, p_A) + A[12 + r];
+          result.p_WB[r] = row_times(R_WA, r, p_B) + A[12 + r];
+          result.n_AB_W[r] = row_times(R_WA, r, n);
+        }
+        return result;
+      }
       // Not certified yet: the rest of closest_separated, from this state.
       Matrix3d R_m;
       Vector3d t_m;
@@ -1449,8 +1524,8 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
       Vector3d q_A;
       Vector3d q_B;
       Vector3d diff;
-      closest_separated_rest(R_m, t_m, box_a.half_extents, box_b.half_extents, best, false, scale, false, &s, &q_A,
-                             &q_B, &diff);
+      closest_separated_rest(R_m, t_m, box_a.half_extents, box_b.half_extents, best, false, true, scale, false, &s,
+                             &q_A, &q_B, &diff);
       SignedDistanceResult result;
       const double distance = diff.norm();
       result.distance = distance;
