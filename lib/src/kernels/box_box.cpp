@@ -959,6 +959,23 @@ inline double row_times(const double (&m)[3][3], int k, const double (&x)[3]) no
   return k < 2 ? (p0 + p1) + p2 : p0 + (p1 + p2);
 }
 
+// The witnesses and the normal moved to the world frame by A's pose X
+// (Eigen's column-major 4x4 storage), summed as row_times sums R_WA x.
+inline void write_world(const double* X, const double (&q_A)[3], const double (&q_B)[3], const double (&n_A)[3],
+                        SignedDistanceResult* result) noexcept {
+  for (int r = 0; r < 3; ++r) {
+    const auto times = [&](const double(&x)[3]) {
+      const double p0 = X[r] * x[0];
+      const double p1 = X[4 + r] * x[1];
+      const double p2 = X[8 + r] * x[2];
+      return r < 2 ? (p0 + p1) + p2 : p0 + (p1 + p2);
+    };
+    result->p_WA[r] = times(q_A) + X[12 + r];
+    result->p_WB[r] = times(q_B) + X[12 + r];
+    result->n_AB_W[r] = times(n_A);
+  }
+}
+
 // What the face axes leave for the other paths: B's pose in A's frame, the
 // scale and the best face axis.
 struct FacePass {
@@ -1176,6 +1193,52 @@ inline bool support_edges_cross(const double (&R)[3][3], const double (&t)[3], c
   return true;
 }
 
+// face_contact with reference A (kRefA: p_ri = t, R_ri = R) or B (p_ri =
+// −t_B, R_ri = R^T) when the incident support set is a vertex over the face,
+// on the scalars and in the order of the Eigen code; then the witnesses and
+// normal in A's frame as general_case sets them. False, for general_case,
+// otherwise.
+template <bool kRefA>
+inline bool vertex_over_face(const double (&R)[3][3], const double (&t)[3], const double (&t_B)[3], const double* a,
+                             const double* b, int axis, double depth, double (&q_A)[3], double (&q_B)[3],
+                             double (&n_A)[3]) noexcept {
+  const auto R_ri = [&](int r, int c) { return kRefA ? R[r][c] : R[c][r]; };
+  const double face_sign = sign_of(kRefA ? t[axis] : t_B[axis]);
+  const double sign = kRefA ? face_sign : -face_sign;  // the reference face's outward normal
+  const double* h_ref = kRefA ? a : b;
+  const double* h_inc = kRefA ? b : a;
+  double centre[3];
+  for (int r = 0; r < 3; ++r) centre[r] = kRefA ? t[r] : -t_B[r];
+  const double tie_height = kSupportTieHeight * ((h_ref[0] + h_ref[1] + h_ref[2]) + (h_inc[0] + h_inc[1] + h_inc[2]) +
+                                                 (std::abs(centre[0]) + std::abs(centre[1]) + std::abs(centre[2])));
+  for (int k = 0; k < 3; ++k) {
+    if (h_inc[k] == 0.0) continue;
+    const double g = -sign * R_ri(axis, k);
+    if (std::abs(g) <= kSupportTie || std::abs(g) * h_inc[k] <= tie_height) return false;  // an edge or a face
+    const double s = std::copysign(1.0, g);
+    for (int r = 0; r < 3; ++r) centre[r] += s * (R_ri(r, k) * h_inc[k]);
+  }
+  const int u = next(axis);
+  const int v = prev(axis);
+  if (!(std::abs(centre[u]) <= h_ref[u] && std::abs(centre[v]) <= h_ref[v])) return false;  // not over the face
+  double q_ref[3];
+  q_ref[axis] = sign * h_ref[axis];
+  q_ref[u] = centre[u];
+  q_ref[v] = centre[v];
+  for (int k = 0; k < 3; ++k) {
+    if (kRefA) {
+      n_A[k] = k == axis ? face_sign : 0.0;
+      q_A[k] = q_ref[k];
+      q_B[k] = q_A[k] - depth * n_A[k];
+    } else {
+      n_A[k] = R[k][axis] * face_sign;
+      q_B[k] = t[k] + row_times(R, k, q_ref);
+      q_A[k] = q_B[k] + depth * n_A[k];
+    }
+  }
+  return true;
+}
+
 // The contacts of overlapping or touching boxes in their common forms, on
 // the scalars of signed_distance and in the operation order of the Eigen
 // code in general_case, so that the answer is the same bit for bit: the 15
@@ -1184,10 +1247,9 @@ inline bool support_edges_cross(const double (&R)[3][3], const double (&t)[3], c
 // axis), or an edge axis whose support edges cross inside both
 // (support_edge_crossing, usable and interior). Returns false, writing
 // nothing, for every other case (general_case answers it).
-[[gnu::noinline]] bool common_contact(const double (&R_WA)[3][3], const double* p_WAo, const double (&R)[3][3],
-                                      const double (&abs_R)[3][3], const double (&t)[3], const double (&t_B)[3],
-                                      const double* a, const double* b, double scale, BestAxis best,
-                                      SignedDistanceResult* result) noexcept {
+[[gnu::noinline]] bool common_contact(const double* X_WA, const double (&R)[3][3], const double (&abs_R)[3][3],
+                                      const double (&t)[3], const double (&t_B)[3], const double* a, const double* b,
+                                      double scale, BestAxis best, SignedDistanceResult* result) noexcept {
   // edge_axis_table.
   double cross_abs[3][3];  // |(c_k × c_{k+1})[i]|
   for_each_edge_axis([&](auto I, auto K) {
@@ -1248,57 +1310,13 @@ inline bool support_edges_cross(const double (&R)[3][3], const double (&t)[3], c
     if (!support_edges_cross(R, t, a, b, i, j, n_A, sin_sq, q_A, p_B)) return false;
     for (int k = 0; k < 3; ++k) q_B[k] = q_A[k] - depth * n_A[k];
   } else {
-    // face_contact with reference A (p_ri = t, R_ri = R) or B (p_ri = −t_B,
-    // R_ri = R^T), for an incident support vertex over the face.
-    const bool face_a = best.kind == AxisKind::kFaceA;
-    const int axis = face_a ? best.i : best.j;
-    const double face_sign = sign_of(face_a ? t[axis] : t_B[axis]);
-    const double sign = face_a ? face_sign : -face_sign;  // the reference face's outward normal
-    const double* h_ref = face_a ? a : b;
-    const double* h_inc = face_a ? b : a;
-    double p_ri[3];
-    double R_ri[3][3];
-    for (int r = 0; r < 3; ++r) {
-      p_ri[r] = face_a ? t[r] : -t_B[r];
-      for (int c = 0; c < 3; ++c) R_ri[r][c] = face_a ? R[r][c] : R[c][r];
-    }
-    const double tie_height = kSupportTieHeight * ((h_ref[0] + h_ref[1] + h_ref[2]) + (h_inc[0] + h_inc[1] + h_inc[2]) +
-                                                   (std::abs(p_ri[0]) + std::abs(p_ri[1]) + std::abs(p_ri[2])));
-    double centre[3] = {p_ri[0], p_ri[1], p_ri[2]};
-    for (int k = 0; k < 3; ++k) {
-      if (h_inc[k] == 0.0) continue;
-      const double g = -sign * R_ri[axis][k];
-      if (std::abs(g) <= kSupportTie || std::abs(g) * h_inc[k] <= tie_height) return false;  // an edge or a face
-      const double s = std::copysign(1.0, g);
-      for (int r = 0; r < 3; ++r) centre[r] += s * (R_ri[r][k] * h_inc[k]);
-    }
-    const int u = next(axis);
-    const int v = prev(axis);
-    if (!(std::abs(centre[u]) <= h_ref[u] && std::abs(centre[v]) <= h_ref[v])) return false;  // not over the face
-    double q_ref[3];
-    q_ref[axis] = sign * h_ref[axis];
-    q_ref[u] = centre[u];
-    q_ref[v] = centre[v];
-    if (face_a) {
-      for (int k = 0; k < 3; ++k) {
-        n_A[k] = k == axis ? face_sign : 0.0;
-        q_A[k] = q_ref[k];
-        q_B[k] = q_A[k] - depth * n_A[k];
-      }
-    } else {
-      for (int k = 0; k < 3; ++k) {
-        n_A[k] = R[k][axis] * face_sign;
-        q_B[k] = t[k] + row_times(R, k, q_ref);
-        q_A[k] = q_B[k] + depth * n_A[k];
-      }
-    }
+    const bool ok = best.kind == AxisKind::kFaceA
+                        ? vertex_over_face<true>(R, t, t_B, a, b, best.i, depth, q_A, q_B, n_A)
+                        : vertex_over_face<false>(R, t, t_B, a, b, best.j, depth, q_A, q_B, n_A);
+    if (!ok) return false;
   }
   result->distance = 0.0 - depth;  // no −0
-  for (int r = 0; r < 3; ++r) {
-    result->p_WA[r] = row_times(R_WA, r, q_A) + p_WAo[r];
-    result->p_WB[r] = row_times(R_WA, r, q_B) + p_WAo[r];
-    result->n_AB_W[r] = row_times(R_WA, r, n_A);
-  }
+  write_world(X_WA, q_A, q_B, n_A, result);
   return true;
 }
 
@@ -1316,10 +1334,6 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
   const double* B = X_B.data();
   const double* a = box_a.half_extents.data();
   const double* b = box_b.half_extents.data();
-  double R_WA[3][3];
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) R_WA[r][c] = A[4 * c + r];
-  }
   double R[3][3];
   double t[3];
   const double d[3] = {B[12] - A[12], B[13] - A[13], B[14] - A[14]};
@@ -1450,11 +1464,7 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
         result.distance = distance;
         // distance >= the separation > contact_gap, far above rounding.
         const double n[3] = {u[0] / distance, u[1] / distance, u[2] / distance};
-        for (int r = 0; r < 3; ++r) {
-          result.p_WA[r] = row_times(R_WA, r, p_A) + A[12 + r];
-          result.p_WB[r] = row_times(R_WA, r, p_B) + A[12 + r];
-          result.n_AB_W[r] = row_times(R_WA, r, n);
-        }
+        write_world(A, p_A, p_B, n, &result);
         return result;
       }
       // closest_separated_rest's first try: the support edges of the most
@@ -1499,11 +1509,7 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
         result.distance = distance;
         // distance >= the separation > contact_gap, far above rounding.
         const double n[3] = {u[0] / distance, u[1] / distance, u[2] / distance};
-        for (int r = 0; r < 3; ++r) {
-          result.p_WA[r] = row_times(R_WA, r, p_A) + A[12 + r];
-          result.p_WB[r] = row_times(R_WA, r, p_B) + A[12 + r];
-          result.n_AB_W[r] = row_times(R_WA, r, n);
-        }
+        write_world(A, p_A, p_B, n, &result);
         return result;
       }
       // Not certified yet: the rest of closest_separated, from this state.
@@ -1540,7 +1546,7 @@ SignedDistanceResult signed_distance(const Box& box_a, const Box& box_b) noexcep
 
   if (-best.overlap <= contact_gap) {
     SignedDistanceResult result;
-    if (common_contact(R_WA, A + 12, R, abs_R, t, t_B, a, b, scale, best, &result)) return result;
+    if (common_contact(A, R, abs_R, t, t_B, a, b, scale, best, &result)) return result;
   }
 
   FacePass pass;
