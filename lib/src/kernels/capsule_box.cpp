@@ -22,6 +22,11 @@ namespace {
 // error this makes is at most the gap itself, within the 1e-12 target.
 constexpr double kTouchTolerance = detail::kCapsuleBoxTouchTolerance;
 
+// The largest scale (below) in the valid range (shapes.h): a box-frame
+// coordinate of the core is within |P − p_WBo| <= 2·√3·kMaxCoordinate, a
+// half extent within kMaxShapeSize.
+constexpr double kMaxScale = 4.0 * kMaxCoordinate;
+
 // The normal's correction at an interior closest core point is accepted up
 // to this times the scale: a few tens of ulps, what rounding of t* produces.
 constexpr double kRoundingChange = 1e-13;
@@ -314,11 +319,58 @@ void separating_axis_normal(const double p[3], const double q[3], const double d
   }
 }
 
+// The box-frame answer moved to the world frame; the capsule witness is
+// p_WB − distance·n_AB_W (see BoxFrameResult).
+SignedDistanceResult in_world(const Eigen::Isometry3d& X_WB, const BoxFrameResult& out) noexcept {
+  const auto R_WB = X_WB.linear();
+  const auto p_WBo = X_WB.translation();
+  SignedDistanceResult result;
+  result.distance = out.distance;
+  result.p_WB = R_WB * Eigen::Vector3d(out.p_BB[0], out.p_BB[1], out.p_BB[2]) + p_WBo;
+  result.n_AB_W = R_WB * Eigen::Vector3d(out.n_AB_B[0], out.n_AB_B[1], out.n_AB_B[2]);
+  result.p_WA = result.p_WB - out.distance * result.n_AB_W;
+  return result;
+}
+
+// The common case, answered without separated_core's general machinery: the
+// core is separated by a face axis, its closest point is an end (g'(0) >= 0
+// or g'(1) <= 0, in step 2's terms) off the box, and no coordinate of the
+// core is parallel to a face (tied_run_midpoint's case). Returns false
+// otherwise (`out` then holds nothing of use).
+inline bool separated_at_an_end(const double p[3], const double q[3], const double d[3], const double h[3],
+                                double radius, BoxFrameResult& out) noexcept {
+  const double slope_0 = half_slope(p, d, h, 0.0);
+  const bool at_q = slope_0 < 0.0;
+  if (at_q && half_slope(p, d, h, 1.0) > 0.0) return false;
+  const double tie_sq = kParallelTolerance * kParallelTolerance * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  if (!(d[0] * d[0] > tie_sq && d[1] * d[1] > tie_sq && d[2] * d[2] > tie_sq)) return false;
+  const double* end = at_q ? q : p;
+  double e[3];
+  double length_sq = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    e[k] = clamp_to(end[k], h[k]) - end[k];
+    length_sq += e[k] * e[k];
+  }
+  if (!(length_sq > detail::kNormalisableSquaredNorm)) return false;
+  const double length = std::sqrt(length_sq);
+  // The reciprocal beside the square root, not after it: the kernel is
+  // latency-bound, and |e| itself is the core distance.
+  const double inv = detail::inverse_of_root(length, length_sq);
+  for (int k = 0; k < 3; ++k) {
+    out.p_BB[k] = clamp_to(end[k], h[k]);
+    out.n_AB_B[k] = e[k] * inv;
+  }
+  out.distance = length - radius;
+  return true;
+}
+
 }  // namespace
 
 SignedDistanceResult signed_distance(const Capsule& a, const Box& b) noexcept {
-  const Eigen::Matrix3d& R_WB = b.X_WB.linear();
-  const Eigen::Vector3d& p_WBo = b.X_WB.translation();
+  // Blocks of the pose, not copies (binding linear() to a Matrix3d
+  // reference copied it).
+  const auto R_WB = b.X_WB.linear();
+  const auto p_WBo = b.X_WB.translation();
   const double r = a.radius;
   // The segment in B; p, q, d, h name the coordinates below.
   const Eigen::Vector3d p_B = R_WB.transpose() * (a.p_WP - p_WBo);
@@ -328,10 +380,6 @@ SignedDistanceResult signed_distance(const Capsule& a, const Box& b) noexcept {
   const double* q = q_B.data();
   const double* d = d_B.data();
   const double* h = b.half_extents.data();
-
-  const double scale = std::max(std::max(p_B.cwiseAbs().maxCoeff(), q_B.cwiseAbs().maxCoeff()),
-                                std::max(b.half_extents.maxCoeff(), p_WBo.cwiseAbs().maxCoeff()));
-  const double touch = kTouchTolerance * scale;
 
   // Separating axes of segment and box (Ericson 4.4.2, 5.2.1). For an
   // axis u, lo = h_B(u) − min_core(u·x) is how far B must move along −u, and
@@ -349,6 +397,15 @@ SignedDistanceResult signed_distance(const Capsule& a, const Box& b) noexcept {
     hi[k] = h[k] + std::max(p[k], q[k]);
     face_gap = std::min(face_gap, std::min(lo[k], hi[k]));
   }
+  // A face gap beyond the largest touch tolerance separates whatever the
+  // scale, so the common case is answered before the scale is found.
+  BoxFrameResult out;
+  if (face_gap < -kTouchTolerance * kMaxScale && separated_at_an_end(p, q, d, h, r, out)) {
+    return in_world(b.X_WB, out);
+  }
+  const double scale = std::max(std::max(p_B.cwiseAbs().maxCoeff(), q_B.cwiseAbs().maxCoeff()),
+                                std::max(b.half_extents.maxCoeff(), p_WBo.cwiseAbs().maxCoeff()));
+  const double touch = kTouchTolerance * scale;
   bool separated = face_gap < -touch;
   // Cross axes e_i × d from components (no cancellation): e_x × d =
   // (0, −d_z, d_y), e_y × d = (d_z, 0, −d_x), e_z × d = (−d_y, d_x, 0), i.e.
@@ -376,7 +433,6 @@ SignedDistanceResult signed_distance(const Capsule& a, const Box& b) noexcept {
     }
   }
 
-  BoxFrameResult out;
   if (separated) {
     if (!separated_core(p, q, d, h, r, kRoundingChange * scale, out)) {
       separating_axis_normal(p, q, d, h, touch, out.n_AB_B);
@@ -485,12 +541,7 @@ SignedDistanceResult signed_distance(const Capsule& a, const Box& b) noexcept {
 
   // p_WB = R_WB p_BB + p_WBo, n_AB_W = R_WB n_AB_B, p_WA = p_WB − distance·n:
   // one frame change fewer, and the invariant holds by construction.
-  SignedDistanceResult result;
-  result.distance = out.distance;
-  result.p_WB = R_WB * Eigen::Vector3d(out.p_BB[0], out.p_BB[1], out.p_BB[2]) + p_WBo;
-  result.n_AB_W = R_WB * Eigen::Vector3d(out.n_AB_B[0], out.n_AB_B[1], out.n_AB_B[2]);
-  result.p_WA = result.p_WB - out.distance * result.n_AB_W;
-  return result;
+  return in_world(b.X_WB, out);
 }
 
 }  // namespace clearance
