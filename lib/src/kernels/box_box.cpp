@@ -1158,7 +1158,8 @@ struct FacePass {
 
 // support_edge_crossing on the scalars of signed_distance, in the same
 // operation order: true when the crossing is usable and interior, with its
-// points in p_A and p_B.
+// points in p_A and p_B (untouched otherwise: the caller's alternation
+// state may live there).
 inline bool support_edges_cross(const double (&R)[3][3], const double (&t)[3], const double* a, const double* b, int i,
                                 int j, const double (&n_A)[3], double sin_sq, double (&p_A)[3],
                                 double (&p_B)[3]) noexcept {
@@ -1172,24 +1173,27 @@ inline bool support_edges_cross(const double (&R)[3][3], const double (&t)[3], c
       std::abs(g1) <= kSupportTie || std::abs(g2) <= kSupportTie) {
     return false;
   }
-  p_A[i] = 0.0;
-  p_A[i1] = std::copysign(a[i1], n_A[i1]);
-  p_A[i2] = std::copysign(a[i2], n_A[i2]);
+  double p0[3];
+  p0[i] = 0.0;
+  p0[i1] = std::copysign(a[i1], n_A[i1]);
+  p0[i2] = std::copysign(a[i2], n_A[i2]);
   const double b1 = std::copysign(b[j1], g1);
   const double b2 = std::copysign(b[j2], g2);
   double m[3];
   double w[3];
   for (int k = 0; k < 3; ++k) {
     m[k] = t[k] - R[k][j1] * b1 - R[k][j2] * b2;
-    w[k] = p_A[k] - m[k];
+    w[k] = p0[k] - m[k];
   }
   const double w_c = w[0] * R[0][j] + w[1] * R[1][j] + w[2] * R[2][j];
   const double cos_t = R[i][j];
   const double s = (cos_t * w_c - w[i]) / sin_sq;
   const double tau = (w_c - cos_t * w[i]) / sin_sq;
   if (!((std::abs(s) <= a[i]) & (std::abs(tau) <= b[j]))) return false;
-  p_A[i] = s;
-  for (int k = 0; k < 3; ++k) p_B[k] = m[k] + tau * R[k][j];
+  for (int k = 0; k < 3; ++k) {
+    p_A[k] = k == i ? s : p0[k];
+    p_B[k] = m[k] + tau * R[k][j];
+  }
   return true;
 }
 
