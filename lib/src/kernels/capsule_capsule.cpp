@@ -104,18 +104,22 @@ SignedDistanceResult signed_distance(const Capsule& a, const Capsule& b) noexcep
   const double f = d_b.dot(r);
   const double c = d_a.dot(r);
   const double b_dot = d_a.dot(d_b);
+  // The three reciprocals start together, off the chain of dependent steps
+  // (the kernel is latency-bound).
   const double inv_sin2_scaled = 1.0 / sin2_scaled;
+  const double inv_length_a = 1.0 / length_a;
+  const double inv_length_b = 1.0 / length_b;
   double s = detail::clamp01((b.p_WP - a.p_WP).cross(d_b).dot(plane_normal) * inv_sin2_scaled);
   const double t_nom = b_dot * s + f;
   double t;
   if (t_nom < 0.0) {
     t = 0.0;
-    s = detail::clamp01(-c / length_a);
+    s = detail::clamp01(-c * inv_length_a);
   } else if (t_nom > length_b) {
     t = 1.0;
-    s = detail::clamp01((b_dot - c) / length_a);
+    s = detail::clamp01((b_dot - c) * inv_length_a);
   } else {
-    t = t_nom / length_b;
+    t = t_nom * inv_length_b;
   }
   const Eigen::Vector3d c_a = a.p_WP + s * d_a;
   const Eigen::Vector3d c_b = b.p_WP + t * d_b;
@@ -134,9 +138,9 @@ SignedDistanceResult signed_distance(const Capsule& a, const Capsule& b) noexcep
       offset = (d.dot(plane_normal) * inv_sin2_scaled) * plane_normal;
     }
   } else if (interior_a) {
-    offset = d - (d.dot(d_a) / length_a) * d_a;
+    offset = d - (d.dot(d_a) * inv_length_a) * d_a;
   } else if (interior_b) {
-    offset = d - (d.dot(d_b) / length_b) * d_b;
+    offset = d - (d.dot(d_b) * inv_length_b) * d_b;
   }
   // |offset| is the distance between the cores (what was dropped is
   // rounding): one square root.
