@@ -1249,8 +1249,13 @@ inline bool vertex_over_face(const double (&R)[3][3], const double (&t)[3], cons
 // axes as edge_axis_table and its selection, then a face axis whose other
 // box has a single support vertex over the face (face_contact with no tied
 // axis), or an edge axis whose support edges cross inside both
-// (support_edge_crossing, usable and interior). Returns false, writing
-// nothing, for every other case (general_case answers it).
+// (support_edge_crossing, usable and interior); separated along an edge
+// axis, separated_along_edge. Returns false, writing nothing, for every
+// other case (general_case answers it).
+[[gnu::noinline]] void separated_along_edge(const double* X_WA, const double (&R)[3][3], const double (&t)[3],
+                                            const double* a, const double* b, double scale, BestAxis best,
+                                            double best_inv_norm, SignedDistanceResult* result) noexcept;
+
 [[gnu::noinline]] bool common_contact(const double* X_WA, const double (&R)[3][3], const double (&abs_R)[3][3],
                                       const double (&t)[3], const double (&t_B)[3], const double* a, const double* b,
                                       double scale, BestAxis best, SignedDistanceResult* result) noexcept {
@@ -1294,7 +1299,10 @@ inline bool vertex_over_face(const double (&R)[3][3], const double (&t)[3], cons
     }
   });
   const double depth = best.overlap;
-  if (-depth > kContactTolerance * scale) return false;  // separated along an edge axis
+  if (-depth > kContactTolerance * scale) {
+    separated_along_edge(X_WA, R, t, a, b, scale, best, best_inv_norm, result);
+    return true;
+  }
   double q_A[3];
   double q_B[3];
   double n_A[3];
@@ -1322,6 +1330,40 @@ inline bool vertex_over_face(const double (&R)[3][3], const double (&t)[3], cons
   result->distance = 0.0 - depth;  // no −0
   write_world(X_WA, q_A, q_B, n_A, result);
   return true;
+}
+
+// Separated along an edge axis (the face axes left the pair near touching):
+// what general_case does then, from common_contact's axis selection
+// (separated_faces_parallel refuses edge axes, so closest_separated), on
+// Eigen types.
+void separated_along_edge(const double* X_WA, const double (&R)[3][3], const double (&t)[3], const double* a,
+                          const double* b, double scale, BestAxis best, double best_inv_norm,
+                          SignedDistanceResult* result) noexcept {
+  Matrix3d R_m;
+  Matrix3d R_WA;
+  Vector3d t_m;
+  Vector3d p_WAo;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      R_m(i, j) = R[i][j];
+      R_WA(i, j) = X_WA[4 * j + i];
+    }
+    t_m[i] = t[i];
+    p_WAo[i] = X_WA[12 + i];
+  }
+  const Vector3d a_m(a[0], a[1], a[2]);
+  const Vector3d b_m(b[0], b[1], b[2]);
+  best.n_A = edge_axis_normal(R_m, t_m, best.i, best.j, best_inv_norm);
+  Vector3d q_A;
+  Vector3d q_B;
+  Vector3d diff;
+  closest_separated(R_m, t_m, a_m, b_m, best, true, scale, &q_A, &q_B, &diff);
+  const double distance = diff.norm();
+  result->distance = distance;
+  const Vector3d n_A = distance > 0.0 ? Vector3d(diff / distance) : best.n_A;
+  result->p_WA = R_WA * q_A + p_WAo;
+  result->p_WB = R_WA * q_B + p_WAo;
+  result->n_AB_W = R_WA * n_A;
 }
 
 }  // namespace
