@@ -3,11 +3,21 @@
 #include "kernels/geometry_primitives.h"
 
 namespace clearance {
+namespace {
+
+// An interior offset with |offset|² at or below this times |w|² has its
+// rounding along the core removed: above it the tilt δ is below
+// ~3e-16 / 1e-7 = 3e-9 rad, and the witnesses sink by under 5e-18 of the
+// radius.
+constexpr double kRepairBelowSquared = 1e-14;
+
+}  // namespace
 
 SignedDistanceResult signed_distance(const Sphere& a, const Capsule& b) noexcept {
   const Eigen::Vector3d core = b.p_WQ - b.p_WP;
   const double core_squared = core.squaredNorm();
-  const double projection = (a.p_WC - b.p_WP).dot(core);
+  const Eigen::Vector3d w = a.p_WC - b.p_WP;
+  const double projection = w.dot(core);
   // The case is chosen on the projection's numerator, not on the parameter:
   // the branch resolves before any division, and an end point needs none
   // (the kernel is latency-bound: a branch-free clamp, which makes every
@@ -16,11 +26,17 @@ SignedDistanceResult signed_distance(const Sphere& a, const Capsule& b) noexcept
   Eigen::Vector3d offset;
   if (projection > 0.0 && projection < core_squared && core_squared > detail::kNormalisableSquaredNorm) {
     const double inv_core_squared = 1.0 / core_squared;
-    p_WCore = b.p_WP + (projection * inv_core_squared) * core;
-    const Eigen::Vector3d d = p_WCore - a.p_WC;
-    // At an interior core point the offset is perpendicular to the core; drop
-    // the rounding left along it so the witness stays on the capsule's surface.
-    offset = d - (d.dot(core) * inv_core_squared) * core;
+    const Eigen::Vector3d along = (projection * inv_core_squared) * core;
+    p_WCore = b.p_WP + along;
+    // The offset is perpendicular to the core, up to rounding of about
+    // ε |w| along it. Only when that is not negligible next to |offset| is it
+    // dropped (a second projection, rarely needed, off the common chain), so
+    // that the witnesses stay on the surfaces: tilted by δ, they sink by
+    // r δ² / 2.
+    offset = along - w;
+    if (offset.squaredNorm() <= kRepairBelowSquared * w.squaredNorm()) {
+      offset -= (offset.dot(core) * inv_core_squared) * core;
+    }
   } else {
     // An end point. A core whose squared length is below the zero threshold
     // (never, in the valid range: shapes.h) acts as its start point.
