@@ -80,6 +80,10 @@ SignedDistanceResult any_cores(const Capsule& a, const Capsule& b) noexcept {
   return detail::make_result(core_distance - a.radius - b.radius, p_WA, p_WB, n);
 }
 
+// See signed_distance: offsets longer than this (1e-4 m)² keep their own
+// direction.
+constexpr double kUncorrectedSquared = 1e-8;
+
 }  // namespace
 
 SignedDistanceResult signed_distance(const Capsule& a, const Capsule& b) noexcept {
@@ -128,10 +132,15 @@ SignedDistanceResult signed_distance(const Capsule& a, const Capsule& b) noexcep
   // point, imposed so that the witnesses stay on the surfaces; with both
   // interior, the better of the common normal (known to ε / sinθ) and the
   // offset's own direction (ε · coordinates / |offset|).
+  // Longer than 1e-4 m, d's direction is off by at most ε · 2e5 / 1e-4 = 2e-7
+  // rad in the valid range (shapes.h), which sinks the witnesses by under
+  // 2e-14 of a radius: no correction is needed.
   Eigen::Vector3d offset = d;
   const bool interior_a = s > 0.0 && s < 1.0;
   const bool interior_b = t > 0.0 && t < 1.0;
-  if (interior_a && interior_b) {
+  if (d.squaredNorm() > kUncorrectedSquared) {
+    // d as it is.
+  } else if (interior_a && interior_b) {
     const double coordinates = std::max({a.p_WP.cwiseAbs().maxCoeff(), a.p_WQ.cwiseAbs().maxCoeff(),
                                          b.p_WP.cwiseAbs().maxCoeff(), b.p_WQ.cwiseAbs().maxCoeff()});
     if (d.squaredNorm() * lengths_squared < sin2_scaled * coordinates * coordinates) {
