@@ -128,32 +128,33 @@ SignedDistanceResult signed_distance(const Capsule& a, const Capsule& b) noexcep
   const Eigen::Vector3d c_a = a.p_WP + s * d_a;
   const Eigen::Vector3d c_b = b.p_WP + t * d_b;
   const Eigen::Vector3d d = c_b - c_a;
-  // As in any_cores: the offset is perpendicular to each core at an interior
-  // point, imposed so that the witnesses stay on the surfaces; with both
-  // interior, the better of the common normal (known to ε / sinθ) and the
-  // offset's own direction (ε · coordinates / |offset|).
   // Longer than 1e-4 m, d's direction is off by at most ε · 2e5 / 1e-4 = 2e-7
   // rad in the valid range (shapes.h), which sinks the witnesses by under
-  // 2e-14 of a radius: no correction is needed.
+  // 2e-14 of a radius: d is the offset. Shorter, as in any_cores: the offset
+  // is made perpendicular to each core at an interior point, so that the
+  // witnesses stay on the surfaces; with both interior, the better of the
+  // common normal (known to ε / sinθ) and d's own direction
+  // (ε · coordinates / |d|).
   Eigen::Vector3d offset = d;
-  const bool interior_a = s > 0.0 && s < 1.0;
-  const bool interior_b = t > 0.0 && t < 1.0;
-  if (d.squaredNorm() > kUncorrectedSquared) {
-    // d as it is.
-  } else if (interior_a && interior_b) {
-    const double coordinates = std::max({a.p_WP.cwiseAbs().maxCoeff(), a.p_WQ.cwiseAbs().maxCoeff(),
-                                         b.p_WP.cwiseAbs().maxCoeff(), b.p_WQ.cwiseAbs().maxCoeff()});
-    if (d.squaredNorm() * lengths_squared < sin2_scaled * coordinates * coordinates) {
-      offset = (d.dot(plane_normal) * inv_sin2_scaled) * plane_normal;
+  double offset_squared = d.squaredNorm();
+  if (offset_squared <= kUncorrectedSquared) {
+    const bool interior_a = s > 0.0 && s < 1.0;
+    const bool interior_b = t > 0.0 && t < 1.0;
+    if (interior_a && interior_b) {
+      const double coordinates = std::max({a.p_WP.cwiseAbs().maxCoeff(), a.p_WQ.cwiseAbs().maxCoeff(),
+                                           b.p_WP.cwiseAbs().maxCoeff(), b.p_WQ.cwiseAbs().maxCoeff()});
+      if (offset_squared * lengths_squared < sin2_scaled * coordinates * coordinates) {
+        offset = (d.dot(plane_normal) * inv_sin2_scaled) * plane_normal;
+      }
+    } else if (interior_a) {
+      offset = d - (d.dot(d_a) * inv_length_a) * d_a;
+    } else if (interior_b) {
+      offset = d - (d.dot(d_b) * inv_length_b) * d_b;
     }
-  } else if (interior_a) {
-    offset = d - (d.dot(d_a) * inv_length_a) * d_a;
-  } else if (interior_b) {
-    offset = d - (d.dot(d_b) * inv_length_b) * d_b;
+    offset_squared = offset.squaredNorm();
   }
   // |offset| is the distance between the cores (what was dropped is
   // rounding): one square root.
-  const double offset_squared = offset.squaredNorm();
   const double offset_norm = std::sqrt(offset_squared);
   Eigen::Vector3d n;
   if (detail::offset_gives_normal(offset_norm, offset_squared, a.p_WP, a.p_WQ, b.p_WP, b.p_WQ)) {
