@@ -8,7 +8,9 @@
 // Accuracy, for shapes in the valid range (shapes.h): distance and witnesses
 // within 1e-12 · scale of the exact reference (scale: the sizes, the
 // coordinates and the gap; asserted at the range's corners by
-// EveryPair.RangeCornersAgreeWithTheReference); measured at most 5.6e-16 · scale.
+// EveryPair.RangeCornersAgreeWithTheReference); measured over 900,000 pairs
+// (`clearance validate`, seeds 1, 7, 42): distance within 4.4e-16 · scale,
+// witnesses within 9.1e-16 · scale.
 //
 // Degenerate configurations:
 // - zero-length cores: treated as spheres.

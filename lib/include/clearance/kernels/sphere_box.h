@@ -6,7 +6,9 @@
 // Accuracy, for shapes in the valid range (shapes.h): distance and witnesses
 // within 1e-12 · scale of the exact reference (scale: the sizes, the
 // coordinates and the gap; asserted at the range's corners by
-// EveryPair.RangeCornersAgreeWithTheReference); measured at most 9e-16 · scale.
+// EveryPair.RangeCornersAgreeWithTheReference); measured over 900,000 pairs
+// (`clearance validate`, seeds 1, 7, 42): distance within 1.2e-15 · scale,
+// witnesses within 1.9e-15 · scale.
 //
 // Degenerate configurations:
 // - centre inside the box: the nearest face gives the depth; on a tie the

@@ -5,7 +5,9 @@
 // Accuracy, for shapes in the valid range (shapes.h): distance and witnesses
 // within 1e-12 · scale of the exact reference (scale: the sizes, the
 // coordinates and the gap; asserted at the range's corners by
-// EveryPair.RangeCornersAgreeWithTheReference); measured at most 4.3e-16 · scale.
+// EveryPair.RangeCornersAgreeWithTheReference); measured over 900,000 pairs
+// (`clearance validate`, seeds 1, 7, 42): distance within 4.4e-16 · scale,
+// witnesses within 8.9e-16 · scale.
 //
 // Degenerate configurations:
 // - zero-length core: the capsule is a sphere (same answer as sphere–sphere).
