@@ -35,6 +35,12 @@ constexpr double kRoundingChange = 1e-13;
 // unless the gap itself is within a few ulps.
 constexpr double kMaxRelativeChange = 1e-2;
 
+// A slab's crossings are computed only when the core's coordinate comes
+// within this fraction of (|p_k| + |q_k| + h_k) of a bound: far above the
+// rounding of p_k, q_k and d_k, so a skipped slab has no rounded crossing in
+// (0, 1) either.
+constexpr double kCrossingMargin = 1e-12;
+
 // |d_k| <= this · |d|: the segment is parallel to face k and its whole
 // clipped length touches; the witness chosen then is off the true support
 // point by at most this · |d|.
@@ -102,12 +108,19 @@ inline double half_slope(const double p[3], const double d[3], const double h[3]
 // crossings (g' is non-decreasing), then solve the linear equation on it.
 // (A branch-free sorting network and binary search were tried: fewer
 // mispredictions under callgrind's model, but slower on real hardware.)
-inline double interior_minimiser(const double p[3], const double d[3], const double h[3]) noexcept {
+inline double interior_minimiser(const double p[3], const double q[3], const double d[3], const double h[3]) noexcept {
   double cut[8];
   int count = 0;
   cut[count++] = 0.0;  // sorted crossings strictly inside (0, 1)
   for (int k = 0; k < 3; ++k) {
     if (d[k] == 0.0) continue;
+    // A slab whose bounds the core clearly does not reach on either side
+    // has no crossing in (0, 1), and needs no division: the margin keeps
+    // every rounded crossing that the division could put inside (0, 1).
+    const double margin = kCrossingMargin * (std::abs(p[k]) + std::abs(q[k]) + h[k]);
+    const double low = std::min(p[k], q[k]);
+    const double high = std::max(p[k], q[k]);
+    if ((low > h[k] + margin || high < -h[k] - margin) || (low > -h[k] + margin && high < h[k] - margin)) continue;
     const double inv = 1.0 / d[k];
     for (const double bound : {-h[k], h[k]}) {
       const double t = (bound - p[k]) * inv;
@@ -189,7 +202,7 @@ inline bool separated_core(const double p[3], const double q[3], const double d[
   double length_sq = 0.0;
   const bool interior = slope_0 < 0.0 && half_slope(p, d, h, 1.0) > 0.0;
   const double t_end = slope_0 < 0.0 ? 1.0 : 0.0;
-  const double t_star = interior ? interior_minimiser(p, d, h) : t_end;
+  const double t_star = interior ? interior_minimiser(p, q, d, h) : t_end;
   double t_tied = 0.0;
   double tied_core_distance = -1.0;  // the minimum's, when the witness moves to the run's middle
   if (tied_run_midpoint(p, d, h, t_star, &t_tied)) {
@@ -244,8 +257,9 @@ inline bool separated_core(const double p[3], const double q[3], const double d[
           projected[k] = e[k] - change;
           same_signs = same_signs && projected[k] * e[k] >= 0.0;
         }
-        const double limit = std::min(max_change, kMaxRelativeChange * std::sqrt(ee));
-        if (change_sq <= limit * limit && same_signs) {
+        // min(max_change, kMaxRelativeChange |e|)², without the square root.
+        const double limit_sq = std::min(max_change * max_change, kMaxRelativeChange * kMaxRelativeChange * ee);
+        if (change_sq <= limit_sq && same_signs) {
           length_sq = 0.0;
           for (int k = 0; k < 3; ++k) {
             direction[k] = projected[k];
