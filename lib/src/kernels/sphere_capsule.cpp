@@ -26,6 +26,22 @@ SignedDistanceResult signed_distance(const Sphere& a, const Capsule& b) noexcept
   Eigen::Vector3d offset;
   if (projection > 0.0 && projection < core_squared && core_squared > detail::kNormalisableSquaredNorm) {
     const double inv_core_squared = 1.0 / core_squared;
+    // |core|² · offset, formed without waiting for the division: the square
+    // root starts sooner (the kernel is latency-bound). Taken when its
+    // rounding along the core is negligible and it is long enough to give
+    // a normal; else the offset below.
+    const Eigen::Vector3d scaled = projection * core - core_squared * w;
+    const double scaled_squared = scaled.squaredNorm();
+    const double core_fourth = core_squared * core_squared;
+    if (scaled_squared > kRepairBelowSquared * core_fourth * w.squaredNorm() &&
+        scaled_squared > detail::kNeverCoincidentSquared * core_fourth) {
+      const double scaled_norm = std::sqrt(scaled_squared);
+      const Eigen::Vector3d n = scaled * detail::inverse_of_root(scaled_norm, scaled_squared);
+      const Eigen::Vector3d p_WCore_interior = b.p_WP + (projection * inv_core_squared) * core;
+      const Eigen::Vector3d p_WA = a.p_WC + a.radius * n;
+      const Eigen::Vector3d p_WB = p_WCore_interior - b.radius * n;
+      return detail::make_result(scaled_norm * inv_core_squared - a.radius - b.radius, p_WA, p_WB, n);
+    }
     const Eigen::Vector3d along = (projection * inv_core_squared) * core;
     p_WCore = b.p_WP + along;
     // The offset is perpendicular to the core, up to rounding of about

@@ -6,7 +6,7 @@
 // within 1e-12 · scale of the exact reference (scale: the sizes, the
 // coordinates and the gap; asserted at the range's corners by
 // EveryPair.RangeCornersAgreeWithTheReference); measured over 900,000 pairs
-// (`clearance validate`, seeds 1, 7, 42): distance within 4.4e-16 · scale,
+// (`clearance validate`, seeds 1, 7, 42): distance within 5.0e-16 · scale,
 // witnesses within 8.9e-16 · scale.
 //
 // Degenerate configurations:
