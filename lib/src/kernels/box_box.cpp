@@ -97,6 +97,28 @@ inline double sign_of(double x) { return std::copysign(1.0, x + 0.0); }
 // x² for x >= 0, else −1: raw >= 0 is below x |u| iff raw² < signed_square(x) |u|².
 inline double signed_square(double x) { return x < 0.0 ? -1.0 : x * x; }
 
+// Edge axis (i, j), with raw overlap `raw` and |u|² = norm_sq (u not yet
+// normalised), against the best axis so far: taken when its normalised
+// overlap is below the threshold; the threshold follows it. The raw test
+// first rejects, without a square root, an axis that cannot win.
+[[gnu::always_inline]] inline void consider_edge_axis(int i, int j, double raw, double norm_sq, double& threshold,
+                                                      double& threshold_sq, BestAxis& best,
+                                                      double& best_inv_norm) noexcept {
+  if ((raw >= 0.0) & (raw * raw >= threshold_sq * norm_sq)) return;
+  if (norm_sq <= kMinEdgeAxisSquaredNorm) return;
+  const double inv_norm = 1.0 / std::sqrt(norm_sq);
+  const double overlap = raw * inv_norm;
+  if (overlap < threshold) {
+    threshold = overlap;
+    threshold_sq = signed_square(overlap);
+    best.overlap = overlap;
+    best.kind = AxisKind::kEdge;
+    best.i = i;
+    best.j = j;
+    best_inv_norm = inv_norm;
+  }
+}
+
 // Clips the segment p + s d, s in [0, 1], to the rectangle [lo, hi]
 // (Liang–Barsky) and returns the midpoint of what is left. An empty clip
 // (only by rounding: the features touch) gives the clamp of the middle of the
@@ -1021,19 +1043,7 @@ struct FacePass {
       constexpr int j = decltype(J)::value;
       const double norm_sq = table.norm_sq(i, j);
       const double raw = table.raw_overlap(i, j);
-      if ((raw >= 0.0) & (raw * raw >= threshold_sq * norm_sq)) return;
-      if (norm_sq <= kMinEdgeAxisSquaredNorm) return;
-      const double inv_norm = 1.0 / std::sqrt(norm_sq);
-      const double overlap = raw * inv_norm;
-      if (overlap < threshold) {
-        threshold = overlap;
-        threshold_sq = signed_square(overlap);
-        best.overlap = overlap;
-        best.kind = AxisKind::kEdge;
-        best.i = i;
-        best.j = j;
-        best_inv_norm = inv_norm;
-      }
+      consider_edge_axis(i, j, raw, norm_sq, threshold, threshold_sq, best, best_inv_norm);
     });
     if (best.kind == AxisKind::kEdge) {
       // The winner's unit normal, built once.
@@ -1284,19 +1294,7 @@ inline bool vertex_over_face(const double (&R)[3][3], const double (&t)[3], cons
     const double t_u = R[i1][j] * t[i2] - R[i2][j] * t[i1];
     const double raw = h_a + h_b - std::abs(t_u);
     const double norm_sq = R[i2][j] * R[i2][j] + R[i1][j] * R[i1][j];
-    if ((raw >= 0.0) & (raw * raw >= threshold_sq * norm_sq)) return;
-    if (norm_sq <= kMinEdgeAxisSquaredNorm) return;
-    const double inv_norm = 1.0 / std::sqrt(norm_sq);
-    const double overlap = raw * inv_norm;
-    if (overlap < threshold) {
-      threshold = overlap;
-      threshold_sq = signed_square(overlap);
-      best.overlap = overlap;
-      best.kind = AxisKind::kEdge;
-      best.i = i;
-      best.j = j;
-      best_inv_norm = inv_norm;
-    }
+    consider_edge_axis(i, j, raw, norm_sq, threshold, threshold_sq, best, best_inv_norm);
   });
   const double depth = best.overlap;
   if (-depth > kContactTolerance * scale) {
