@@ -46,6 +46,12 @@ constexpr double kCrossingMargin = 1e-12;
 // point by at most this · |d|.
 constexpr double kParallelTolerance = 1e-13;
 
+// (kParallelTolerance |d|)²: coordinate k of the core is parallel to face k
+// when d_k² is at or below it.
+inline double parallel_squared(const double d[3]) noexcept {
+  return kParallelTolerance * kParallelTolerance * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+}
+
 // |e_i × d|² <= this · |d|²: d is parallel to box axis i (angle < 1e-15 rad)
 // and the cross axis is skipped; the face axes then bound the depth, too large
 // by at most angle · |d|.
@@ -171,7 +177,7 @@ inline double interior_minimiser(const double p[3], const double q[3], const dou
 // kParallelTolerance · |d|.
 inline bool tied_run_midpoint(const double p[3], const double d[3], const double h[3], double t_star,
                               double* t_mid) noexcept {
-  const double tie_sq = kParallelTolerance * kParallelTolerance * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  const double tie_sq = parallel_squared(d);
   double t0 = 0.0;
   double t1 = 1.0;
   bool flat_outside = false;
@@ -356,13 +362,14 @@ inline bool separated_at_an_end(const double p[3], const double q[3], const doub
   const double slope_0 = half_slope(p, d, h, 0.0);
   const bool at_q = slope_0 < 0.0;
   if (at_q && half_slope(p, d, h, 1.0) > 0.0) return false;
-  const double tie_sq = kParallelTolerance * kParallelTolerance * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  const double tie_sq = parallel_squared(d);
   if (!(d[0] * d[0] > tie_sq && d[1] * d[1] > tie_sq && d[2] * d[2] > tie_sq)) return false;
   const double* end = at_q ? q : p;
   double e[3];
   double length_sq = 0.0;
   for (int k = 0; k < 3; ++k) {
-    e[k] = clamp_to(end[k], h[k]) - end[k];
+    out.p_BB[k] = clamp_to(end[k], h[k]);
+    e[k] = out.p_BB[k] - end[k];
     length_sq += e[k] * e[k];
   }
   if (!(length_sq > detail::kNormalisableSquaredNorm)) return false;
@@ -370,10 +377,7 @@ inline bool separated_at_an_end(const double p[3], const double q[3], const doub
   // The reciprocal beside the square root, not after it: the kernel is
   // latency-bound, and |e| itself is the core distance.
   const double inv = detail::inverse_of_root(length, length_sq);
-  for (int k = 0; k < 3; ++k) {
-    out.p_BB[k] = clamp_to(end[k], h[k]);
-    out.n_AB_B[k] = e[k] * inv;
-  }
+  for (int k = 0; k < 3; ++k) out.n_AB_B[k] = e[k] * inv;
   out.distance = length - radius;
   return true;
 }
@@ -509,8 +513,7 @@ SignedDistanceResult signed_distance(const Capsule& a, const Box& b) noexcept {
       // two, kept in [0, 1].
       double t = sign * d[k] > 0.0 ? 1.0 : 0.0;
       const double* end = t == 1.0 ? q : p;
-      const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-      const bool parallel = d[k] * d[k] <= kParallelTolerance * kParallelTolerance * dd;
+      const bool parallel = d[k] * d[k] <= parallel_squared(d);
       const bool end_over_face = std::abs(end[j]) <= h[j] + touch && std::abs(end[l]) <= h[l] + touch;
       for (int c = 0; c < 3; ++c) box_point[c] = end[c];
       if (parallel || !end_over_face) {

@@ -26,6 +26,8 @@ SignedDistanceResult signed_distance(const Sphere& a, const Capsule& b) noexcept
   Eigen::Vector3d offset;
   if (projection > 0.0 && projection < core_squared && core_squared > detail::kNormalisableSquaredNorm) {
     const double inv_core_squared = 1.0 / core_squared;
+    const Eigen::Vector3d along = (projection * inv_core_squared) * core;
+    p_WCore = b.p_WP + along;
     // |core|² · offset, formed without waiting for the division: the square
     // root starts sooner (the kernel is latency-bound). Taken when its
     // rounding along the core is negligible and it is long enough to give
@@ -37,13 +39,10 @@ SignedDistanceResult signed_distance(const Sphere& a, const Capsule& b) noexcept
         scaled_squared > detail::kNeverCoincidentSquared * core_fourth) {
       const double scaled_norm = std::sqrt(scaled_squared);
       const Eigen::Vector3d n = scaled * detail::inverse_of_root(scaled_norm, scaled_squared);
-      const Eigen::Vector3d p_WCore_interior = b.p_WP + (projection * inv_core_squared) * core;
       const Eigen::Vector3d p_WA = a.p_WC + a.radius * n;
-      const Eigen::Vector3d p_WB = p_WCore_interior - b.radius * n;
+      const Eigen::Vector3d p_WB = p_WCore - b.radius * n;
       return detail::make_result(scaled_norm * inv_core_squared - a.radius - b.radius, p_WA, p_WB, n);
     }
-    const Eigen::Vector3d along = (projection * inv_core_squared) * core;
-    p_WCore = b.p_WP + along;
     // The offset is perpendicular to the core, up to rounding of about
     // ε |w| along it. Only when that is not negligible next to |offset| is it
     // dropped (a second projection, rarely needed, off the common chain), so
